@@ -1,0 +1,1 @@
+"""Python tooling for the KaplanHydro Modelica library."""
