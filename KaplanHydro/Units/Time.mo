@@ -1,0 +1,3 @@
+within KaplanHydro.Units;
+type Time = Real (final quantity="Time", final unit="s") "Time"
+  annotation (Documentation(info="<html><p>Time [s].</p></html>"));
