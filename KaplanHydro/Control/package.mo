@@ -1,0 +1,21 @@
+within KaplanHydro;
+package Control "Controllers and signal sources for the plant"
+  extends KaplanHydro.Icons.Package;
+
+  annotation (Documentation(info="<html>
+<p>Signal blocks for closing loops around the plant components:</p>
+<ul>
+<li><a href=\"modelica://KaplanHydro.Control.LimitedPI\">LimitedPI</a>: the PI controller
+F = K(1 + 1/(s&middot;Ti)) of thesis eq. 4.2 with output limits and a selectable
+anti-windup scheme (<a href=\"modelica://KaplanHydro.Types.AntiWindup\">Types.AntiWindup</a>).</li>
+<li><a href=\"modelica://KaplanHydro.Control.Constant\">Constant</a>,
+<a href=\"modelica://KaplanHydro.Control.Step\">Step</a> and
+<a href=\"modelica://KaplanHydro.Control.Ramp\">Ramp</a>: setpoint and test-signal sources.</li>
+</ul>
+<p>All blocks are written without <code>when</code> clauses, <code>reinit</code>,
+initial equations or event-generating constructs beyond plain <code>if</code>/<code>min</code>/<code>max</code>
+expressions, so that they also run in simulation back ends that do not handle events.
+Saturations and switches are therefore formulated so that the values they produce are
+continuous in time.</p>
+</html>"));
+end Control;
