@@ -1,0 +1,83 @@
+within KaplanHydro.Examples;
+model DamLevelControl "Dam-level control with a limited PI acting on the wicket gate (thesis section 4.2.3, Figs 4.2, 4.6-4.9)"
+  extends KaplanHydro.Examples.OpenLoopPlant(
+    source(Q_fixed=Q_op),
+    dam(h_start=h_start),
+    penstock(Q_start=Q_op),
+    gate(use_delta_in=true));
+
+  parameter KaplanHydro.Units.Height h_set = 6 "Dam-level setpoint (thesis section 4.2.3)"
+    annotation (Dialog(group="Operating point"));
+  parameter KaplanHydro.Units.Angle delta_op = 1.247
+    "Gate angle at which h_set is the steady level; sets the inflow and the controller's start output"
+    annotation (Dialog(group="Operating point"));
+  parameter KaplanHydro.Units.Height h_start = 5.5 "Initial dam level, below h_set so that the gate saturates"
+    annotation (Dialog(group="Initialization"));
+  final parameter KaplanHydro.Units.Area k_op = 0.5*turbine.r*sin(2*turbine.theta_fixed)*turbine.A
+    "Runner factor Q = k*w at the fixed blade angle (eq 3.24)";
+  final parameter Real C_op(unit="Pa.s2/m6") = penstock.Cf + gate.Cf*(2 - cos(delta_op - gate.delta0))
+     + turbine.Cf + generator.k_load/k_op^3
+    "Coefficient of Q^2 in the steady pressure balance at delta_op";
+  final parameter Real b_op(unit="Pa.s/m3") = inertia.Km/k_op^2
+    "Coefficient of Q in the steady pressure balance (mechanical friction)";
+  final parameter KaplanHydro.Units.VolumeFlowRate Q_op = 2*environment.rho*environment.g*h_set
+    /(b_op + sqrt(b_op^2 + 4*C_op*environment.rho*environment.g*h_set))
+    "Inflow for which h_set is the steady level at delta_op";
+
+  KaplanHydro.Control.Constant setpoint(k=h_set) "Dam-level setpoint"
+    annotation (Placement(transformation(extent={{-100,60},{-80,80}})));
+  KaplanHydro.Control.LimitedPI pi(
+    K=38.3,
+    Ti=1553,
+    y_min=0.43,
+    y_max=1.4,
+    x_start=delta_op) "Dam-level controller commanding the gate angle"
+    annotation (Placement(transformation(extent={{-40,60},{-20,80}})));
+
+equation
+  connect(setpoint.y, pi.u_s)
+    annotation (Line(points={{-79,70},{-42,70}}, color={0,0,127}));
+  connect(dam.level, pi.u_m)
+    annotation (Line(points={{-49,26},{-30,26},{-30,58}}, color={0,0,127}));
+  connect(pi.y, gate.delta_in)
+    annotation (Line(points={{-19,70},{0,70},{0,26}}, color={0,0,127}));
+
+  annotation (
+    experiment(StopTime=400000, Interval=100, Tolerance=1e-06),
+    Documentation(info="<html>
+<p>The dam-level control loop of thesis Fig. 4.2: a
+<a href=\"modelica://KaplanHydro.Control.LimitedPI\">LimitedPI</a> compares the dam level
+<code>dam.level</code> with the setpoint h_set = 6 m and commands the wicket-gate angle.
+A larger angle moves the vanes away from their optimum (&delta;<sub>0</sub> = 25&deg;),
+raises the gate loss and so throttles the outflow: the level rises. The controller output
+is limited to [0.43, 1.4] rad as in the thesis (1.4 rad &asymp; 80&deg; end stop; 0.43 rad
+&asymp; 24&deg;, just below the optimum, which keeps the loop on the monotonic branch of the
+U-shaped loss curve 2 &minus; cos(&delta; &minus; &delta;<sub>0</sub>), where linear design applies).</p>
+<h4>Inflow</h4>
+<p>The thesis does not state the inflow of its closed-loop runs. It is chosen here, as in
+<a href=\"modelica://KaplanHydro.Examples.GateStepResponse\">GateStepResponse</a>, so that
+h_set is the steady level at the operating-point gate angle &delta;_op = 1.247 rad, the
+point where the controller was designed: Q_op = 110.67 m<sup>3</sup>/s, the positive root
+of &rho;gh_set = C(&delta;_op)&middot;Q<sup>2</sup> + b&middot;Q (see there). The
+controller's integral part starts at &delta;_op, so a start at h_set would be a
+bumpless steady state.</p>
+<p>With this inflow the gate can hold steady levels only between 5.81 m (&delta; = 0.43 rad)
+and 6.07 m (&delta; = 1.4 rad): the gate is a weak actuator for the level, which is why the
+loop saturates easily.</p>
+<h4>Scenario</h4>
+<p>The dam starts at h_start = 5.5 m, below the setpoint. The controller demands more
+than the end stop, the output saturates at 1.4 rad and the level rises slowly (time
+constant about 20 600 s) towards 6 m. Without anti-windup the integral part grows during
+the saturated phase and the level overshoots the setpoint (the peak of thesis Fig. 4.6);
+with the default back-calculation it does not.</p>
+<h4>Controller parameters</h4>
+<p>The defaults K = 38.3 rad/m, Ti = 1553 s come from the loop-shaping design (thesis
+eqs 4.3&ndash;4.6, &omega;<sub>c</sub> = 0.001 rad/s, &phi;<sub>m</sub> = 60&deg;) for this
+library's plant, whose identified model at 6 m is about
+0.45&ndash;0.47 m/rad &middot; 1/(1 + 20 600 s). The thesis's values K = 7.4, Ti = 1467.7
+belong to its own identified model 1.5/(1 + 13 400 s), and its hand-tuned values
+K = 0.00003, Ti = 2 s (Figs 4.8&ndash;4.9) give an essentially integral-only controller
+with gain K/Ti = 1.5&middot;10<sup>&minus;5</sup> rad/(m&middot;s). Both can be set on
+<code>pi</code>.</p>
+</html>"));
+end DamLevelControl;
