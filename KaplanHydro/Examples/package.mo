@@ -10,6 +10,12 @@ stop time and tolerance it was checked with.</p>
 as simulated for Fig. 3.12.</li>
 <li><code>OpenLoopPlantIO</code>: the same plant with the gate angle, blade angle and
 inflow as top-level inputs, for FMU export and external drivers.</li>
+<li><code>GateStepResponse</code>: open-loop plant at the 6 m operating point with a 0.1 rad
+step of the gate angle (thesis Figs 4.3&ndash;4.4), for identifying the level dynamics.</li>
+<li><code>DamLevelControl</code>: the dam level closed by the limited PI controller acting on
+the wicket gate (thesis chapter 4, Figs 4.6&ndash;4.9).</li>
 </ul>
+<p>The parameter studies of thesis section 3.3 (Figs 3.13&ndash;3.20) are parameter variants
+of <code>OpenLoopPlant</code>; the Python tooling runs them through FMU start values.</p>
 </html>"));
 end Examples;

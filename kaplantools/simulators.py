@@ -1,0 +1,34 @@
+"""Simulator back ends with one signature (see :data:`kaplantools.trajectories.Simulator`)."""
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from kaplantools.native import simulate_native
+from kaplantools.trajectories import Simulator, Trajectories
+
+
+def native_simulator(model: str, stop_time: float, interval: float,
+                     start_values: Mapping[str, float], outputs: Sequence[str]) -> Trajectories:
+    """rumoca 0.10.2's native simulator, parameters overridden by ``start_values``."""
+    result = simulate_native(model, stop_time, interval, params=start_values, outputs=outputs)
+    return Trajectories(result.time, result.values)
+
+
+def fmu_simulator(fmu_dir: Path, build_missing: bool = True) -> Simulator:
+    """A simulator that runs ``<fmu_dir>/<ModelName>.fmu`` in fmpy (ME, CVode), building it if missing."""
+    from kaplantools.fmu.build import build_fmu
+    from kaplantools.fmu.simulate import simulate_fmu
+
+    def run(model: str, stop_time: float, interval: float,
+            start_values: Mapping[str, float], outputs: Sequence[str]) -> Trajectories:
+        fmu = fmu_dir / f"{model.rsplit('.', 1)[-1]}.fmu"
+        if not fmu.is_file():
+            if not build_missing:
+                raise FileNotFoundError(f"{model}: no FMU at {fmu}")
+            build_fmu(model, fmu_dir)
+        result = simulate_fmu(fmu, stop_time, output_interval=interval,
+                              start_values=dict(start_values), outputs=list(outputs))
+        return Trajectories(result.time, {name: result[name] for name in outputs})
+
+    return run

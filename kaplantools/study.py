@@ -1,0 +1,39 @@
+"""The main job: run the section 3.3 study and write figures, numbers and the report."""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from kaplantools.claims import evaluate_claims
+from kaplantools.experiments import EXPERIMENTS, run_experiments
+from kaplantools.report import plot_experiment, write_report, write_results_json
+from kaplantools.simulators import fmu_simulator, native_simulator
+
+PREAMBLE = (
+    "Every experiment is a parameter variant of `KaplanHydro.Examples.OpenLoopPlant` "
+    "(thesis section 3.2.3 data otherwise: start at h = 18 m, Q = 200 m3/s, delta = 25 deg, "
+    "theta = 45 deg), changed through start values and run for 200 000 s. "
+    "Each figure shows both cases on one axis; each table compares the thesis's claim with "
+    "the model's number."
+)
+
+
+def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
+              progress: Callable[[str], None] | None = None) -> Path:
+    """Run every experiment and write ``out_dir``/{fig_*.png, results.json, report.md}."""
+    if simulator not in ("fmu", "native"):
+        raise ValueError(f"unknown simulator {simulator!r}: use 'fmu' or 'native'")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    run = fmu_simulator(fmu_dir) if simulator == "fmu" else native_simulator
+    results = run_experiments(run, progress=progress)
+    claims = evaluate_claims(results)
+    figures = {exp.key: plot_experiment(exp, results[exp.key], out_dir) for exp in EXPERIMENTS}
+    elapsed = time.perf_counter() - started
+    write_results_json(results, claims, out_dir / "results.json",
+                       {"simulator": simulator, "wall_time_s": elapsed})
+    report = out_dir / "report.md"
+    backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
+    write_report(results, claims, figures, report, PREAMBLE + f" Simulated with {backend}.")
+    return report

@@ -1,0 +1,26 @@
+"""Reproduce the simulation study of thesis section 3.3: FMU runs, figures, results.json, report.md."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
+from kaplantools.study import reproduce
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", type=Path, default=DEFAULT_RESULTS_DIR, help="output folder (default: results/)")
+    parser.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR,
+                        help="where the example FMUs are (built there if missing)")
+    parser.add_argument("--simulator", choices=("fmu", "native"), default="fmu",
+                        help="run the FMUs in fmpy (default) or rumoca's native simulator")
+    args = parser.parse_args(argv)
+    report = reproduce(args.out, args.fmu_dir, args.simulator, progress=lambda line: print(line, flush=True))
+    print(f"report: {report}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
