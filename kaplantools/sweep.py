@@ -1,0 +1,251 @@
+"""Parameter sweeps: run one model over many cases, serially or over the cores, one row per case.
+
+The cases are cut into chunks and sent to a :class:`~concurrent.futures.ProcessPoolExecutor`
+whose workers each build their simulation back end once (for an FMU: unzip it
+and read its model description) in the pool's initializer. A case that fails,
+for whatever reason, becomes a row with ``status = "failed"`` and the reason;
+the sweep itself only raises for errors of the set-up (no FMU, bad spec).
+Rows come back in case order, so a parallel sweep's table equals a serial one's.
+"""
+from __future__ import annotations
+
+import csv
+import re
+import multiprocessing
+import os
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+from kaplantools.paths import DEFAULT_FMU_DIR
+from kaplantools.sweep_runners import (
+    STATISTICS,
+    CaseFailure,
+    CaseRunner,
+    FmuRunnerFactory,
+    NativeRunnerFactory,
+    RunnerFactory,
+    summarise,
+)
+from kaplantools.sweep_spec import Case, SweepSpec, short_model_name
+
+OK = "ok"
+FAILED = "failed"
+
+
+@dataclass(frozen=True)
+class CaseRow:
+    """Outcome of one case."""
+
+    index: int
+    parameters: Case
+    status: str
+    error: str = ""
+    results: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == OK
+
+
+ProgressCallback = Callable[[int, int, int], None]
+"""Called as ``progress(done, total, failed)`` after every finished chunk."""
+
+
+def run_case(runner: CaseRunner, index: int, case: Case, outputs: Sequence[str], stop_time: float) -> CaseRow:
+    """One case as a row; every exception of the back end becomes a failed row."""
+    try:
+        results = summarise(runner.run(case), outputs, stop_time)
+    except CaseFailure as failure:
+        return CaseRow(index, dict(case), FAILED, str(failure) or "unknown failure")
+    except Exception as error:  # a back-end bug must cost one row, not the sweep
+        return CaseRow(index, dict(case), FAILED, f"{type(error).__name__}: {error}")
+    return CaseRow(index, dict(case), OK, "", results)
+
+
+# One runner per worker process: the pool's initializer can only hand state to later
+# tasks of the same process through a module attribute.
+_worker_state: dict[str, object] = {}
+
+
+class SweepSetupError(RuntimeError):
+    """The back end could not be set up (e.g. the FMU is missing or lacks an output)."""
+
+
+def _init_worker(factory: RunnerFactory, workdir: Path) -> None:
+    own_dir = workdir / f"worker-{os.getpid()}"
+    own_dir.mkdir(parents=True, exist_ok=True)
+    # An exception here would break the whole pool with no message; keep it for the first task.
+    try:
+        _worker_state["runner"] = factory.create(own_dir)
+    except Exception as error:
+        _worker_state["setup_error"] = f"{type(error).__name__}: {error}"
+
+
+def _run_chunk(chunk: Sequence[tuple[int, Case]], outputs: Sequence[str], stop_time: float) -> list[CaseRow]:
+    if "setup_error" in _worker_state:
+        raise SweepSetupError(str(_worker_state["setup_error"]))
+    runner = _worker_state["runner"]
+    return [run_case(runner, i, case, outputs, stop_time) for i, case in chunk]  # type: ignore[arg-type]
+
+
+def _chunks(cases: Sequence[Case], size: int) -> Iterator[list[tuple[int, Case]]]:
+    indexed = list(enumerate(cases))
+    for start in range(0, len(indexed), size):
+        yield indexed[start:start + size]
+
+
+def default_workers() -> int:
+    """Cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def run_cases(
+    factory: RunnerFactory,
+    cases: Sequence[Case],
+    outputs: Sequence[str],
+    stop_time: float,
+    workers: int = 1,
+    progress: ProgressCallback | None = None,
+    chunk_size: int | None = None,
+) -> list[CaseRow]:
+    """Rows of all ``cases`` in case order; ``workers = 1`` runs in this process."""
+    if workers < 1:
+        raise ValueError(f"workers must be at least 1, got {workers}")
+    total = len(cases)
+    with tempfile.TemporaryDirectory(prefix="kaplan-sweep-") as tmp:
+        workdir = Path(tmp)
+        if workers == 1:
+            return _run_serial(factory, cases, outputs, stop_time, workdir, progress)
+        # Small chunks keep the cores busy to the end; many chunks per worker keep the
+        # per-task pickling overhead small against the runs themselves.
+        size = chunk_size or max(1, min(16, total // (4 * workers)))
+        return _run_parallel(factory, cases, outputs, stop_time, workdir, workers, size, progress)
+
+
+def _run_serial(factory: RunnerFactory, cases: Sequence[Case], outputs: Sequence[str], stop_time: float,
+                workdir: Path, progress: ProgressCallback | None) -> list[CaseRow]:
+    try:
+        runner = factory.create(workdir)
+    except Exception as error:
+        raise SweepSetupError(f"{type(error).__name__}: {error}") from error
+    rows: list[CaseRow] = []
+    failed = 0
+    for i, case in enumerate(cases):
+        rows.append(run_case(runner, i, case, outputs, stop_time))
+        failed += not rows[-1].ok
+        if progress:
+            progress(i + 1, len(cases), failed)
+    return rows
+
+
+def _run_parallel(factory: RunnerFactory, cases: Sequence[Case], outputs: Sequence[str], stop_time: float,
+                  workdir: Path, workers: int, size: int, progress: ProgressCallback | None) -> list[CaseRow]:
+    rows: dict[int, CaseRow] = {}
+    failed = 0
+    # spawn, not fork: the parent may hold threads (casadi, rumoca) that a fork would copy mid-lock.
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                             initializer=_init_worker, initargs=(factory, workdir)) as pool:
+        futures = {pool.submit(_run_chunk, chunk, list(outputs), stop_time): chunk
+                   for chunk in _chunks(cases, size)}
+        for future in as_completed(futures):
+            try:
+                chunk_rows = future.result()
+            except SweepSetupError:
+                pool.shutdown(wait=True, cancel_futures=True)
+                raise
+            except BrokenProcessPool:
+                # A crash inside the simulator kills the worker: its chunk (and those still
+                # queued) are reported, the finished rows are kept.
+                chunk_rows = [CaseRow(i, dict(c), FAILED, "worker process terminated abruptly (simulator crash)")
+                              for i, c in futures[future]]
+            for row in chunk_rows:
+                rows[row.index] = row
+                failed += not row.ok
+            if progress:
+                progress(len(rows), len(cases), failed)
+    return [rows[i] for i in range(len(cases))]
+
+
+def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR) -> RunnerFactory:
+    """The runner factory of a spec: ``"fmu"`` (``<fmu_dir>/<Model>.fmu``) or ``"native"``."""
+    if backend == "fmu":
+        path = fmu_dir / f"{short_model_name(spec.qualified_model)}.fmu"
+        if not path.is_file():
+            raise FileNotFoundError(f"no FMU for {spec.qualified_model} at {path}; build it first")
+        return FmuRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs, spec.relative_tolerance)
+    if backend == "native":
+        return NativeRunnerFactory(spec.qualified_model, spec.stop_time, spec.output_interval, spec.outputs,
+                                   spec.relative_tolerance)
+    raise ValueError(f"unknown backend {backend!r}; use 'fmu' or 'native'")
+
+
+def run_sweep(spec: SweepSpec, workers: int = 1, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR,
+              progress: ProgressCallback | None = None) -> list[CaseRow]:
+    """All cases of ``spec`` as rows, in case order."""
+    factory = factory_for(spec, backend, fmu_dir)
+    return run_cases(factory, spec.cases, spec.outputs, spec.stop_time, workers, progress)
+
+
+def csv_columns(parameter_names: Sequence[str], outputs: Sequence[str]) -> list[str]:
+    return (["case", "status", "error", *parameter_names]
+            + [f"{name}:{stat}" for name in outputs for stat in STATISTICS])
+
+
+def write_csv(rows: Sequence[CaseRow], parameter_names: Sequence[str], outputs: Sequence[str], path: Path) -> Path:
+    """One line per row; a failed row leaves the result columns empty (never NaN)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    columns = csv_columns(parameter_names, outputs)
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns)
+        writer.writeheader()
+        for row in rows:
+            # repr keeps every digit, so the CSV reads back to the same floats.
+            line: dict[str, str] = {"case": str(row.index), "status": row.status, "error": row.error}
+            line.update({k: repr(v) for k, v in row.parameters.items()})
+            line.update({k: repr(v) for k, v in row.results.items()})
+            writer.writerow(line)
+    return path
+
+
+def read_csv(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="", encoding="utf-8") as handle:
+        return list(csv.DictReader(handle))
+
+
+class StderrProgress:
+    """A one-line progress bar redrawn in place on a terminal stream."""
+
+    def __init__(self, stream: TextIO = sys.stderr, width: int = 30) -> None:
+        self._stream = stream
+        self._width = width
+        self._start = time.perf_counter()
+
+    def __call__(self, done: int, total: int, failed: int) -> None:
+        elapsed = time.perf_counter() - self._start
+        filled = int(self._width * done / total) if total else self._width
+        rate = done / elapsed if elapsed > 0 else 0.0
+        bar = "#" * filled + "." * (self._width - filled)
+        end = "\n" if done >= total else ""
+        self._stream.write(f"\r[{bar}] {done}/{total} failed {failed} {rate:6.1f} runs/s {elapsed:6.1f} s{end}")
+        self._stream.flush()
+
+
+def failure_counts(rows: Sequence[CaseRow]) -> Mapping[str, int]:
+    """How often each failure reason occurs, its numbers stripped so that equal causes group."""
+    counts: dict[str, int] = {}
+    for row in rows:
+        if not row.ok:
+            key = re.sub(r"[-+]?\d[\d.eE+-]*", "#", row.error)
+            counts[key] = counts.get(key, 0) + 1
+    return counts

@@ -1,0 +1,200 @@
+"""Per-case simulation back ends of a sweep and the reduction of a run to one CSV row.
+
+A sweep ships a small picklable *factory* to each worker process; the worker
+calls ``factory.create(workdir)`` once and then ``runner.run(case)`` per case.
+Expensive set-up (unzipping an FMU, reading its model description) therefore
+happens once per worker, not once per case. Any failure of a case is raised as
+:class:`CaseFailure` with a message that names the reason.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+#: Statistics kept per output, in CSV column order.
+STATISTICS: tuple[str, ...] = ("initial", "final", "min", "max", "integral")
+
+# fmi2Status values at or above which a logged message explains a failure.
+_FMI2_WARNING = 1
+
+
+class CaseFailure(Exception):
+    """A case did not produce a usable result; the message is the reason shown in the CSV."""
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """Output grid and the trajectories of the requested outputs."""
+
+    time: np.ndarray
+    values: Mapping[str, np.ndarray]
+
+
+class CaseRunner(Protocol):
+    def run(self, parameters: Mapping[str, float]) -> Trajectories:
+        """Simulate one case; raise :class:`CaseFailure` with the reason when it fails."""
+        ...
+
+
+class RunnerFactory(Protocol):
+    """Picklable description of a runner; ``create`` builds it inside the worker process."""
+
+    def create(self, workdir: Path) -> CaseRunner:
+        ...
+
+
+def summarise(traj: Trajectories, outputs: Sequence[str], stop_time: float) -> dict[str, float]:
+    """``{"<output>:<statistic>": value}`` for every output, or :class:`CaseFailure`.
+
+    A result that stops short of ``stop_time`` or holds NaN/inf is a failure,
+    never a row of numbers: a NaN in a results table is silently averaged away.
+    """
+    time = np.asarray(traj.time, dtype=float)
+    if time.size < 2:
+        raise CaseFailure(f"result has {time.size} output point(s), at least 2 are needed")
+    # Relative slack for the rounding of the last grid point; fmpy's timeout truncates silently.
+    if not np.all(np.isfinite(time)) or time[-1] < stop_time - 1e-9 * max(1.0, abs(stop_time)):
+        raise CaseFailure(f"simulation stopped early at t = {time[-1]:.6g} s (stop time {stop_time:.6g} s)")
+    row: dict[str, float] = {}
+    for name in outputs:
+        if name not in traj.values:
+            raise CaseFailure(f"no output {name!r} in the result")
+        y = np.asarray(traj.values[name], dtype=float)
+        bad = ~np.isfinite(y)
+        if bad.any():
+            first = int(np.argmax(bad))
+            raise CaseFailure(f"non-finite result ({name} = {y[first]} at t = {time[first]:.6g} s)")
+        stats = {
+            "initial": float(y[0]),
+            "final": float(y[-1]),
+            "min": float(y.min()),
+            "max": float(y.max()),
+            "integral": float(np.trapezoid(y, time)),
+        }
+        row.update({f"{name}:{key}": stats[key] for key in STATISTICS})
+    return row
+
+
+# --- FMU back end ---------------------------------------------------------------------------
+
+
+def _decode(text: bytes | str | None) -> str:
+    if text is None:
+        return ""
+    return text.decode("utf-8", "replace") if isinstance(text, bytes) else str(text)
+
+
+class FmuRunner:
+    """Runs an FMU unzipped once into ``workdir`` with fmpy, many times."""
+
+    def __init__(self, fmu_path: Path, workdir: Path, stop_time: float, output_interval: float,
+                 outputs: Sequence[str], relative_tolerance: float | None) -> None:
+        from fmpy import extract, read_model_description
+
+        if not fmu_path.is_file():
+            raise FileNotFoundError(f"no FMU at {fmu_path}")
+        self._unzipdir = extract(str(fmu_path), unzipdir=str(workdir / fmu_path.stem))
+        self._model_description = read_model_description(self._unzipdir)
+        self._stop_time = stop_time
+        self._output_interval = output_interval
+        self._outputs = list(outputs)
+        self._rtol = relative_tolerance
+        known = {v.name for v in self._model_description.modelVariables}
+        missing = [n for n in self._outputs if n not in known]
+        if missing:
+            raise KeyError(f"{fmu_path.name}: no variable(s) {missing} in the model description")
+        self._known = known
+
+    def run(self, parameters: Mapping[str, float]) -> Trajectories:
+        from fmpy import simulate_fmu
+
+        unknown = [n for n in parameters if n not in self._known]
+        if unknown:
+            raise CaseFailure(f"no variable(s) {unknown} in the FMU")
+        messages: list[tuple[int, str]] = []
+
+        # fmpy formats the FMU's printf-style message before calling this.
+        def log(_env: object, _instance: object, status: int, _category: object, message: object) -> None:
+            messages.append((int(status), _decode(message)))  # type: ignore[arg-type]
+
+        try:
+            result = simulate_fmu(
+                self._unzipdir,
+                model_description=self._model_description,
+                validate=False,
+                stop_time=self._stop_time,
+                output_interval=self._output_interval,
+                relative_tolerance=self._rtol,
+                start_values=dict(parameters),
+                output=self._outputs,
+                logger=log,
+            )
+        except Exception as error:  # fmpy raises plain Exception for a failed FMI call
+            raise CaseFailure(_failure_message(messages, error)) from error
+        return Trajectories(np.asarray(result["time"], dtype=float),
+                            {n: np.asarray(result[n], dtype=float) for n in self._outputs})
+
+
+def _failure_message(messages: Sequence[tuple[int, str]], error: BaseException) -> str:
+    """The model's own words when it logged any (e.g. its assert message), else the exception's."""
+    logged = [text.strip() for status, text in messages if status >= _FMI2_WARNING and text.strip()]
+    if logged:
+        return " | ".join(dict.fromkeys(logged))
+    return f"{type(error).__name__}: {error}"
+
+
+@dataclass(frozen=True)
+class FmuRunnerFactory:
+    fmu_path: Path
+    stop_time: float
+    output_interval: float
+    outputs: tuple[str, ...]
+    relative_tolerance: float | None = None
+
+    def create(self, workdir: Path) -> FmuRunner:
+        return FmuRunner(self.fmu_path, workdir, self.stop_time, self.output_interval,
+                         self.outputs, self.relative_tolerance)
+
+
+# --- native back end -----------------------------------------------------------------------
+
+
+class NativeRunner:
+    """Runs a library model with rumoca's native simulator (compiled anew per case)."""
+
+    def __init__(self, model: str, stop_time: float, output_interval: float,
+                 outputs: Sequence[str], relative_tolerance: float | None) -> None:
+        self._model = model
+        self._stop_time = stop_time
+        self._output_interval = output_interval
+        self._outputs = list(outputs)
+        self._rtol = relative_tolerance
+
+    def run(self, parameters: Mapping[str, float]) -> Trajectories:
+        from kaplantools.native import NativeSimulationError, simulate_native
+
+        try:
+            result = simulate_native(self._model, self._stop_time, self._output_interval,
+                                     params=parameters, outputs=self._outputs, rtol=self._rtol)
+        except (NativeSimulationError, KeyError, ValueError) as error:
+            text = str(error.args[0]) if isinstance(error, KeyError) and error.args else str(error)
+            # simulate_native prefixes the model name; the row already says which model ran.
+            raise CaseFailure(text.removeprefix(f"{self._model}: ")) from error
+        return Trajectories(result.time, dict(result.values))
+
+
+@dataclass(frozen=True)
+class NativeRunnerFactory:
+    model: str
+    stop_time: float
+    output_interval: float
+    outputs: tuple[str, ...]
+    relative_tolerance: float | None = None
+
+    def create(self, workdir: Path) -> NativeRunner:  # noqa: ARG002 - nothing to unpack
+        return NativeRunner(self.model, self.stop_time, self.output_interval, self.outputs,
+                            self.relative_tolerance)

@@ -1,0 +1,167 @@
+"""What a parameter sweep runs: the model, the horizon, the outputs and the cases.
+
+A spec is read from a small JSON file (or built in Python)::
+
+    {"model": "OpenLoopPlant", "stop_time": 200000, "output_interval": 1000,
+     "outputs": ["dam.h", "penstock.Q"],
+     "random": {"n": 200, "seed": 1, "ranges": {"source.Q_fixed": [50, 600]}}}
+
+or with ``"grid": {"source.Q_fixed": [100, 200], "dam.A": [1e5, 2e5]}`` (the
+cartesian product, first name varying slowest). ``"fixed": {...}`` adds the
+same values to every case. Angles are given in the model's unit (rad).
+"""
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+#: Package of the example models; a bare name such as "OpenLoopPlant" is taken from it.
+EXAMPLES_PACKAGE = "KaplanHydro.Examples"
+
+#: Results summarised when a spec names none: the states and the shaft torque of the plant.
+DEFAULT_OUTPUTS: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.M_in")
+
+Case = dict[str, float]
+
+
+def qualified_model_name(model: str) -> str:
+    """``"OpenLoopPlant"`` -> ``"KaplanHydro.Examples.OpenLoopPlant"``; qualified names pass unchanged."""
+    return model if "." in model else f"{EXAMPLES_PACKAGE}.{model}"
+
+
+def short_model_name(model: str) -> str:
+    """Last component of a class name, which is also the FMU's file stem."""
+    return model.rsplit(".", 1)[-1]
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """One model, one simulation setup, many parameter/start-value cases."""
+
+    model: str
+    stop_time: float
+    output_interval: float
+    cases: tuple[Case, ...]
+    outputs: tuple[str, ...] = DEFAULT_OUTPUTS
+    relative_tolerance: float | None = None
+    """Solver tolerance; None keeps the runner's default."""
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.stop_time) and self.stop_time > 0):
+            raise ValueError(f"stop_time must be positive, got {self.stop_time}")
+        if not (math.isfinite(self.output_interval) and 0 < self.output_interval <= self.stop_time):
+            raise ValueError(f"output_interval must lie in (0, stop_time], got {self.output_interval}")
+        if not self.outputs:
+            raise ValueError("a sweep needs at least one output")
+        if self.relative_tolerance is not None and not 0 < self.relative_tolerance < 1:
+            raise ValueError(f"relative_tolerance must lie in (0, 1), got {self.relative_tolerance}")
+
+    @property
+    def qualified_model(self) -> str:
+        return qualified_model_name(self.model)
+
+    @property
+    def parameter_names(self) -> list[str]:
+        """Every name set by any case, in first-seen order (the CSV column order)."""
+        names: dict[str, None] = {}
+        for case in self.cases:
+            names.update(dict.fromkeys(case))
+        return list(names)
+
+
+def grid_cases(grid: Mapping[str, Sequence[float]]) -> list[Case]:
+    """Cartesian product of the value lists, the first name varying slowest."""
+    for name, values in grid.items():
+        if len(values) == 0:
+            raise ValueError(f"grid: no values for {name!r}")
+    names = list(grid)
+    return [dict(zip(names, map(float, combo))) for combo in itertools.product(*grid.values())]
+
+
+def random_cases(n: int, ranges: Mapping[str, Sequence[float]], seed: int = 0) -> list[Case]:
+    """``n`` cases drawn uniformly and independently from the closed ranges ``[low, high]``.
+
+    The draw is reproducible: numpy's PCG64 generator seeded with ``seed``, one
+    ``(n, len(ranges))`` draw, so the same spec always gives the same cases.
+    """
+    if n < 1:
+        raise ValueError(f"random: n must be at least 1, got {n}")
+    bounds = []
+    for name, pair in ranges.items():
+        if len(pair) != 2 or not all(math.isfinite(v) for v in pair) or pair[0] > pair[1]:
+            raise ValueError(f"random: range of {name!r} must be [low, high] with low <= high, got {pair}")
+        bounds.append((float(pair[0]), float(pair[1])))
+    if not bounds:
+        raise ValueError("random: no ranges given")
+    unit = np.random.default_rng(seed).random((n, len(bounds)))
+    low = np.array([b[0] for b in bounds])
+    high = np.array([b[1] for b in bounds])
+    samples = low + unit * (high - low)
+    names = list(ranges)
+    return [{name: float(v) for name, v in zip(names, row)} for row in samples]
+
+
+def spec_from_dict(data: Mapping[str, object]) -> SweepSpec:
+    """Build a spec from the JSON layout described in the module docstring."""
+    known = {"model", "stop_time", "output_interval", "outputs", "random", "grid", "fixed", "relative_tolerance"}
+    unknown = set(data) - known
+    if unknown:
+        raise ValueError(f"sweep spec: unknown key(s) {sorted(unknown)}; known are {sorted(known)}")
+    for key in ("model", "stop_time", "output_interval"):
+        if key not in data:
+            raise ValueError(f"sweep spec: missing {key!r}")
+    if ("random" in data) == ("grid" in data):
+        raise ValueError("sweep spec: give exactly one of 'random' and 'grid'")
+    if "grid" in data:
+        cases = grid_cases(data["grid"])  # type: ignore[arg-type]
+    else:
+        rnd = data["random"]
+        if not isinstance(rnd, Mapping) or "n" not in rnd or "ranges" not in rnd:
+            raise ValueError("sweep spec: 'random' needs 'n' and 'ranges' (and optionally 'seed')")
+        cases = random_cases(int(rnd["n"]), rnd["ranges"], int(rnd.get("seed", 0)))
+    fixed = {k: float(v) for k, v in dict(data.get("fixed", {})).items()}  # type: ignore[arg-type]
+    cases = [{**fixed, **case} for case in cases]
+    outputs = tuple(data.get("outputs", DEFAULT_OUTPUTS))  # type: ignore[arg-type]
+    rtol = data.get("relative_tolerance")
+    return SweepSpec(
+        model=str(data["model"]),
+        stop_time=float(data["stop_time"]),  # type: ignore[arg-type]
+        output_interval=float(data["output_interval"]),  # type: ignore[arg-type]
+        cases=tuple(cases),
+        outputs=outputs,
+        relative_tolerance=None if rtol is None else float(rtol),  # type: ignore[arg-type]
+    )
+
+
+def load_spec(path: Path) -> SweepSpec:
+    """Read a JSON sweep spec file."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{path}: not valid JSON: {error}") from error
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: the spec must be a JSON object")
+    return spec_from_dict(data)
+
+
+def parse_range_option(text: str) -> tuple[str, list[float]]:
+    """A ``NAME=LOW:HIGH`` random-range option of the command line."""
+    name, sep, rest = text.partition("=")
+    low, sep2, high = rest.partition(":")
+    if not sep or not sep2 or not name.strip():
+        raise ValueError(f"expected NAME=LOW:HIGH, got {text!r}")
+    return name.strip(), [float(low), float(high)]
+
+
+def parse_values_option(text: str) -> tuple[str, list[float]]:
+    """A ``NAME=V1,V2,...`` grid option of the command line."""
+    name, sep, rest = text.partition("=")
+    if not sep or not name or not rest:
+        raise ValueError(f"expected NAME=V1,V2,..., got {text!r}")
+    return name.strip(), [float(v) for v in rest.split(",")]
