@@ -1,0 +1,128 @@
+"""Build FMI 2.0 Model Exchange FMUs from the Modelica library.
+
+Route "rumoca": rumoca 0.10.2 flattens the model, this package translates
+the DAE to CasADi, reduces the index (Pantelides + dummy derivatives),
+causalises it, generates C with CasADi, compiles it with an FMI wrapper and
+zips the FMU.  Route "omc" delegates to OpenModelica when it is installed.
+"""
+from __future__ import annotations
+
+import hashlib
+import shutil
+import subprocess
+import tempfile
+import time
+import uuid
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+from ..paths import DEFAULT_FMU_DIR, LIBRARY_PACKAGE
+from .blt import causalize
+from .codegen import write_sources
+from .dae import FlatDae, load_dae
+from .errors import FmuBuildError
+from .examples import list_examples, short_name
+from .index_reduction import reduce_index
+from .layout import make_layout
+from .model_description import model_description_xml
+from .omc import build_with_omc, omc_available
+from .system import build_system
+
+TOOLS = ("auto", "omc", "rumoca")
+
+
+@dataclass(frozen=True)
+class BuildReport:
+    model: str
+    fmu: Path
+    seconds: float
+
+
+def resolve_tool(tool: str) -> str:
+    if tool not in TOOLS:
+        raise ValueError(f"unknown tool {tool!r}; choose one of {TOOLS}")
+    if tool == "auto":
+        return "omc" if omc_available() else "rumoca"
+    return tool
+
+
+def build_fmu(model_name: str, out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto",
+              library: Path = LIBRARY_PACKAGE) -> Path:
+    """Build ``<out_dir>/<short name>.fmu`` for the fully qualified ``model_name``."""
+    if resolve_tool(tool) == "omc":
+        return build_with_omc([model_name], Path(out_dir), library)[0]
+    return build_fmu_from_dae(load_dae(Path(library), model_name), Path(out_dir))
+
+
+def build_all(out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto", models: Sequence[str] | None = None,
+              library: Path = LIBRARY_PACKAGE) -> list[Path]:
+    """Build every example (or ``models``); returns the FMU paths in the same order."""
+    names = list(models) if models else list_examples(Path(library).parent)
+    if not names:
+        raise FmuBuildError(f"no example models found next to {library}")
+    if resolve_tool(tool) == "omc":
+        return build_with_omc(names, Path(out_dir), library)
+    return [build_fmu(name, out_dir, "rumoca", library) for name in names]
+
+
+def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = None) -> Path:
+    identifier = identifier or short_name(dae.model).replace(".", "_")
+    system = build_system(dae)
+    reduced = reduce_index(system)
+    guess = _unknown_guess(reduced)
+    causal = causalize(reduced, guess)
+    layout = make_layout(causal, dae.model)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"fmu_{identifier}_") as tmp:
+        work = Path(tmp)
+        # The GUID only has to change when the interface changes; derive it from the layout.
+        digest = hashlib.sha256(repr([(v.name, v.vr, v.causality, v.start) for v in layout.variables]).encode()).hexdigest()
+        guid = "{" + str(uuid.UUID(digest[:32])) + "}"
+        sources = write_sources(causal, layout, identifier, guid, work / "sources")
+        binary = work / "binaries" / "linux64" / f"{identifier}.so"
+        binary.parent.mkdir(parents=True)
+        compiler = shutil.which("cc") or shutil.which("gcc")
+        if compiler is None:
+            raise FmuBuildError("no C compiler (cc) on PATH")
+        cmd = [compiler, "-shared", "-fPIC", "-O2", "-o", str(binary), *map(str, sources.c_files),
+               f"-I{work / 'sources'}", "-lm"]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise FmuBuildError(f"compiling {identifier} failed:\n{proc.stderr}")
+        md = model_description_xml(layout, identifier, guid, description=f"{dae.model} (index-reduced, {len(reduced.states)} states)")
+        (work / "modelDescription.xml").write_text(md)
+        fmu = out_dir / f"{identifier}.fmu"
+        tmp_fmu = out_dir / f".{identifier}.fmu.part"
+        with zipfile.ZipFile(tmp_fmu, "w", zipfile.ZIP_DEFLATED) as zf:
+            zf.write(work / "modelDescription.xml", "modelDescription.xml")
+            zf.write(binary, f"binaries/linux64/{identifier}.so")
+            for f in sources.files:
+                zf.write(f, f"sources/{f.name}")
+        tmp_fmu.replace(fmu)
+    return fmu
+
+
+def build_timed(model_name: str, out_dir: Path, library: Path = LIBRARY_PACKAGE) -> BuildReport:
+    t0 = time.perf_counter()
+    fmu = build_fmu(model_name, out_dir, "rumoca", library)
+    return BuildReport(model_name, fmu, time.perf_counter() - t0)
+
+
+def _unknown_guess(reduced) -> dict:
+    """Start values of the unknowns, used as Newton start points for non-linear blocks."""
+    import casadi as ca
+
+    system = reduced.system
+    syms = list(system.p_sym.values())
+    vals = [p.default for p in system.parameters]
+    out = {}
+    for n in reduced.unknowns:
+        if n[1] == 0:
+            e = ca.substitute([system.start[n[0]]], syms, vals)[0] if syms else system.start[n[0]]
+            rest = ca.symvar(e)
+            if rest:
+                e = ca.substitute([e], rest, [0.0] * len(rest))[0]
+            out[n] = float(ca.evalf(e))
+    return out

@@ -1,0 +1,155 @@
+"""CasADi functions of a causalised model and their C code, plus the wrapper's data header.
+
+Generated functions (prefixed with the model identifier):
+
+* ``<id>_param(p_independent) -> p_all`` -- dependent parameter bindings
+* ``<id>_start(p_all) -> x0`` -- state start values (may depend on parameters)
+* ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
+* ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+
+from .blt import CausalModel
+from .dae import NumberPart
+from .layout import FmuLayout
+
+WRAPPER_TEMPLATE = Path(__file__).with_name("wrapper.c")
+
+
+@dataclass(frozen=True)
+class GeneratedSources:
+    files: list[Path]
+    c_files: list[Path]
+
+
+def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[ca.Function]:
+    system = model.reduced.system
+    p_all_syms = list(system.p_sym.values())
+    ind_syms = [system.p_sym[system.parameters[k].variable.index] for k in layout.independent]
+    p_ind = ca.vertcat(*ind_syms) if ind_syms else ca.SX(0, 1)
+    p_exprs = ca.vertcat(*[p.expression for p in system.parameters]) if system.parameters else ca.SX(0, 1)
+    f_param = ca.Function(f"{prefix}_param", [p_ind], [p_exprs], ["p_ind"], ["p"])
+
+    p_all = ca.vertcat(*p_all_syms) if p_all_syms else ca.SX(0, 1)
+    starts = []
+    for s in model.reduced.states:
+        e = system.start[s[0]] if s[1] == 0 else ca.SX(0.0)
+        rest = [v for v in ca.symvar(e) if not any(v.name() == q.name() for q in p_all_syms)]
+        if rest:
+            e = ca.substitute([e], rest, [0.0] * len(rest))[0]
+        starts.append(e)
+    x0 = ca.vertcat(*starts) if starts else ca.SX(0, 1)
+    f_start = ca.Function(f"{prefix}_start", [p_all], [x0], ["p"], ["x0"])
+
+    others = ca.vertcat(*[model.values[n] for n in layout.other_nodes]) if layout.other_nodes else ca.MX(0, 1)
+    ins = [model.t, model.x, model.u, model.p]
+    f_eval = ca.Function(f"{prefix}_eval", ins, [model.state_derivatives(), others], ["t", "x", "u", "p"], ["xdot", "w"])
+
+    failed = model.substitute_mx([a.failed for a in system.asserts])
+    values = model.substitute_mx([v for a in system.asserts for v in a.values])
+    f_assert = ca.Function(
+        f"{prefix}_assert",
+        ins,
+        [ca.vertcat(*failed) if failed else ca.MX(0, 1), ca.vertcat(*values) if values else ca.MX(0, 1)],
+        ["t", "x", "u", "p"],
+        ["failed", "values"],
+    )
+    return [f_param, f_start, f_eval, f_assert]
+
+
+def _c_string(text: str) -> str:
+    return json.dumps(text, ensure_ascii=True)
+
+
+def _c_array(ctype: str, name: str, values: list[str]) -> str:
+    items = values if values else ["0"]  # C forbids empty arrays
+    return f"static const {ctype} {name}[{len(items)}] = {{{', '.join(items)}}};\n"
+
+
+def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: str, out_dir: Path) -> GeneratedSources:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    functions = model_functions(model, layout, identifier)
+    casadi_name = f"{identifier}_casadi.c"
+    gen = ca.CodeGenerator(casadi_name, {"with_header": True, "casadi_real": "double"})
+    for f in functions:
+        gen.add(f)
+    gen.generate(str(out_dir) + "/")
+
+    system = model.reduced.system
+    defaults = [0.0] * layout.n_values
+    for var in layout.variables:
+        if var.start is not None:
+            defaults[var.vr] = var.start
+    for k, info in enumerate(system.parameters):
+        defaults[layout.off_param + k] = info.default
+
+    parts: list[str] = []
+    starts = [0]
+    warnings = []
+    value_index = 0
+    for a in system.asserts:
+        for part in a.parts:
+            if isinstance(part, str):
+                parts.append(f"{{PART_TEXT, {_c_string(part)}, -1, 0, 0, 1}}")
+            else:
+                kind = {"integer": "PART_INTEGER", "boolean": "PART_BOOLEAN"}.get(part.kind, "PART_REAL")
+                fmt = _c_string(part.format) if part.format else "NULL"
+                parts.append(
+                    f"{{{kind}, {fmt}, {value_index}, {part.significant_digits}, {part.minimum_length}, {int(part.left_justified)}}}"
+                )
+                value_index += 1
+        starts.append(len(parts))
+        warnings.append("1" if a.level.lower() == "warning" else "0")
+
+    empty_part = '{PART_TEXT, "", -1, 0, 0, 1}'
+    sizes = [(f.sz_arg(), f.sz_res(), f.sz_iw(), f.sz_w()) for f in functions]
+    header = [
+        "/* Generated model data for the FMI wrapper. */",
+        "#ifndef MODEL_DATA_H",
+        "#define MODEL_DATA_H",
+        f'#include "{identifier}_casadi.h"',
+        f"#define MODEL_GUID {_c_string(guid)}",
+        f"#define MODEL_IDENTIFIER_STRING {_c_string(identifier)}",
+        f"#define N_STATES {layout.n_states}",
+        f"#define N_INPUTS {layout.n_inputs}",
+        f"#define N_PARAMETERS {layout.n_parameters}",
+        f"#define N_INDEPENDENT {len(layout.independent)}",
+        f"#define N_OTHER {layout.n_other}",
+        f"#define N_VALUES {layout.n_values}",
+        f"#define OFF_DER {layout.off_der}",
+        f"#define OFF_INPUT {layout.off_input}",
+        f"#define OFF_PARAM {layout.off_param}",
+        f"#define OFF_OTHER {layout.off_other}",
+        f"#define N_ASSERTS {len(system.asserts)}",
+        f"#define N_ASSERT_VALUES {value_index}",
+        f"#define MAX_ARG {max(s[0] for s in sizes)}",
+        f"#define MAX_RES {max(s[1] for s in sizes)}",
+        f"#define MAX_IW {max(s[2] for s in sizes)}",
+        f"#define MAX_W {max(s[3] for s in sizes)}",
+        f"#define FN_PARAM {identifier}_param",
+        f"#define FN_START {identifier}_start",
+        f"#define FN_EVAL {identifier}_eval",
+        f"#define FN_ASSERT {identifier}_assert",
+        "typedef enum { PART_TEXT, PART_REAL, PART_INTEGER, PART_BOOLEAN } PartKind;",
+        "typedef struct { PartKind kind; const char *text; int value_index; int digits; int min_length; int left_justified; } MessagePart;",
+        _c_array("int", "INDEPENDENT", [str(k) for k in layout.independent]),
+        _c_array("double", "DEFAULT_VALUES", [repr(float(v)) for v in defaults]),
+        f"static const MessagePart MESSAGE_PARTS[{max(1, len(parts))}] = {{{', '.join(parts or [empty_part])}}};",
+        _c_array("int", "ASSERT_PART_START", [str(s) for s in starts]),
+        _c_array("int", "ASSERT_IS_WARNING", warnings),
+        "#endif",
+        "",
+    ]
+    data_h = out_dir / "model_data.h"
+    data_h.write_text("\n".join(header))
+    wrapper = out_dir / "fmi2_wrapper.c"
+    wrapper.write_text(WRAPPER_TEMPLATE.read_text())
+    casadi_c = out_dir / casadi_name
+    casadi_h = out_dir / f"{identifier}_casadi.h"
+    return GeneratedSources(files=[wrapper, data_h, casadi_c, casadi_h], c_files=[wrapper, casadi_c])

@@ -1,0 +1,161 @@
+"""The symbolic equation system of a flattened model, ready for index reduction.
+
+Unknowns are *nodes* ``(variable index, derivative order)``: a variable that
+rumoca reports as a state contributes its value (order 0) and its first
+derivative (order 1); index reduction may add higher orders later.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+
+from .dae import ExpressionTranslator, FlatDae, MessagePart, NumberPart, Variable
+from .errors import StructuralError, UnsupportedModelError
+
+Node = tuple[int, int]
+
+PARAMETER_ROLES = ("parameter", "constant")
+ALGEBRAIC_ROLES = ("algebraic", "output")
+
+
+def node_name(dae: FlatDae, node: Node) -> str:
+    """The FMI name of a node: ``x``, ``der(x)``, ``der(x,2)``."""
+    name = dae.variables[node[0]].name
+    if node[1] == 0:
+        return name
+    if node[1] == 1:
+        return f"der({name})"
+    return f"der({name},{node[1]})"
+
+
+@dataclass(frozen=True)
+class ParameterInfo:
+    variable: Variable
+    independent: bool
+    # Value as an expression of the independent parameter symbols.
+    expression: ca.SX
+    default: float
+
+
+@dataclass(frozen=True)
+class AssertInfo:
+    failed: ca.SX  # 1 when the assertion fails, in terms of all system symbols
+    parts: list[MessagePart]
+    values: list[ca.SX]  # one per NumberPart in parts, same order
+    level: str
+
+
+@dataclass
+class EquationSystem:
+    dae: FlatDae
+    time: ca.SX
+    parameters: list[ParameterInfo]
+    p_sym: dict[int, ca.SX]  # variable index -> symbol (every parameter)
+    u_sym: dict[int, ca.SX]  # variable index -> symbol (top-level inputs)
+    node_sym: dict[Node, ca.SX]
+    equations: list[ca.SX]
+    asserts: list[AssertInfo]
+    # Start value of every order-0 node as an expression of the parameter symbols.
+    start: dict[int, ca.SX] = field(default_factory=dict)
+
+    @property
+    def inputs(self) -> list[Variable]:
+        return [self.dae.variables[i] for i in self.u_sym]
+
+    def all_parameter_symbols(self) -> ca.SX:
+        return ca.vertcat(*self.p_sym.values()) if self.p_sym else ca.SX(0, 1)
+
+    def new_node(self, node: Node) -> ca.SX:
+        if node not in self.node_sym:
+            self.node_sym[node] = ca.SX.sym(node_name(self.dae, node))
+        return self.node_sym[node]
+
+    def parameter_values(self) -> dict[int, float]:
+        return {p.variable.index: p.default for p in self.parameters}
+
+
+def build_system(dae: FlatDae) -> EquationSystem:
+    time = ca.SX.sym("time")
+    p_sym: dict[int, ca.SX] = {}
+    u_sym: dict[int, ca.SX] = {}
+    node_sym: dict[Node, ca.SX] = {}
+    for var in dae.variables:
+        if var.role in PARAMETER_ROLES:
+            p_sym[var.index] = ca.SX.sym(var.name)
+        elif var.role == "input":
+            u_sym[var.index] = ca.SX.sym(var.name)
+        elif var.role == "state":
+            node_sym[(var.index, 0)] = ca.SX.sym(var.name)
+            node_sym[(var.index, 1)] = ca.SX.sym(f"der({var.name})")
+        elif var.role in ALGEBRAIC_ROLES:
+            node_sym[(var.index, 0)] = ca.SX.sym(var.name)
+        else:
+            raise UnsupportedModelError(
+                f"{dae.model}: variable {var.name} has role {var.role!r}; only continuous models are supported"
+            )
+
+    def lookup(role: str, index: int) -> ca.SX:
+        if role in PARAMETER_ROLES:
+            return p_sym[index]
+        if role == "input":
+            return u_sym[index]
+        if role == "derivative":
+            if (index, 1) not in node_sym:
+                raise UnsupportedModelError(f"{dae.model}: der({dae.variables[index].name}) of a non-state")
+            return node_sym[(index, 1)]
+        if role in ("state", *ALGEBRAIC_ROLES):
+            return node_sym[(index, 0)]
+        raise UnsupportedModelError(f"{dae.model}: reference to a {role!r} variable is not supported")
+
+    tr = ExpressionTranslator(dae, lookup, time)
+    parameters = _parameters(dae, tr, p_sym)
+    equations = [ca.SX(tr.expr(r)) for r in dae.residuals]
+    asserts = []
+    for spec in dae.asserts:
+        parts = tr.message_parts(spec.message)
+        values = [ca.SX(tr.expr(p.node)) for p in parts if isinstance(p, NumberPart)]
+        asserts.append(AssertInfo(failed=ca.SX(tr.condition(spec.guard)), parts=parts, values=values, level=spec.level))
+    start = {}
+    for index in [i for (i, order) in node_sym if order == 0] + list(u_sym):
+        var = dae.variables[index]
+        start[index] = ca.SX(tr.expr(var.start)) if var.start is not None else ca.SX(0.0)
+    system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start)
+    return system
+
+
+def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX]) -> list[ParameterInfo]:
+    """Split parameters into independent ones and those bound to other parameters."""
+    raw: dict[int, ca.SX] = {}
+    for index in p_sym:
+        var = dae.variables[index]
+        node = var.binding if var.binding is not None else var.start
+        raw[index] = ca.SX(tr.expr(node)) if node is not None else ca.SX(0.0)
+    all_syms = list(p_sym.values())
+    independent = {
+        i for i, e in raw.items() if not any(ca.depends_on(e, s) for s in all_syms)
+    }
+    dep_idx = [i for i in p_sym if i not in independent]
+    resolved = {i: raw[i] for i in p_sym}
+    # Bindings may chain through other dependent parameters; substitute until only
+    # independent symbols remain (a cycle would never settle).
+    dep_syms = [p_sym[i] for i in dep_idx]
+    for _ in range(len(dep_idx) + 1):
+        if not dep_idx:
+            break
+        current = ca.vertcat(*[resolved[i] for i in dep_idx])
+        if not ca.depends_on(current, ca.vertcat(*dep_syms)):
+            break
+        new = ca.substitute([current], dep_syms, [resolved[i] for i in dep_idx])[0]
+        for k, i in enumerate(dep_idx):
+            resolved[i] = new[k]
+    else:
+        raise StructuralError(f"{dae.model}: parameter bindings are cyclic")
+    ind_syms = [p_sym[i] for i in p_sym if i in independent]
+    ind_vals = [float(ca.evalf(raw[i])) for i in p_sym if i in independent]
+    out = []
+    for index in p_sym:
+        expr = resolved[index] if index not in independent else p_sym[index]
+        default = float(ca.evalf(ca.substitute([resolved[index]], ind_syms, ind_vals)[0])) if ind_syms else float(ca.evalf(resolved[index]))
+        out.append(ParameterInfo(dae.variables[index], index in independent, ca.SX(expr), default))
+    return out

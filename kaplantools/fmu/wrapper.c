@@ -1,0 +1,501 @@
+/* FMI 2.0 Model Exchange wrapper around CasADi-generated model functions.
+ *
+ * model_data.h (generated per model) defines the sizes, the value-reference
+ * layout, default values, message tables and includes the CasADi header.
+ * All values live in one double array indexed by value reference.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_data.h"
+
+#if defined(_WIN32)
+#define FMI2_EXPORT __declspec(dllexport)
+#else
+#define FMI2_EXPORT __attribute__((visibility("default")))
+#endif
+
+typedef void *fmi2Component;
+typedef void *fmi2ComponentEnvironment;
+typedef void *fmi2FMUstate;
+typedef unsigned int fmi2ValueReference;
+typedef double fmi2Real;
+typedef int fmi2Integer;
+typedef int fmi2Boolean;
+typedef char fmi2Char;
+typedef const fmi2Char *fmi2String;
+typedef char fmi2Byte;
+
+#define fmi2True 1
+#define fmi2False 0
+
+typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
+typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
+typedef enum { fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated } fmi2StatusKind;
+
+typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+typedef void *(*fmi2CallbackAllocateMemory)(size_t, size_t);
+typedef void (*fmi2CallbackFreeMemory)(void *);
+typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment, fmi2Status);
+
+typedef struct {
+    const fmi2CallbackLogger logger;
+    const fmi2CallbackAllocateMemory allocateMemory;
+    const fmi2CallbackFreeMemory freeMemory;
+    const fmi2StepFinished stepFinished;
+    const fmi2ComponentEnvironment componentEnvironment;
+} fmi2CallbackFunctions;
+
+typedef struct {
+    fmi2Boolean newDiscreteStatesNeeded;
+    fmi2Boolean terminateSimulation;
+    fmi2Boolean nominalsOfContinuousStatesChanged;
+    fmi2Boolean valuesOfContinuousStatesChanged;
+    fmi2Boolean nextEventTimeDefined;
+    fmi2Real nextEventTime;
+} fmi2EventInfo;
+
+typedef enum { MODE_INSTANTIATED, MODE_INIT, MODE_EVENT, MODE_CONTINUOUS, MODE_TERMINATED, MODE_ERROR } Mode;
+
+typedef struct {
+    char *name;
+    fmi2CallbackLogger logger;
+    fmi2ComponentEnvironment env;
+    int logging;
+    Mode mode;
+    double time;
+    double v[N_VALUES > 0 ? N_VALUES : 1];
+    int state_given[N_STATES > 0 ? N_STATES : 1];
+    int params_dirty;
+    int values_dirty;
+    /* CasADi work memory, sized for the largest generated function. */
+    const casadi_real **arg;
+    casadi_real **res;
+    casadi_int *iw;
+    casadi_real *w;
+    double assert_failed[N_ASSERTS > 0 ? N_ASSERTS : 1];
+    double assert_values[N_ASSERT_VALUES > 0 ? N_ASSERT_VALUES : 1];
+} Instance;
+
+static void log_message(Instance *c, fmi2Status status, const char *category, const char *text) {
+    char buf[2048];
+    size_t j = 0;
+    if (!c->logger) return;
+    /* The logger treats the message as a printf format: escape '%'. */
+    for (size_t i = 0; text[i] && j + 2 < sizeof(buf); i++) {
+        if (text[i] == '%') buf[j++] = '%';
+        buf[j++] = text[i];
+    }
+    buf[j] = 0;
+    c->logger(c->env, c->name, status, category, buf);
+}
+
+static int call_fn(Instance *c, int (*fn)(const casadi_real **, casadi_real **, casadi_int *, casadi_real *, int),
+                   const double **in, int n_in, double **out, int n_out) {
+    for (int i = 0; i < n_in; i++) c->arg[i] = in[i];
+    for (int i = 0; i < n_out; i++) c->res[i] = out[i];
+    return fn(c->arg, c->res, c->iw, c->w, 0);
+}
+
+static fmi2Status update_parameters(Instance *c) {
+    if (!c->params_dirty) return fmi2OK;
+    double p_ind[N_INDEPENDENT > 0 ? N_INDEPENDENT : 1];
+    for (int k = 0; k < N_INDEPENDENT; k++) p_ind[k] = c->v[OFF_PARAM + INDEPENDENT[k]];
+    const double *in[1] = {p_ind};
+    double *out[1] = {&c->v[OFF_PARAM]};
+    if (call_fn(c, FN_PARAM, in, 1, out, 1)) return fmi2Error;
+    if (c->mode == MODE_INSTANTIATED || c->mode == MODE_INIT) {
+        double x0[N_STATES > 0 ? N_STATES : 1];
+        const double *in2[1] = {&c->v[OFF_PARAM]};
+        double *out2[1] = {x0};
+        if (call_fn(c, FN_START, in2, 1, out2, 1)) return fmi2Error;
+        for (int k = 0; k < N_STATES; k++)
+            if (!c->state_given[k]) c->v[k] = x0[k];
+    }
+    c->params_dirty = 0;
+    c->values_dirty = 1;
+    return fmi2OK;
+}
+
+static fmi2Status update_values(Instance *c) {
+    if (update_parameters(c) != fmi2OK) return fmi2Error;
+    if (!c->values_dirty) return fmi2OK;
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    double *out[2] = {&c->v[OFF_DER], &c->v[OFF_OTHER]};
+    if (call_fn(c, FN_EVAL, in, 4, out, 2)) return fmi2Error;
+    c->values_dirty = 0;
+    return fmi2OK;
+}
+
+static void format_part(const MessagePart *part, const double *values, char *out, size_t size) {
+    char num[256];
+    double value = part->value_index >= 0 ? values[part->value_index] : 0.0;
+    switch (part->kind) {
+    case PART_TEXT:
+        snprintf(out, size, "%s", part->text);
+        return;
+    case PART_INTEGER:
+        snprintf(num, sizeof num, "%lld", (long long)llround(value));
+        break;
+    case PART_BOOLEAN:
+        snprintf(num, sizeof num, "%s", value != 0.0 ? "true" : "false");
+        break;
+    default:
+        if (part->text) {
+            char fmt[64];
+            snprintf(fmt, sizeof fmt, "%%%s", part->text);
+            snprintf(num, sizeof num, fmt, value);
+        } else {
+            snprintf(num, sizeof num, "%.*g", part->digits, value);
+        }
+    }
+    if (part->min_length > 0)
+        snprintf(out, size, part->left_justified ? "%-*s" : "%*s", part->min_length, num);
+    else
+        snprintf(out, size, "%s", num);
+}
+
+static fmi2Status check_asserts(Instance *c) {
+    if (N_ASSERTS == 0) return fmi2OK;
+    if (update_values(c) != fmi2OK) return fmi2Error;
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    double *out[2] = {c->assert_failed, c->assert_values};
+    if (call_fn(c, FN_ASSERT, in, 4, out, 2)) return fmi2Error;
+    fmi2Status status = fmi2OK;
+    for (int a = 0; a < N_ASSERTS; a++) {
+        if (c->assert_failed[a] == 0.0) continue;
+        char msg[2048];
+        size_t used = 0;
+        msg[0] = 0;
+        for (int k = ASSERT_PART_START[a]; k < ASSERT_PART_START[a + 1]; k++) {
+            format_part(&MESSAGE_PARTS[k], c->assert_values, msg + used, sizeof msg - used);
+            used = strlen(msg);
+        }
+        if (ASSERT_IS_WARNING[a]) {
+            log_message(c, fmi2Warning, "logAll", msg);
+            if (status < fmi2Warning) status = fmi2Warning;
+        } else {
+            log_message(c, fmi2Error, "logStatusError", msg);
+            status = fmi2Error;
+        }
+    }
+    if (status == fmi2Error) c->mode = MODE_ERROR;
+    return status;
+}
+
+/* ---------------------------------------------------------------- common API */
+
+FMI2_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
+FMI2_EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
+
+FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean on, size_t n, const fmi2String cats[]) {
+    (void)n;
+    (void)cats;
+    ((Instance *)comp)->logging = on;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String location,
+                                          const fmi2CallbackFunctions *functions, fmi2Boolean visible,
+                                          fmi2Boolean logging) {
+    (void)location;
+    (void)visible;
+    fmi2CallbackLogger logger = functions ? functions->logger : NULL;
+    fmi2ComponentEnvironment env = functions ? functions->componentEnvironment : NULL;
+    if (type != fmi2ModelExchange) {
+        if (logger) logger(env, name, fmi2Error, "logStatusError", "only Model Exchange is supported");
+        return NULL;
+    }
+    if (!guid || strcmp(guid, MODEL_GUID) != 0) {
+        if (logger) logger(env, name, fmi2Error, "logStatusError", "GUID does not match the model description");
+        return NULL;
+    }
+    Instance *c = (Instance *)calloc(1, sizeof(Instance));
+    if (!c) return NULL;
+    c->name = strdup(name ? name : MODEL_IDENTIFIER_STRING);
+    c->logger = logger;
+    c->env = env;
+    c->logging = logging;
+    c->mode = MODE_INSTANTIATED;
+    c->arg = (const casadi_real **)calloc(MAX_ARG + 1, sizeof(casadi_real *));
+    c->res = (casadi_real **)calloc(MAX_RES + 1, sizeof(casadi_real *));
+    c->iw = (casadi_int *)calloc(MAX_IW + 1, sizeof(casadi_int));
+    c->w = (casadi_real *)calloc(MAX_W + 1, sizeof(casadi_real));
+    for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
+    c->params_dirty = 1;
+    c->values_dirty = 1;
+    return c;
+}
+
+FMI2_EXPORT void fmi2FreeInstance(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!c) return;
+    free(c->arg);
+    free(c->res);
+    free(c->iw);
+    free(c->w);
+    free(c->name);
+    free(c);
+}
+
+FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tolDefined, fmi2Real tol,
+                                           fmi2Real start, fmi2Boolean stopDefined, fmi2Real stop) {
+    (void)tolDefined;
+    (void)tol;
+    (void)stopDefined;
+    (void)stop;
+    Instance *c = (Instance *)comp;
+    c->time = start;
+    c->values_dirty = 1;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    c->mode = MODE_INIT;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    c->params_dirty = 1;
+    if (update_values(c) != fmi2OK) return fmi2Error;
+    c->mode = MODE_EVENT;
+    return check_asserts(c);
+}
+
+FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component comp) {
+    ((Instance *)comp)->mode = MODE_TERMINATED;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
+    for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
+    c->time = 0.0;
+    c->mode = MODE_INSTANTIATED;
+    c->params_dirty = 1;
+    c->values_dirty = 1;
+    return fmi2OK;
+}
+
+static fmi2Status check_vr(Instance *c, fmi2ValueReference vr) {
+    if (vr >= (fmi2ValueReference)N_VALUES) {
+        log_message(c, fmi2Error, "logStatusError", "unknown value reference");
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Real value[]) {
+    Instance *c = (Instance *)comp;
+    if (n == 0) return fmi2OK;
+    if (update_values(c) != fmi2OK) return fmi2Error;
+    for (size_t i = 0; i < n; i++) {
+        if (check_vr(c, vr[i]) != fmi2OK) return fmi2Error;
+        value[i] = c->v[vr[i]];
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Integer value[]) {
+    Instance *c = (Instance *)comp;
+    if (n == 0) return fmi2OK;
+    if (update_values(c) != fmi2OK) return fmi2Error;
+    for (size_t i = 0; i < n; i++) {
+        if (check_vr(c, vr[i]) != fmi2OK) return fmi2Error;
+        value[i] = (fmi2Integer)llround(c->v[vr[i]]);
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Boolean value[]) {
+    Instance *c = (Instance *)comp;
+    if (n == 0) return fmi2OK;
+    if (update_values(c) != fmi2OK) return fmi2Error;
+    for (size_t i = 0; i < n; i++) {
+        if (check_vr(c, vr[i]) != fmi2OK) return fmi2Error;
+        value[i] = c->v[vr[i]] != 0.0;
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2String value[]) {
+    (void)vr;
+    (void)value;
+    if (n == 0) return fmi2OK;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "the model has no String variables");
+    return fmi2Error;
+}
+
+static fmi2Status set_value(Instance *c, fmi2ValueReference vr, double value) {
+    if (check_vr(c, vr) != fmi2OK) return fmi2Error;
+    c->v[vr] = value;
+    if (vr < (fmi2ValueReference)N_STATES) c->state_given[vr] = 1;
+    if (vr >= (fmi2ValueReference)OFF_PARAM && vr < (fmi2ValueReference)OFF_OTHER) c->params_dirty = 1;
+    c->values_dirty = 1;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n, const fmi2Real value[]) {
+    for (size_t i = 0; i < n; i++)
+        if (set_value((Instance *)comp, vr[i], value[i]) != fmi2OK) return fmi2Error;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t n, const fmi2Integer value[]) {
+    for (size_t i = 0; i < n; i++)
+        if (set_value((Instance *)comp, vr[i], (double)value[i]) != fmi2OK) return fmi2Error;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t n, const fmi2Boolean value[]) {
+    for (size_t i = 0; i < n; i++)
+        if (set_value((Instance *)comp, vr[i], value[i] ? 1.0 : 0.0) != fmi2OK) return fmi2Error;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size_t n, const fmi2String value[]) {
+    (void)vr;
+    (void)value;
+    if (n == 0) return fmi2OK;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "the model has no String variables");
+    return fmi2Error;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state) {
+    (void)state;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "FMU state handling is not supported");
+    return fmi2Error;
+}
+FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state) {
+    (void)state;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "FMU state handling is not supported");
+    return fmi2Error;
+}
+FMI2_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state) {
+    (void)state;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "FMU state handling is not supported");
+    return fmi2Error;
+}
+FMI2_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate state, size_t *size) {
+    (void)state;
+    (void)size;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "FMU state handling is not supported");
+    return fmi2Error;
+}
+FMI2_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byte bytes[], size_t size) {
+    (void)state;
+    (void)bytes;
+    (void)size;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "FMU state handling is not supported");
+    return fmi2Error;
+}
+FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], size_t size, fmi2FMUstate *state) {
+    (void)state;
+    (void)bytes;
+    (void)size;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "FMU state handling is not supported");
+    return fmi2Error;
+}
+FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueReference u[], size_t nu,
+                                                    const fmi2ValueReference z[], size_t nz, const fmi2Real du[],
+                                                    fmi2Real dz[]) {
+    (void)u;
+    (void)nu;
+    (void)z;
+    (void)nz;
+    (void)du;
+    (void)dz;
+    log_message((Instance *)comp, fmi2Error, "logStatusError", "directional derivatives are not provided");
+    return fmi2Error;
+}
+
+/* ---------------------------------------------------------- model exchange */
+
+FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component comp) {
+    ((Instance *)comp)->mode = MODE_EVENT;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
+    (void)comp;
+    info->newDiscreteStatesNeeded = fmi2False;
+    info->terminateSimulation = fmi2False;
+    info->nominalsOfContinuousStatesChanged = fmi2False;
+    info->valuesOfContinuousStatesChanged = fmi2False;
+    info->nextEventTimeDefined = fmi2False;
+    info->nextEventTime = 0.0;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component comp) {
+    ((Instance *)comp)->mode = MODE_CONTINUOUS;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                                   fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
+    (void)noSetFMUStatePriorToCurrentPoint;
+    Instance *c = (Instance *)comp;
+    *enterEventMode = fmi2False;
+    *terminateSimulation = fmi2False;
+    /* Run-time asserts are checked on accepted steps only: trial points of the
+     * integrator may legitimately leave the admissible region. */
+    fmi2Status status = check_asserts(c);
+    if (status == fmi2Error) *terminateSimulation = fmi2True;
+    return status;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real time) {
+    Instance *c = (Instance *)comp;
+    c->time = time;
+    c->values_dirty = 1;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Real x[], size_t nx) {
+    Instance *c = (Instance *)comp;
+    if (nx != (size_t)N_STATES) return fmi2Error;
+    for (size_t k = 0; k < nx; k++) c->v[k] = x[k];
+    c->values_dirty = 1;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], size_t nx) {
+    Instance *c = (Instance *)comp;
+    if (nx != (size_t)N_STATES) return fmi2Error;
+    if (update_values(c) != fmi2OK) return fmi2Error;
+    for (size_t k = 0; k < nx; k++) {
+        dx[k] = c->v[OFF_DER + k];
+        if (!isfinite(dx[k])) {
+            log_message(c, fmi2Error, "logStatusError", "state derivative is not finite");
+            return fmi2Error;
+        }
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], size_t nz) {
+    (void)comp;
+    (void)z;
+    return nz == 0 ? fmi2OK : fmi2Error;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx) {
+    Instance *c = (Instance *)comp;
+    if (nx != (size_t)N_STATES) return fmi2Error;
+    if (update_parameters(c) != fmi2OK) return fmi2Error;
+    for (size_t k = 0; k < nx; k++) x[k] = c->v[k];
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component comp, fmi2Real x_nominal[], size_t nx) {
+    (void)comp;
+    for (size_t k = 0; k < nx; k++) x_nominal[k] = 1.0;
+    return fmi2OK;
+}
