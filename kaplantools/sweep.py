@@ -246,6 +246,6 @@ def failure_counts(rows: Sequence[CaseRow]) -> Mapping[str, int]:
     counts: dict[str, int] = {}
     for row in rows:
         if not row.ok:
-            key = re.sub(r"[-+]?\d[\d.eE+-]*", "#", row.error)
+            key = re.sub(r"(?<![A-Za-z_])[-+]?\d[\d.eE+-]*", "#", row.error)
             counts[key] = counts.get(key, 0) + 1
     return counts

@@ -1,0 +1,99 @@
+"""Run an example model over a grid or a random sample of parameters; one CSV row per run.
+
+Examples::
+
+    python scripts/sweep.py spec.json --workers 2 --out results/sweep.csv
+    python scripts/sweep.py --model OpenLoopPlant --stop-time 200000 --interval 1000 \\
+        --random 200 --seed 1 --range source.Q_fixed=50:600 --range dam.A=1e4:1e6
+    python scripts/sweep.py --model OpenLoopPlant --stop-time 86400 --interval 600 \\
+        --grid source.Q_fixed=100,200,300 --grid turbine.r=1.5,2,3
+
+The FMU ``build/fmus/<Model>.fmu`` must exist (``--backend native`` runs rumoca instead).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
+from kaplantools.sweep import StderrProgress, SweepSetupError, default_workers, failure_counts, run_sweep, write_csv
+from kaplantools.sweep_spec import (
+    DEFAULT_OUTPUTS,
+    parse_range_option,
+    parse_values_option,
+    short_model_name,
+    spec_from_dict,
+)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("spec", nargs="?", type=Path, help="JSON sweep spec (else give --model and the options below)")
+    p.add_argument("--model", help="example name, e.g. OpenLoopPlant, or a qualified class name")
+    p.add_argument("--stop-time", type=float, help="simulated horizon [s]")
+    p.add_argument("--interval", type=float, help="output interval [s]")
+    p.add_argument("--output", action="append", metavar="NAME",
+                   help=f"variable to summarise (repeatable; default {', '.join(DEFAULT_OUTPUTS)})")
+    p.add_argument("--random", type=int, metavar="N", help="number of random cases")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random cases")
+    p.add_argument("--range", action="append", default=[], metavar="NAME=LOW:HIGH", help="random range (repeatable)")
+    p.add_argument("--grid", action="append", default=[], metavar="NAME=V1,V2,...", help="grid values (repeatable)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="value fixed in every case")
+    p.add_argument("--rtol", type=float, help="solver relative tolerance")
+    p.add_argument("--workers", type=int, default=default_workers(), help="worker processes (default: all cores)")
+    p.add_argument("--backend", choices=("fmu", "native"), default="fmu")
+    p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
+    p.add_argument("--out", type=Path, help="CSV file (default results/sweep_<Model>.csv)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def _spec_dict(args: argparse.Namespace) -> dict[str, object]:
+    data: dict[str, object] = {}
+    if args.spec is not None:
+        data = json.loads(args.spec.read_text(encoding="utf-8"))
+    for key, value in (("model", args.model), ("stop_time", args.stop_time), ("output_interval", args.interval),
+                       ("outputs", args.output), ("relative_tolerance", args.rtol)):
+        if value is not None:
+            data[key] = value
+    if args.random is not None:
+        data.pop("grid", None)
+        data["random"] = {"n": args.random, "seed": args.seed, "ranges": dict(map(parse_range_option, args.range))}
+    elif args.grid:
+        data.pop("random", None)
+        data["grid"] = dict(map(parse_values_option, args.grid))
+    if args.set:
+        fixed = dict(data.get("fixed", {}))  # type: ignore[arg-type]
+        for item in args.set:
+            name, _, value = item.partition("=")
+            fixed[name.strip()] = float(value)
+        data["fixed"] = fixed
+    return data
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        spec = spec_from_dict(_spec_dict(args))
+    except (ValueError, OSError) as error:
+        print(f"sweep: {error}", file=sys.stderr)
+        return 2
+    out = args.out or DEFAULT_RESULTS_DIR / f"sweep_{short_model_name(spec.qualified_model)}.csv"
+    try:
+        rows = run_sweep(spec, workers=args.workers, backend=args.backend, fmu_dir=args.fmu_dir,
+                         progress=None if args.quiet else StderrProgress())
+    except (FileNotFoundError, SweepSetupError) as error:
+        print(f"sweep: {error}", file=sys.stderr)
+        return 2
+    write_csv(rows, spec.parameter_names, spec.outputs, out)
+    failed = sum(not r.ok for r in rows)
+    print(f"{len(rows)} runs, {len(rows) - failed} ok, {failed} failed -> {out}")
+    for reason, count in sorted(failure_counts(rows).items(), key=lambda item: -item[1]):
+        print(f"  {count:5d} x {reason}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
