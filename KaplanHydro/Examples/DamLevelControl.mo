@@ -27,8 +27,8 @@ model DamLevelControl "Dam-level control with a limited PI acting on the wicket 
   KaplanHydro.Control.Constant setpoint(k=h_set) "Dam-level setpoint"
     annotation (Placement(transformation(extent={{-100,60},{-80,80}})));
   KaplanHydro.Control.LimitedPI pi(
-    K=38.3,
-    Ti=1553,
+    K=36.9,
+    Ti=1554,
     y_min=0.43,
     y_max=1.4,
     x_start=delta_op) "Dam-level controller commanding the gate angle"
@@ -71,13 +71,14 @@ constant about 20 600 s) towards 6 m. Without anti-windup the integral part grow
 the saturated phase and the level overshoots the setpoint (the peak of thesis Fig. 4.6);
 with the default back-calculation it does not.</p>
 <h4>Controller parameters</h4>
-<p>The defaults K = 38.3 rad/m, Ti = 1553 s come from the loop-shaping design (thesis
-eqs 4.3&ndash;4.6, &omega;<sub>c</sub> = 0.001 rad/s, &phi;<sub>m</sub> = 60&deg;) for this
-library's plant, whose identified model at 6 m is about
-0.45&ndash;0.47 m/rad &middot; 1/(1 + 20 600 s). The thesis's values K = 7.4, Ti = 1467.7
-belong to its own identified model 1.5/(1 + 13 400 s), and its hand-tuned values
-K = 0.00003, Ti = 2 s (Figs 4.8&ndash;4.9) give an essentially integral-only controller
-with gain K/Ti = 1.5&middot;10<sup>&minus;5</sup> rad/(m&middot;s). Both can be set on
-<code>pi</code>.</p>
+<p>The defaults K = 36.9 rad/m, Ti = 1554 s follow the thesis's procedure on this
+library's plant: the step of <a href=\"modelica://KaplanHydro.Examples.GateStepResponse\">GateStepResponse</a>
+identifies G<sub>0</sub> = 0.474/(1 + 20 740 s) (m/rad), and the loop-shaping design of thesis
+eqs 4.3&ndash;4.6 with &omega;<sub>c</sub> = 0.001 rad/s and &phi;<sub>m</sub> = 60&deg; gives
+K and Ti (<code>scripts/design_pi.py</code>). The thesis's values K = 7.4, Ti = 1467.7 s
+belong to its own identified model 1.5/(1 + 13 400 s); its hand-tuned values
+K = 0.00003, Ti = 2 s (Figs 4.8&ndash;4.9) make an essentially integral-only controller
+with K/Ti = 1.5&middot;10<sup>&minus;5</sup> rad/(m&middot;s), tuned for that model's
+threefold larger gain. Both can be set on <code>pi</code>.</p>
 </html>"));
 end DamLevelControl;
