@@ -1,0 +1,292 @@
+"""Performance measurements of the FMU route against rumoca's native simulator, on this machine.
+
+Every figure is the median of ``repeats`` wall-clock measurements
+(:func:`time.perf_counter`). The sections:
+
+1. one OpenLoopPlant run (200 000 s, 100 s output interval): FMU in fmpy vs
+   rumoca native, and their ratio;
+2. the same for DamLevelControl over one day (86 400 s);
+3. sweep throughput (runs/s) for 200 random cases on 1 core and on all cores,
+   and the wall time of a 1000-case sweep on all cores;
+4. the time to build every example FMU;
+5. the FMU run time against the simulated horizon and the number of output points.
+
+A section whose prerequisite is missing (an FMU that does not build, a model
+that does not exist) is recorded with the reason instead of numbers.
+"""
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import tempfile
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kaplantools.sweep import default_workers, run_cases
+from kaplantools.sweep_runners import FmuRunner, FmuRunnerFactory
+from kaplantools.sweep_spec import random_cases, short_model_name
+
+OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
+DAM_LEVEL_CONTROL = "KaplanHydro.Examples.DamLevelControl"
+
+#: Parameter ranges of the throughput sweep: those of the CI robustness sweep (tests/test_sweep.py).
+SWEEP_RANGES: dict[str, list[float]] = {
+    "source.Q_fixed": [50.0, 600.0],
+    "dam.A": [1e4, 1e6],
+    "penstock.L": [100.0, 1e5],
+    "turbine.r": [1.0, 6.0],
+    "gate.delta_fixed": [0.0, 1.3962634015954636],  # 0 to 80 deg
+}
+
+#: Goals of the FMU route (issue 6), checked in the report, not enforced.
+TARGETS = {
+    "fmu_speedup_open_loop": 5.0,  # FMU run at least 5x faster than native
+    "dam_level_control_day_s": 0.050,  # one simulated day under 50 ms
+    "sweep_1000_two_cores_s": 60.0,
+    "build_all_s": 60.0,
+}
+
+
+@dataclass(frozen=True)
+class BenchmarkConfig:
+    fmu_dir: Path
+    repeats: int = 5
+    sweep_cases: int = 200
+    large_sweep_cases: int = 1000
+    build: bool = True
+    """Build all example FMUs into ``fmu_dir`` (and time it); False reuses what is there."""
+    workers: int = field(default_factory=default_workers)
+
+
+def median_time(fn: Callable[[], object], repeats: int) -> dict[str, Any]:
+    """Median and spread of ``repeats`` timed calls; no warm-up call, a slow first call shows in max_s."""
+    if repeats < 1:
+        raise ValueError(f"repeats must be at least 1, got {repeats}")
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - start)
+    return {"median_s": statistics.median(samples), "min_s": min(samples), "max_s": max(samples),
+            "repeats": repeats}
+
+
+def machine_info() -> dict[str, Any]:
+    cpu = platform.processor() or "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "logical_cores": os.cpu_count(), "usable_cores": default_workers(),
+            "python": platform.python_version(), "platform": platform.platform()}
+
+
+def _fmu_path(fmu_dir: Path, model: str) -> Path:
+    return fmu_dir / f"{short_model_name(model)}.fmu"
+
+
+def bench_build_all(fmu_dir: Path, repeats: int) -> dict[str, Any]:
+    """Time :func:`kaplantools.fmu.build.build_all`; the last build is left in ``fmu_dir``."""
+    try:
+        from kaplantools.fmu.build import build_all
+    except ImportError as error:
+        return {"unavailable": f"FMU build route not importable: {error}"}
+    try:
+        timing = median_time(lambda: build_all(fmu_dir), repeats)
+    except Exception as error:  # any build failure is a result to report, not a crash
+        return {"unavailable": f"build_all failed: {type(error).__name__}: {error}"}
+    timing["fmus"] = sorted(p.name for p in fmu_dir.glob("*.fmu"))
+    return timing
+
+
+def bench_single_run(model: str, stop_time: float, interval: float, fmu_dir: Path, repeats: int,
+                     outputs: Sequence[str]) -> dict[str, Any]:
+    """FMU (unzipped once, then ``simulate_fmu`` per run) vs native (compile + simulate per run)."""
+    from kaplantools.native import compile_model, simulate_native
+
+    result: dict[str, Any] = {"model": model, "stop_time": stop_time, "output_interval": interval}
+    try:
+        result["native"] = median_time(lambda: simulate_native(model, stop_time, interval, outputs=outputs), repeats)
+        result["native_compile_only"] = median_time(lambda: compile_model(model), repeats)
+    except Exception as error:
+        result["native"] = {"unavailable": f"{type(error).__name__}: {error}"}
+    path = _fmu_path(fmu_dir, model)
+    if not path.is_file():
+        result["fmu"] = {"unavailable": f"no FMU at {path}"}
+        return result
+    with tempfile.TemporaryDirectory(prefix="kaplan-bench-") as tmp:
+        runner = FmuRunner(path, Path(tmp), stop_time, interval, outputs, None)
+        result["fmu"] = median_time(lambda: runner.run({}), repeats)
+    if "median_s" in result["native"]:
+        result["speedup"] = result["native"]["median_s"] / result["fmu"]["median_s"]
+    return result
+
+
+def bench_sweep(fmu_dir: Path, n_cases: int, workers: Sequence[int], repeats: int,
+                stop_time: float = 200000.0, interval: float = 1000.0) -> dict[str, Any]:
+    """Runs per second of an ``n_cases`` OpenLoopPlant sweep, pool start-up and unzipping included."""
+    path = _fmu_path(fmu_dir, OPEN_LOOP)
+    if not path.is_file():
+        return {"unavailable": f"no FMU at {path}"}
+    outputs = ("dam.h", "penstock.Q", "turbine.M_in")
+    factory = FmuRunnerFactory(path, stop_time, interval, outputs)
+    cases = random_cases(n_cases, SWEEP_RANGES, seed=1)
+    result: dict[str, Any] = {"cases": n_cases, "stop_time": stop_time, "output_interval": interval}
+    for count in workers:
+        outcome: dict[str, int] = {}
+
+        def sweep() -> None:
+            rows = run_cases(factory, cases, outputs, stop_time, workers=count)
+            outcome["failed"] = sum(not r.ok for r in rows)
+
+        timing = median_time(sweep, repeats)
+        timing["runs_per_s"] = n_cases / timing["median_s"]
+        timing["failed_rows"] = outcome["failed"]
+        result[f"workers_{count}"] = timing
+    return result
+
+
+def bench_scaling(fmu_dir: Path, repeats: int, base_horizon: float = 200000.0,
+                  points: int = 2000) -> dict[str, Any]:
+    """FMU run time vs horizon (fixed number of output points) and vs output points (fixed horizon)."""
+    path = _fmu_path(fmu_dir, OPEN_LOOP)
+    if not path.is_file():
+        return {"unavailable": f"no FMU at {path}"}
+    outputs = ("dam.h", "penstock.Q", "turbine.M_in")
+    horizon_rows, point_rows = [], []
+    with tempfile.TemporaryDirectory(prefix="kaplan-bench-") as tmp:
+        for factor in (1, 10, 100):
+            stop = base_horizon * factor
+            runner = FmuRunner(path, Path(tmp) / f"h{factor}", stop, stop / points, outputs, None)
+            horizon_rows.append({"horizon_factor": factor, "stop_time": stop, "output_points": points,
+                                 **median_time(lambda: runner.run({}), repeats)})
+        for n in (200, 2000, 20000, 200000):
+            runner = FmuRunner(path, Path(tmp) / f"p{n}", base_horizon, base_horizon / n, outputs, None)
+            point_rows.append({"stop_time": base_horizon, "output_points": n,
+                               **median_time(lambda: runner.run({}), repeats)})
+    return {"vs_horizon": horizon_rows, "vs_output_points": point_rows}
+
+
+def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda _msg: None) -> dict[str, Any]:
+    """All sections; ``log`` hears which one is running."""
+    results: dict[str, Any] = {"machine": machine_info(), "repeats": config.repeats, "targets": TARGETS}
+    config.fmu_dir.mkdir(parents=True, exist_ok=True)
+    if config.build:
+        log("building all example FMUs")
+        results["build_all"] = bench_build_all(config.fmu_dir, config.repeats)
+    log("OpenLoopPlant single run")
+    results["open_loop"] = bench_single_run(OPEN_LOOP, 200000.0, 100.0, config.fmu_dir, config.repeats,
+                                            ("dam.h", "penstock.Q", "turbine.M_in"))
+    log("DamLevelControl single run")
+    results["dam_level_control"] = _bench_dam_level_control(config)
+    log(f"sweep throughput, {config.sweep_cases} cases")
+    worker_counts = sorted({1, config.workers})
+    results["sweep"] = bench_sweep(config.fmu_dir, config.sweep_cases, worker_counts, config.repeats)
+    log(f"sweep of {config.large_sweep_cases} cases on {config.workers} workers")
+    results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers], config.repeats)
+    log("horizon and output-point scaling")
+    results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
+    results["targets_met"] = targets_met(results)
+    return results
+
+
+def _bench_dam_level_control(config: BenchmarkConfig) -> dict[str, Any]:
+    from kaplantools.library import example_models
+
+    if DAM_LEVEL_CONTROL not in example_models():
+        return {"unavailable": f"{DAM_LEVEL_CONTROL} is not in the library"}
+    return bench_single_run(DAM_LEVEL_CONTROL, 86400.0, 100.0, config.fmu_dir, config.repeats,
+                            ("dam.h", "penstock.Q", "gate.delta"))
+
+
+def _median(section: Mapping[str, Any], *keys: str) -> float | None:
+    node: Any = section
+    for key in keys:
+        if not isinstance(node, Mapping) or key not in node:
+            return None
+        node = node[key]
+    return float(node) if isinstance(node, (int, float)) else None
+
+
+def targets_met(results: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """Each target with its measured value and whether it is met (None: not measured)."""
+    workers = results["machine"]["usable_cores"]
+    large = results.get("sweep_large", {})
+    large_s = _median(large, f"workers_{workers}", "median_s")
+    measured = {
+        "fmu_speedup_open_loop": _median(results, "open_loop", "speedup"),
+        "dam_level_control_day_s": _median(results, "dam_level_control", "fmu", "median_s"),
+        # Scaled to 1000 cases; measured on all usable cores, i.e. the 2-core goal only on a 2-core machine.
+        "sweep_1000_two_cores_s": None if large_s is None else large_s * 1000 / large["cases"],
+        "build_all_s": _median(results, "build_all", "median_s"),
+    }
+    out: dict[str, dict[str, Any]] = {}
+    for key, goal in TARGETS.items():
+        value = measured[key]
+        higher_is_better = key == "fmu_speedup_open_loop"
+        met = None if value is None else (value >= goal if higher_is_better else value <= goal)
+        out[key] = {"goal": goal, "measured": value, "met": met}
+    return out
+
+
+def _fmt_time(section: Mapping[str, Any]) -> str:
+    if "unavailable" in section:
+        return f"n/a ({section['unavailable']})"
+    return f"{section['median_s'] * 1000:.1f} ms"
+
+
+def format_table(results: Mapping[str, Any]) -> str:
+    """A plain-text table of the headline figures."""
+    m = results["machine"]
+    lines = [f"machine: {m['cpu']}, {m['usable_cores']} usable cores ({m['logical_cores']} logical), "
+             f"Python {m['python']}; median of {results['repeats']} repeats", ""]
+    rows: list[tuple[str, str]] = []
+    for key, label in (("open_loop", "OpenLoopPlant 200000 s / 100 s"), ("dam_level_control", "DamLevelControl 86400 s / 100 s")):
+        sec = results.get(key, {})
+        if "unavailable" in sec:
+            rows.append((label, f"n/a ({sec['unavailable']})"))
+            continue
+        rows.append((f"{label}: native (compile + run)", _fmt_time(sec.get("native", {"unavailable": "-"}))))
+        if "native_compile_only" in sec:
+            rows.append((f"{label}: native compile only", _fmt_time(sec["native_compile_only"])))
+        rows.append((f"{label}: FMU in fmpy", _fmt_time(sec.get("fmu", {"unavailable": "-"}))))
+        if "speedup" in sec:
+            rows.append((f"{label}: native / FMU", f"{sec['speedup']:.1f}x"))
+    for key in ("sweep", "sweep_large"):
+        sec = results.get(key, {})
+        if "unavailable" in sec:
+            rows.append((key, f"n/a ({sec['unavailable']})"))
+            continue
+        for name, value in sec.items():
+            if name.startswith("workers_"):
+                rows.append((f"sweep {sec['cases']} cases, {name.split('_')[1]} worker(s)",
+                             f"{value['median_s']:.2f} s = {value['runs_per_s']:.1f} runs/s "
+                             f"({value['failed_rows']} failed rows)"))
+    build = results.get("build_all")
+    if build is not None:
+        rows.append(("build all example FMUs", "n/a (" + build["unavailable"] + ")" if "unavailable" in build
+                     else f"{build['median_s']:.1f} s ({len(build['fmus'])} FMUs)"))
+    scaling = results.get("scaling", {})
+    if "unavailable" in scaling:
+        rows.append(("FMU run-time scaling", f"n/a ({scaling['unavailable']})"))
+    for row in scaling.get("vs_horizon", []):
+        rows.append((f"FMU run, horizon {row['horizon_factor']}x ({row['stop_time']:.0f} s, {row['output_points']} points)",
+                     f"{row['median_s'] * 1000:.1f} ms"))
+    for row in scaling.get("vs_output_points", []):
+        rows.append((f"FMU run, {row['output_points']} output points ({row['stop_time']:.0f} s)",
+                     f"{row['median_s'] * 1000:.1f} ms"))
+    width = max(len(r[0]) for r in rows)
+    lines += [f"{name:<{width}}  {value}" for name, value in rows]
+    lines.append("")
+    for key, t in results.get("targets_met", {}).items():
+        state = "not measured" if t["met"] is None else ("met" if t["met"] else "MISSED")
+        value = "-" if t["measured"] is None else f"{t['measured']:.4g}"
+        lines.append(f"target {key}: goal {t['goal']:g}, measured {value}: {state}")
+    return "\n".join(lines)

@@ -1,0 +1,40 @@
+"""Measure the FMU route against rumoca's native simulator on this machine.
+
+Prints a table and writes ``results/benchmark.json``. By default it first
+builds every example FMU into ``build/fmus`` (timed); ``--no-build`` reuses them.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from kaplantools.benchmark import BenchmarkConfig, format_table, run_benchmarks
+from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
+from kaplantools.sweep import default_workers
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
+    p.add_argument("--out", type=Path, default=DEFAULT_RESULTS_DIR / "benchmark.json")
+    p.add_argument("--repeats", type=int, default=5, help="repeats per measurement (median reported)")
+    p.add_argument("--sweep-cases", type=int, default=200)
+    p.add_argument("--large-sweep-cases", type=int, default=1000)
+    p.add_argument("--workers", type=int, default=default_workers(), help="workers of the 'all cores' sweeps")
+    p.add_argument("--no-build", action="store_true", help="reuse the FMUs in --fmu-dir instead of building them")
+    args = p.parse_args(argv)
+    config = BenchmarkConfig(fmu_dir=args.fmu_dir, repeats=args.repeats, sweep_cases=args.sweep_cases,
+                             large_sweep_cases=args.large_sweep_cases, build=not args.no_build,
+                             workers=args.workers)
+    results = run_benchmarks(config, log=lambda msg: print(f"benchmark: {msg} ...", file=sys.stderr, flush=True))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
+    print(format_table(results))
+    print(f"\nwritten {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
