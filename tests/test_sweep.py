@@ -1,0 +1,234 @@
+"""Parameter sweeps over the OpenLoopPlant FMU: robustness, failure rows, parallel == serial.
+
+The FMU is built once per test session from the library with the repository's
+FMU route. The machinery tests that need no simulator use a small fake back end.
+"""
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from kaplantools.fmu.build import build_fmu
+from kaplantools.paths import REPO_ROOT
+from kaplantools.sweep import FAILED, OK, read_csv, run_cases, run_sweep, write_csv
+from kaplantools.sweep_runners import CaseFailure, Trajectories
+from kaplantools.sweep_spec import SweepSpec, grid_cases, random_cases, spec_from_dict
+
+OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
+OUTPUTS = ("dam.h", "penstock.Q", "turbine.M_in")
+
+#: The ranges of issue 6; gate.delta_fixed 0..80 deg in rad.
+ROBUSTNESS_RANGES = {
+    "source.Q_fixed": [50.0, 600.0],
+    "dam.A": [1e4, 1e6],
+    "penstock.L": [100.0, 1e5],
+    "turbine.r": [1.0, 6.0],
+    "gate.delta_fixed": [0.0, math.radians(80.0)],
+}
+ROBUSTNESS_CASES = 200
+
+# Horizon, output grid and tolerance of the robustness sweep: measured (see the report of
+# issue 6) to close the volume balance to 1e-6 in every case. A shorter horizon than the
+# example's 200 000 s keeps the fine output grid needed by the trapezoidal inflow-outflow
+# integral affordable in CI; 20 000 s is still more than five dam time constants at the
+# largest area of the range ... see ROBUSTNESS_HORIZON below.
+ROBUSTNESS_HORIZON = 20000.0
+ROBUSTNESS_INTERVAL = 10.0
+ROBUSTNESS_RTOL = 1e-9
+BALANCE_TOLERANCE = 1e-6  # issue 6: relative to the volume moved
+
+#: Failure reasons the plant may legitimately give in the robustness ranges: the reservoir
+#: can run dry while a long penstock keeps drawing water (assert in KaplanHydro/Components/Dam.mo).
+EXPLAINED_FAILURES = (re.compile(r"^Dam: the reservoir has run dry \(level h = [-+0-9.e]+ m\)$"),)
+
+
+@pytest.fixture(scope="session")
+def open_loop_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return build_fmu(OPEN_LOOP, tmp_path_factory.mktemp("sweep_fmus"))
+
+
+def _spec(cases: list[dict[str, float]], stop_time: float = 2000.0, interval: float = 100.0,
+          rtol: float | None = None) -> SweepSpec:
+    return SweepSpec(OPEN_LOOP, stop_time, interval, tuple(cases), OUTPUTS, rtol)
+
+
+# --- the FMU sweeps of issue 6 ----------------------------------------------------------------
+
+
+def test_robustness_sweep_every_run_is_finite_or_explained_and_closes_the_volume_balance(open_loop_fmu):
+    cases = random_cases(ROBUSTNESS_CASES, ROBUSTNESS_RANGES, seed=1)
+    spec = _spec(cases, ROBUSTNESS_HORIZON, ROBUSTNESS_INTERVAL, ROBUSTNESS_RTOL)
+    rows = run_sweep(spec, workers=2, fmu_dir=open_loop_fmu.parent)
+    assert len(rows) == ROBUSTNESS_CASES
+    unexplained = [(r.index, r.error) for r in rows
+                   if not r.ok and not any(p.match(r.error) for p in EXPLAINED_FAILURES)]
+    assert unexplained == []
+    succeeded = [r for r in rows if r.ok]
+    # Most of the range is benign (steady level c*Q_in^2/(rho g) with c of order 1..10); a sweep
+    # in which most runs fail points at the simulator, not at the plant.
+    assert len(succeeded) >= 0.8 * ROBUSTNESS_CASES
+    imbalances = []
+    for row in succeeded:
+        assert all(math.isfinite(v) for v in row.results.values()), row
+        p = row.parameters
+        # Dam mass balance (thesis eq 3.2, KaplanHydro/Components/Dam.mo) with the constant inflow.
+        stored = p["dam.A"] * (row.results["dam.h:final"] - row.results["dam.h:initial"])
+        inflow = p["source.Q_fixed"] * ROBUSTNESS_HORIZON
+        passed = row.results["penstock.Q:integral"]
+        moved = max(inflow, passed)
+        imbalances.append(abs(stored - (inflow - passed)) / moved)
+    assert max(imbalances) <= BALANCE_TOLERANCE
+
+
+def test_invalid_area_is_a_failed_row_with_the_dam_assert_message(open_loop_fmu):
+    cases = [{"dam.A": 1e5}, {"dam.A": -1000.0}, {"dam.A": 2e5}]
+    rows = run_sweep(_spec(cases), workers=1, fmu_dir=open_loop_fmu.parent)
+    assert [r.status for r in rows] == [OK, FAILED, OK]
+    # Message of the assert in KaplanHydro/Components/Dam.mo; String(-1000.0) prints "-1000".
+    assert "Dam: surface area A = -1000 m2 must be positive" in rows[1].error
+    assert rows[1].results == {}
+    assert all(math.isfinite(v) for r in (rows[0], rows[2]) for v in r.results.values())
+
+
+def test_a_reservoir_that_runs_dry_is_a_failed_row_naming_the_reason(open_loop_fmu):
+    # Small inflow, small reservoir, long penstock started at 200 m3/s: the water column keeps
+    # draining the dam (rumoca's native run of the same case stops at t = 1295 s with this assert).
+    case = {"source.Q_fixed": 50.0, "dam.A": 1e4, "penstock.L": 1e5}
+    [row] = run_sweep(_spec([case], stop_time=20000.0), workers=1, fmu_dir=open_loop_fmu.parent)
+    assert row.status == FAILED
+    assert EXPLAINED_FAILURES[0].match(row.error), row.error
+
+
+def test_parallel_sweep_rows_equal_serial_rows(open_loop_fmu):
+    cases = random_cases(24, ROBUSTNESS_RANGES, seed=7) + [{"dam.A": -5.0}]
+    spec = _spec(cases, stop_time=20000.0, interval=200.0)
+    serial = run_sweep(spec, workers=1, fmu_dir=open_loop_fmu.parent)
+    parallel = run_sweep(spec, workers=2, fmu_dir=open_loop_fmu.parent)
+    assert [r.index for r in parallel] == list(range(len(cases)))
+    assert parallel == serial
+    assert serial[-1].status == FAILED
+
+
+def test_default_case_matches_the_documented_steady_state(open_loop_fmu):
+    # Steady level 18.958 m and flow 200 m3/s: README table / OpenLoopPlant documentation.
+    [row] = run_sweep(SweepSpec(OPEN_LOOP, 200000.0, 1000.0, ({},), OUTPUTS), fmu_dir=open_loop_fmu.parent)
+    assert row.ok, row.error
+    assert row.results["dam.h:final"] == pytest.approx(18.958, abs=1e-3)
+    assert row.results["penstock.Q:final"] == pytest.approx(200.0, rel=1e-4)
+
+
+def test_cli_writes_one_row_per_case(open_loop_fmu, tmp_path):
+    out = tmp_path / "sweep.csv"
+    cmd = [sys.executable, str(REPO_ROOT / "scripts" / "sweep.py"), "--model", "OpenLoopPlant",
+           "--stop-time", "2000", "--interval", "100", "--grid", "dam.A=1e5,-1,2e5",
+           "--grid", "source.Q_fixed=100,300", "--fmu-dir", str(open_loop_fmu.parent),
+           "--workers", "2", "--quiet", "--out", str(out)]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    lines = read_csv(out)
+    assert len(lines) == 6
+    assert [line["status"] for line in lines] == [OK, OK, FAILED, FAILED, OK, OK]
+    assert "Dam: surface area A = -1 m2 must be positive" in lines[2]["error"]
+    assert lines[2]["dam.h:final"] == ""
+
+
+# --- machinery, with a fake back end --------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _FakeFactory:
+    """y(t) = a t on [0, 10]; ``a`` < 0 raises, ``stop`` cuts the run short, ``bad`` = v puts v at t = 5."""
+
+    def create(self, workdir: Path) -> "_FakeRunner":
+        return _FakeRunner()
+
+
+class _FakeRunner:
+    def run(self, parameters: Mapping[str, float]) -> Trajectories:
+        a = parameters["a"]
+        if a < 0:
+            raise CaseFailure(f"negative a = {a}")
+        t = np.linspace(0.0, parameters.get("stop", 10.0), 11)
+        y = a * t
+        if "bad" in parameters:
+            y[5] = parameters["bad"]
+        return Trajectories(t, {"y": y})
+
+
+def _fake_rows(cases: list[dict[str, float]], workers: int = 1):
+    return run_cases(_FakeFactory(), cases, ("y",), 10.0, workers=workers)
+
+
+def test_non_finite_output_is_a_failed_row_not_a_number():
+    rows = _fake_rows([{"a": 1.0}, {"a": 1.0, "bad": math.nan}, {"a": 1.0, "bad": -math.inf}])
+    assert [r.status for r in rows] == [OK, FAILED, FAILED]
+    assert rows[1].error == "non-finite result (y = nan at t = 5 s)"
+    assert rows[2].error == "non-finite result (y = -inf at t = 5 s)"
+    assert rows[1].results == {} and rows[2].results == {}
+
+
+def test_statistics_of_a_ramp():
+    [row] = _fake_rows([{"a": 2.0}])
+    # y = 2 t on [0, 10]: exact values, the trapezoidal integral of a line is exact (100).
+    assert row.results == {"y:initial": 0.0, "y:final": 20.0, "y:min": 0.0, "y:max": 20.0, "y:integral": 100.0}
+
+
+def test_backend_failure_and_early_stop_are_failed_rows():
+    rows = _fake_rows([{"a": -1.0}, {"a": 1.0, "stop": 5.0}, {"a": 1.0}])
+    assert rows[0].error == "negative a = -1.0"
+    assert rows[1].error.startswith("simulation stopped early at t = 5 s")
+    assert rows[2].ok
+
+
+def test_fake_parallel_rows_equal_serial_rows():
+    cases = [{"a": float(a)} for a in (-2, -1, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9)] + [{"a": 1.0, "bad": math.inf}]
+    assert _fake_rows(cases, workers=2) == _fake_rows(cases, workers=1)
+
+
+def test_csv_round_trip_keeps_every_digit(tmp_path):
+    rows = _fake_rows([{"a": 1.0 / 3.0}, {"a": -1.0}])
+    path = write_csv(rows, ["a"], ["y"], tmp_path / "rows.csv")
+    lines = read_csv(path)
+    assert float(lines[0]["y:final"]) == rows[0].results["y:final"]
+    assert float(lines[0]["a"]) == 1.0 / 3.0
+    assert lines[1]["status"] == FAILED and lines[1]["y:final"] == ""
+
+
+def test_grid_is_the_cartesian_product_first_name_slowest():
+    assert grid_cases({"a": [1, 2], "b": [10, 20, 30]}) == [
+        {"a": 1.0, "b": 10.0}, {"a": 1.0, "b": 20.0}, {"a": 1.0, "b": 30.0},
+        {"a": 2.0, "b": 10.0}, {"a": 2.0, "b": 20.0}, {"a": 2.0, "b": 30.0},
+    ]
+
+
+def test_random_cases_are_reproducible_and_inside_the_ranges():
+    first = random_cases(500, ROBUSTNESS_RANGES, seed=3)
+    assert first == random_cases(500, ROBUSTNESS_RANGES, seed=3)
+    assert first != random_cases(500, ROBUSTNESS_RANGES, seed=4)
+    for name, (low, high) in ROBUSTNESS_RANGES.items():
+        values = [c[name] for c in first]
+        assert low <= min(values) and max(values) <= high
+        # 500 uniform draws cover most of the range (P(miss 10 % at one end) = 0.9^500).
+        assert min(values) < low + 0.1 * (high - low) and max(values) > high - 0.1 * (high - low)
+
+
+def test_spec_from_json_layout():
+    spec = spec_from_dict({"model": "OpenLoopPlant", "stop_time": 100, "output_interval": 10,
+                           "grid": {"dam.A": [1e5, 2e5]}, "fixed": {"source.Q_fixed": 300}})
+    assert spec.qualified_model == OPEN_LOOP
+    assert spec.cases == ({"source.Q_fixed": 300.0, "dam.A": 1e5}, {"source.Q_fixed": 300.0, "dam.A": 2e5})
+    with pytest.raises(ValueError, match="exactly one of"):
+        spec_from_dict({"model": "OpenLoopPlant", "stop_time": 100, "output_interval": 10})
+
+
+def test_missing_fmu_is_a_setup_error_not_rows(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no FMU"):
+        run_sweep(_spec([{}]), fmu_dir=tmp_path)
