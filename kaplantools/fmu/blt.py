@@ -61,8 +61,8 @@ class CausalModel:
         if not hasattr(self, "_names"):
             system = self.reduced.system
             names: dict[str, ca.MX] = {system.time.name(): self.t}
-            for k, i in enumerate(system.u_sym):
-                names[system.u_sym[i].name()] = self.u[k]
+            for k, (_, sym, _, _) in enumerate(system.input_symbols()):
+                names[sym.name()] = self.u[k]
             for k, i in enumerate(system.p_sym):
                 names[system.p_sym[i].name()] = self.p[k]
             for n, v in self.values.items():
@@ -147,11 +147,12 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
 
     t = ca.MX.sym("t")
     x = ca.MX.sym("x", len(reduced.states))
-    u = ca.MX.sym("u", len(system.u_sym))
+    inputs = system.input_symbols()
+    u = ca.MX.sym("u", len(inputs))
     p = ca.MX.sym("p", len(system.p_sym))
     known: dict[str, ca.MX] = {system.time.name(): t}
-    for k, i in enumerate(system.u_sym):
-        known[system.u_sym[i].name()] = u[k]
+    for k, (_, sym, _, _) in enumerate(inputs):
+        known[sym.name()] = u[k]
     for k, i in enumerate(system.p_sym):
         known[system.p_sym[i].name()] = p[k]
     values: dict[Node, ca.MX] = {}

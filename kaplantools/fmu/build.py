@@ -18,17 +18,22 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
+import casadi as ca
+
 from ..paths import DEFAULT_FMU_DIR, LIBRARY_PACKAGE
-from .blt import causalize
+import numpy as np
+
+from .blt import CausalModel, causalize
 from .codegen import write_sources
 from .dae import FlatDae, load_dae
 from .errors import FmuBuildError
 from .examples import list_examples, short_name
-from .index_reduction import reduce_index
+from .index_reduction import ReducedSystem, reduce_index
+from .initialization import initial_state_function
 from .layout import make_layout
 from .model_description import model_description_xml
 from .omc import build_with_omc, omc_available
-from .system import build_system
+from .system import Node, build_system
 
 TOOLS = ("auto", "omc", "rumoca")
 
@@ -73,7 +78,7 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
     reduced = reduce_index(system)
     guess = _unknown_guess(reduced)
     causal = causalize(reduced, guess)
-    layout = make_layout(causal, dae.model)
+    layout = make_layout(causal, dae.model, _default_initial_states(causal))
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"fmu_{identifier}_") as tmp:
         work = Path(tmp)
@@ -110,10 +115,17 @@ def build_timed(model_name: str, out_dir: Path, library: Path = LIBRARY_PACKAGE)
     return BuildReport(model_name, fmu, time.perf_counter() - t0)
 
 
-def _unknown_guess(reduced) -> dict:
-    """Start values of the unknowns, used as Newton start points for non-linear blocks."""
-    import casadi as ca
+def _default_initial_states(causal: CausalModel) -> list[float]:
+    system = causal.reduced.system
+    layout0 = make_layout(causal, system.dae.model)
+    u0 = [v.start or 0.0 for v in layout0.variables if v.causality == "input"]
+    p0 = [p.default for p in system.parameters]
+    f = initial_state_function(causal, "x0_default")
+    return [float(v) for v in np.array(f(0.0, u0, p0)).ravel()]
 
+
+def _unknown_guess(reduced: ReducedSystem) -> dict[Node, float]:
+    """Start values of the unknowns, used as Newton start points for non-linear blocks."""
     system = reduced.system
     syms = list(system.p_sym.values())
     vals = [p.default for p in system.parameters]

@@ -3,7 +3,7 @@
 Generated functions (prefixed with the model identifier):
 
 * ``<id>_param(p_independent) -> p_all`` -- dependent parameter bindings
-* ``<id>_start(p_all) -> x0`` -- state start values (may depend on parameters)
+* ``<id>_start(t, u, p_all) -> x0`` -- initial states from start/fixed attributes
 * ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
 """
@@ -16,7 +16,7 @@ from pathlib import Path
 import casadi as ca
 
 from .blt import CausalModel
-from .dae import NumberPart
+from .initialization import initial_state_function
 from .layout import FmuLayout
 
 WRAPPER_TEMPLATE = Path(__file__).with_name("wrapper.c")
@@ -36,16 +36,7 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     p_exprs = ca.vertcat(*[p.expression for p in system.parameters]) if system.parameters else ca.SX(0, 1)
     f_param = ca.Function(f"{prefix}_param", [p_ind], [p_exprs], ["p_ind"], ["p"])
 
-    p_all = ca.vertcat(*p_all_syms) if p_all_syms else ca.SX(0, 1)
-    starts = []
-    for s in model.reduced.states:
-        e = system.start[s[0]] if s[1] == 0 else ca.SX(0.0)
-        rest = [v for v in ca.symvar(e) if not any(v.name() == q.name() for q in p_all_syms)]
-        if rest:
-            e = ca.substitute([e], rest, [0.0] * len(rest))[0]
-        starts.append(e)
-    x0 = ca.vertcat(*starts) if starts else ca.SX(0, 1)
-    f_start = ca.Function(f"{prefix}_start", [p_all], [x0], ["p"], ["x0"])
+    f_start = initial_state_function(model, f"{prefix}_start")
 
     others = ca.vertcat(*[model.values[n] for n in layout.other_nodes]) if layout.other_nodes else ca.MX(0, 1)
     ins = [model.t, model.x, model.u, model.p]
@@ -60,7 +51,19 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
         ["t", "x", "u", "p"],
         ["failed", "values"],
     )
-    return [f_param, f_start, f_eval, f_assert]
+    # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
+    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert)]
+
+
+def _dense(f: ca.Function) -> ca.Function:
+    if all(f.sparsity_out(i).is_dense() for i in range(f.n_out())) and all(
+        f.sparsity_in(i).is_dense() for i in range(f.n_in())
+    ):
+        return f
+    ins = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i)) for i in range(f.n_in())]
+    outs = f(*ins)
+    outs = [outs] if isinstance(outs, ca.MX) else list(outs)
+    return ca.Function(f.name(), ins, [ca.densify(o) for o in outs], f.name_in(), f.name_out())
 
 
 def _c_string(text: str) -> str:

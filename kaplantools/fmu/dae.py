@@ -275,7 +275,7 @@ class ExpressionTranslator:
         if kind == "not":
             return ca.logic_not(self.condition(arg))
         if kind in ("and", "or"):
-            parts = [self.condition(i) for i in arg]
+            parts = [self.condition(i) for i in (arg.values() if isinstance(arg, dict) else arg)]
             out = parts[0]
             for p in parts[1:]:
                 out = ca.logic_and(out, p) if kind == "and" else ca.logic_or(out, p)
@@ -289,6 +289,7 @@ class ExpressionTranslator:
             (ltype, value), = body.items()
             if ltype == "string":
                 raise UnsupportedModelError(f"{self.dae.model}: string value outside an assert message")
+            # Enumeration literals arrive as their ordinal, like Modelica's Integer(e).
             return float(value)
         if kind == "coordinate":
             if body == "time":
@@ -362,10 +363,11 @@ class ExpressionTranslator:
         (kind, body), = self.dae.nodes[node].items()
         if kind == "literal":
             (ltype, _), = body.items()
-            return {"integer": "integer", "boolean": "boolean"}.get(ltype, "real")
+            return {"integer": "integer", "enumeration": "integer", "boolean": "boolean"}.get(ltype, "real")
         if kind == "coordinate" and body != "time":
             (_, index), = body.items()
-            return {"integer": "integer", "boolean": "boolean"}.get(self.dae.variables[index].value_type, "real")
+            vtype = self.dae.variables[index].value_type
+            return {"integer": "integer", "enumeration": "integer", "boolean": "boolean"}.get(vtype, "real")
         if kind == "binary" and body["operator"] in _BOOLEAN_OPERATORS:
             return "boolean"
         if kind == "unary" and body["operator"] == "not":

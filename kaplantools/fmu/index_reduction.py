@@ -8,8 +8,8 @@ algebraic unknowns ("dummy derivatives") as there are differentiated
 equations, choosing columns that keep the Jacobian of the differentiated
 equations non-singular.  The remaining derivatives define the states.
 
-State selection is static: the column choice is checked numerically at the
-start point, and variables with ``fixed=true`` start values (or
+State selection is static: the column choice uses the generic rank of the
+Jacobian's sparsity pattern, and variables with ``fixed=true`` start values (or
 ``stateSelect`` prefer/always) are kept as states when a choice exists, so
 the given initial conditions can be used directly.
 """
@@ -53,7 +53,6 @@ class _Pantelides:
         self.diff_eq: dict[int, int] = {}  # B
         self.origin: dict[int, int] = {}  # inverse of B
         self.assign: dict[Node, int] = {}
-        self._input_syms = list(system.u_sym.values())
 
     def _incidence(self, eq: ca.SX) -> set[Node]:
         names = {s.name() for s in ca.symvar(eq)}
@@ -113,14 +112,19 @@ class _Pantelides:
 
     def _differentiate(self, l: int) -> None:
         eq = self.equations[l]
-        if self._input_syms and ca.depends_on(eq, ca.vertcat(*self._input_syms)):
-            raise UnsupportedModelError(
-                f"{self.system.dae.model}: index reduction would need the time derivative of a top-level input"
-            )
         inc = sorted(self.incidence[l])
         v = ca.vertcat(*[self.system.node_sym[n] for n in inc])
         dv = ca.vertcat(*[self.system.node_sym[self._add_derivative(n)] for n in inc])
         d = ca.jtimes(eq, v, dv) + ca.jacobian(eq, self.system.time)
+        for index, u in self.system.u_sym.items():
+            # A differentiated equation that reads an input needs der(input): the
+            # FMU then gets it as an extra input (0 by default: piecewise-constant inputs).
+            if ca.depends_on(eq, u):
+                d = d + ca.jacobian(eq, u) * self.system.input_derivative(index)
+        if self.system.u_der_sym and ca.depends_on(eq, ca.vertcat(*self.system.u_der_sym.values())):
+            raise UnsupportedModelError(
+                f"{self.system.dae.model}: index reduction would need a second time derivative of a top-level input"
+            )
         d = ca.simplify(d) if d.nnz() < 200 else d
         self.equations.append(d)
         new = len(self.equations) - 1
@@ -161,9 +165,8 @@ def _select_dummies(pan: _Pantelides) -> set[Node]:
     dummies: set[Node] = set()
     level_eqs = [e for e in range(len(pan.equations)) if e not in pan.diff_eq and e in pan.origin]
     candidates = [n for n in system.node_sym if pan.highest(n) and n[1] > 0]
-    point = _start_point(system)
     while level_eqs:
-        chosen = _choose_columns(pan, level_eqs, candidates, point)
+        chosen = _choose_columns(pan, level_eqs, candidates)
         dummies.update(chosen)
         level_eqs = [pan.origin[e] for e in level_eqs if pan.origin[e] in pan.origin]
         candidates = [(n[0], n[1] - 1) for n in chosen if n[1] > 1]
@@ -171,25 +174,34 @@ def _select_dummies(pan: _Pantelides) -> set[Node]:
 
 
 def _dummy_priority(system: EquationSystem, node: Node) -> tuple:
-    """Lower sorts first = preferred as a dummy derivative (i.e. its integral is not a state)."""
+    """Lower sorts first = preferred as a dummy derivative.
+
+    Making ``node`` a dummy means its integral ``(i, k-1)`` is not a state.
+    Keep as states, in this order: stateSelect prefer/always, variables whose
+    start value is fixed (their initial condition is then given directly),
+    variables the model itself differentiates, and low derivative orders.
+    """
     var = system.dae.variables[node[0]]
     rank = _STATE_SELECT_RANK.get(var.state_select.lower(), 2)
-    return (rank, bool(var.fixed), var.role == "state", -node[0])
+    integral_is_base = node[1] == 1
+    return (rank, integral_is_base and bool(var.fixed), integral_is_base and var.role == "state", -node[1], -node[0])
 
 
-def _choose_columns(pan: _Pantelides, eqs: list[int], candidates: list[Node], point: dict[str, float]) -> list[Node]:
+def _choose_columns(pan: _Pantelides, eqs: list[int], candidates: list[Node]) -> list[Node]:
     system = pan.system
     cols = sorted({n for e in eqs for n in pan.incidence[e] if n in set(candidates)}, key=lambda n: _dummy_priority(system, n))
     if len(cols) < len(eqs):
         raise StructuralError(f"{system.dae.model}: dummy-derivative selection found too few candidate derivatives")
     f = ca.vertcat(*[pan.equations[e] for e in eqs])
     jac = ca.jacobian(f, ca.vertcat(*[system.node_sym[n] for n in cols]))
-    syms = ca.symvar(jac)
-    values = [point.get(s.name(), 0.0) for s in syms]
-    num = np.array(ca.evalf(ca.substitute(jac, ca.vertcat(*syms), ca.DM(values)))) if syms else np.array(ca.evalf(jac))
-    structural = np.array(ca.DM(jac.sparsity(), 1))
-    if not np.all(np.isfinite(num)):
-        num = structural
+    # Generic (structural) rank: the start point is no good for a numeric test
+    # because algebraic variables mostly start at 0, which zeroes coefficients
+    # such as the runner factor in Q = k*w.  Random entries on the sparsity
+    # pattern are non-singular exactly when a structural choice exists (with
+    # probability one); entries that are identically constant keep their value.
+    rng = np.random.default_rng(12345)
+    pattern = np.array(ca.DM(jac.sparsity(), 1)) != 0
+    num = np.where(pattern, rng.uniform(0.5, 2.0, pattern.shape) * rng.choice([-1.0, 1.0], pattern.shape), 0.0)
     chosen: list[int] = []
     for k in range(len(cols)):
         trial = chosen + [k]
@@ -203,28 +215,3 @@ def _choose_columns(pan: _Pantelides, eqs: list[int], candidates: list[Node], po
             + ", ".join(node_name(system.dae, n) for n in cols)
         )
     return [cols[k] for k in chosen]
-
-
-def _start_point(system: EquationSystem) -> dict[str, float]:
-    """Numeric values of every symbol at the start: start attributes, default parameters."""
-    ind_syms = [system.p_sym[p.variable.index] for p in system.parameters]
-    ind_vals = [p.default for p in system.parameters]
-    point: dict[str, float] = {system.time.name(): 0.0}
-    for p in system.parameters:
-        point[p.variable.name] = p.default
-    for index, u in system.u_sym.items():
-        point[u.name()] = _eval(system.start.get(index, ca.SX(0.0)), ind_syms, ind_vals)
-    for (index, order), s in system.node_sym.items():
-        if order == 0:
-            point[s.name()] = _eval(system.start[index], ind_syms, ind_vals)
-    return point
-
-
-def _eval(expr: ca.SX, syms: list[ca.SX], vals: list[float]) -> float:
-    if syms:
-        expr = ca.substitute([expr], syms, vals)[0]
-    # Remaining references (e.g. start values bound to other variables) default to 0.
-    rest = ca.symvar(expr)
-    if rest:
-        expr = ca.substitute([expr], rest, [0.0] * len(rest))[0]
-    return float(ca.evalf(expr))

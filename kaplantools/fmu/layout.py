@@ -68,10 +68,12 @@ class FmuLayout:
         return {v.name: v for v in self.variables}
 
 
-_FMI_TYPE = {"real": "Real", "integer": "Integer", "boolean": "Boolean"}
+# Enumerations are exposed by ordinal; declaring the enumeration type itself is not needed for simulation.
+_FMI_TYPE = {"real": "Real", "integer": "Integer", "boolean": "Boolean", "enumeration": "Integer"}
 
 
-def make_layout(model: CausalModel, model_name: str) -> FmuLayout:
+def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = None) -> FmuLayout:
+    """``x0``: the initial states at the default parameters, used as the states' start attributes."""
     reduced = model.reduced
     system = reduced.system
     dae = system.dae
@@ -93,7 +95,10 @@ def make_layout(model: CausalModel, model_name: str) -> FmuLayout:
 
     for k, s in enumerate(reduced.states):
         unit, desc = meta(s[0])
-        start = evaluate(system.start[s[0]]) if s[1] == 0 else 0.0
+        if x0 is not None:
+            start = float(x0[k])
+        else:
+            start = evaluate(system.start[s[0]]) if s[1] == 0 else 0.0
         variables.append(ScalarVariable(k, node_name(dae, s), "Real", "local", "continuous", "exact", start, unit, desc))
     state_set = set(reduced.states)
     nx = len(reduced.states)
@@ -104,11 +109,13 @@ def make_layout(model: CausalModel, model_name: str) -> FmuLayout:
         unit = _derivative_unit(dae.variables[s[0]].unit, d[1])
         variables.append(ScalarVariable(nx + k, node_name(dae, d), "Real", "local", "continuous", "calculated", None, unit, None, derivative_of=k))
     vr = 2 * nx
-    for index in system.u_sym:
-        var = dae.variables[index]
-        variables.append(ScalarVariable(vr, var.name, _FMI_TYPE.get(var.value_type, "Real"), "input",
+    for name, _, var, order in system.input_symbols():
+        start = evaluate(system.start[var.index]) if order == 0 else 0.0
+        unit = var.unit if order == 0 else _derivative_unit(var.unit, order)
+        desc = var.description if order == 0 else f"time derivative of {var.name} (0: piecewise-constant input)"
+        variables.append(ScalarVariable(vr, name, _FMI_TYPE.get(var.value_type, "Real"), "input",
                                         "continuous" if var.value_type == "real" else "discrete", None,
-                                        evaluate(system.start[index]), var.unit, var.description))
+                                        start, unit, desc))
         vr += 1
     independent: list[int] = []
     for k, info in enumerate(system.parameters):
@@ -139,7 +146,7 @@ def make_layout(model: CausalModel, model_name: str) -> FmuLayout:
         model_name=model_name,
         variables=variables,
         n_states=nx,
-        n_inputs=len(system.u_sym),
+        n_inputs=len(system.input_symbols()),
         n_parameters=len(system.parameters),
         n_other=len(others),
         independent=independent,

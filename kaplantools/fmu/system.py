@@ -56,12 +56,26 @@ class EquationSystem:
     node_sym: dict[Node, ca.SX]
     equations: list[ca.SX]
     asserts: list[AssertInfo]
-    # Start value of every order-0 node as an expression of the parameter symbols.
+    # Start value of every order-0 node and input as an expression of the parameter symbols.
     start: dict[int, ca.SX] = field(default_factory=dict)
+    # Time derivatives of top-level inputs that index reduction needed; they
+    # become extra FMU inputs named der(u).
+    u_der_sym: dict[int, ca.SX] = field(default_factory=dict)
 
     @property
     def inputs(self) -> list[Variable]:
         return [self.dae.variables[i] for i in self.u_sym]
+
+    def input_symbols(self) -> list[tuple[str, ca.SX, Variable, int]]:
+        """(FMI name, symbol, variable, derivative order) of every FMU input, in order."""
+        out = [(self.dae.variables[i].name, s, self.dae.variables[i], 0) for i, s in self.u_sym.items()]
+        out += [(f"der({self.dae.variables[i].name})", s, self.dae.variables[i], 1) for i, s in self.u_der_sym.items()]
+        return out
+
+    def input_derivative(self, index: int) -> ca.SX:
+        if index not in self.u_der_sym:
+            self.u_der_sym[index] = ca.SX.sym(f"der({self.dae.variables[index].name})")
+        return self.u_der_sym[index]
 
     def all_parameter_symbols(self) -> ca.SX:
         return ca.vertcat(*self.p_sym.values()) if self.p_sym else ca.SX(0, 1)

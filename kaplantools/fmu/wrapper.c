@@ -109,9 +109,9 @@ static fmi2Status update_parameters(Instance *c) {
     if (call_fn(c, FN_PARAM, in, 1, out, 1)) return fmi2Error;
     if (c->mode == MODE_INSTANTIATED || c->mode == MODE_INIT) {
         double x0[N_STATES > 0 ? N_STATES : 1];
-        const double *in2[1] = {&c->v[OFF_PARAM]};
+        const double *in2[3] = {&c->time, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
         double *out2[1] = {x0};
-        if (call_fn(c, FN_START, in2, 1, out2, 1)) return fmi2Error;
+        if (call_fn(c, FN_START, in2, 3, out2, 1)) return fmi2Error;
         for (int k = 0; k < N_STATES; k++)
             if (!c->state_given[k]) c->v[k] = x0[k];
     }
