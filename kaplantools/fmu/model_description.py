@@ -7,7 +7,8 @@ from datetime import datetime, timezone
 from .layout import FmuLayout, ScalarVariable
 
 LOG_CATEGORIES = {
-    "logStatusError": "Errors, including failed model assertions",
+    "logStatusError": "Errors of the FMI interface",
+    "logAssert": "Failed Modelica assertions (error level) and assertion warnings",
     "logAll": "All messages",
 }
 

@@ -175,10 +175,10 @@ static fmi2Status check_asserts(Instance *c) {
             used = strlen(msg);
         }
         if (ASSERT_IS_WARNING[a]) {
-            log_message(c, fmi2Warning, "logAll", msg);
+            log_message(c, fmi2Warning, "logAssert", msg);
             if (status < fmi2Warning) status = fmi2Warning;
         } else {
-            log_message(c, fmi2Error, "logStatusError", msg);
+            log_message(c, fmi2Error, "logAssert", msg);
             status = fmi2Error;
         }
     }
