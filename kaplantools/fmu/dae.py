@@ -212,6 +212,14 @@ def load_dae(library: Path, model: str) -> FlatDae:
     return FlatDae.from_dict(compiled.to_dict("dae"), model)
 
 
+def load_dae_source(source: str, model: str) -> FlatDae:
+    """Flatten ``model`` from Modelica source text (used for small self-contained models)."""
+    import rumoca
+
+    compiled = rumoca.Session().loads(source, model=model)
+    return FlatDae.from_dict(compiled.to_dict("dae"), model)
+
+
 def _refuse_unsupported(storage: Mapping[str, Any], model: str) -> None:
     if storage.get("initialization_equation_operations"):
         raise UnsupportedModelError(

@@ -1,0 +1,160 @@
+"""Index reduction, causalisation and initialisation of the FMU route on small models.
+
+Each expected value is derived in the test from the model's equations.
+"""
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from kaplantools.fmu.blt import causalize
+from kaplantools.fmu.dae import load_dae_source
+from kaplantools.fmu.errors import StructuralError, UnsupportedModelError
+from kaplantools.fmu.index_reduction import reduce_index
+from kaplantools.fmu.initialization import initial_state_function
+from kaplantools.fmu.system import build_system, node_name
+
+# Two rigidly coupled masses, written as a user would connect them: each mass
+# has its own position state and the coupling is a position constraint
+# (index 3).  Newton: (m1 + m2)*a = F(t).
+TWO_MASSES = """
+model TwoMasses
+  parameter Real m1 = 2, m2 = 3;
+  Real x1(start = 0.5, fixed = true);
+  Real v1(start = 0, fixed = true);
+  Real x2;
+  Real v2;
+  Real f "coupling force";
+equation
+  v1 = der(x1);
+  m1*der(v1) = f + 10*sin(time);
+  v2 = der(x2);
+  m2*der(v2) = -f;
+  x1 = x2;
+end TwoMasses;
+"""
+
+# The plant's index-2 structure in miniature: a water column (flow Q) drives a
+# runner rigidly tied to it (w = Q/k), the runner's inertia J and friction.
+WATER_RUNNER = """
+model WaterRunner
+  parameter Real L = 2, J = 3, k = 0.5, c = 0.1, p0 = 4;
+  Real Q(start = 1, fixed = true);
+  Real w(start = 7);
+  Real M;
+  Real phi(start = 0, fixed = true);
+equation
+  L*der(Q) = p0 - c*Q*abs(Q) - M/k;
+  w = Q/k;
+  J*der(w) = M - c*w;
+  der(phi) = w;
+end WaterRunner;
+"""
+
+# y + y^3 = x is an algebraic loop that is not linear in y.
+NONLINEAR_LOOP = """
+model NonlinearLoop
+  Real x(start = 2, fixed = true);
+  Real y(start = 1);
+equation
+  y + y^3 = x;
+  der(x) = -y;
+end NonlinearLoop;
+"""
+
+# The level h is fixed but the state is the mass m = rho*A*h.
+MASS_STATE = """
+model MassState
+  parameter Real rho = 1000, A = 4, h0 = 3, q = 2;
+  Real m;
+  Real h(start = h0, fixed = true);
+equation
+  m = rho*A*h;
+  der(m) = rho*(q - 0.5*h);
+end MassState;
+"""
+
+
+def _causal(source: str, model: str):
+    system = build_system(load_dae_source(source, model))
+    reduced = reduce_index(system)
+    return system, reduced, causalize(reduced)
+
+
+def _defaults(system) -> list[float]:
+    return [p.default for p in system.parameters]
+
+
+def _eval(causal, t: float, x: list[float], p: list[float]) -> dict[str, float]:
+    dae = causal.reduced.system.dae
+    nodes = list(causal.values)
+    f = ca.Function("f", [causal.t, causal.x, causal.u, causal.p], [ca.vertcat(*[causal.values[n] for n in nodes])])
+    vals = np.array(f(t, x, [], p)).ravel()
+    return {node_name(dae, n): float(v) for n, v in zip(nodes, vals)}
+
+
+def test_index3_two_masses_keeps_fixed_states_and_obeys_newton() -> None:
+    system, reduced, causal = _causal(TWO_MASSES, "TwoMasses")
+    dae = system.dae
+    states = {node_name(dae, n) for n in reduced.states}
+    # x1, v1 carry the fixed start values, so they are the states kept.
+    assert states == {"x1", "v1"}
+    t, x1, v1 = 0.7, 0.5, 0.3
+    vals = _eval(causal, t, [x1, v1], _defaults(system))
+    accel = 10 * math.sin(t) / (2 + 3)
+    assert vals["der(v1)"] == pytest.approx(accel, rel=1e-12)
+    assert vals["der(v2)"] == pytest.approx(accel, rel=1e-12)
+    assert vals["x2"] == pytest.approx(x1, rel=1e-12)
+    assert vals["v2"] == pytest.approx(v1, rel=1e-12)
+    assert vals["f"] == pytest.approx(-3 * accel, rel=1e-12)
+
+
+def test_index2_water_runner_reduces_to_flow_and_angle_states() -> None:
+    system, reduced, causal = _causal(WATER_RUNNER, "WaterRunner")
+    dae = system.dae
+    assert {node_name(dae, n) for n in reduced.states} == {"Q", "phi"}
+    assert {node_name(dae, n) for n in reduced.dummies} == {"der(w)"}
+    L, J, k, c, p0 = 2, 3, 0.5, 0.1, 4
+    Q = 1.3
+    vals = _eval(causal, 0.0, [Q, 0.0], _defaults(system))
+    # Eliminating M and der(w) = der(Q)/k: (L + J/k^2) der(Q) = p0 - c Q|Q| - c Q/k^2.
+    dQ = (p0 - c * Q * abs(Q) - c * Q / k**2) / (L + J / k**2)
+    assert vals["der(Q)"] == pytest.approx(dQ, rel=1e-12)
+    assert vals["w"] == pytest.approx(Q / k, rel=1e-12)
+    assert vals["der(phi)"] == pytest.approx(Q / k, rel=1e-12)
+
+
+def test_nonlinear_loop_is_solved_by_newton() -> None:
+    system, reduced, causal = _causal(NONLINEAR_LOOP, "NonlinearLoop")
+    assert any(not b.linear for b in causal.blocks)
+    vals = _eval(causal, 0.0, [2.0], [])
+    # y + y^3 = 2 has the real root y = 1.
+    assert vals["y"] == pytest.approx(1.0, abs=1e-10)
+    vals = _eval(causal, 0.0, [10.0], [])
+    assert vals["y"] == pytest.approx(2.0, abs=1e-10)  # 2 + 8 = 10
+
+
+def test_fixed_algebraic_start_determines_the_state() -> None:
+    system, reduced, causal = _causal(MASS_STATE, "MassState")
+    assert [node_name(system.dae, n) for n in reduced.states] == ["m"]
+    f = initial_state_function(causal, "x0")
+    p = {p.variable.name: p.default for p in system.parameters}
+    x0 = float(f(0.0, [], _defaults(system)))
+    assert x0 == pytest.approx(p["rho"] * p["A"] * p["h0"], rel=1e-12)
+
+
+def test_unbalanced_or_unsupported_models_are_refused() -> None:
+    with pytest.raises(UnsupportedModelError, match="initial equations"):
+        load_dae_source("model I Real x; initial equation x = 2; equation der(x) = -x; end I;", "I")
+    with pytest.raises(UnsupportedModelError, match="when"):
+        load_dae_source(
+            "model W Real x(start=1, fixed=true); equation der(x) = -x; when x < 0.5 then reinit(x, 1); end when; end W;",
+            "W",
+        )
+    # Structurally singular: y appears in no equation that can determine it.
+    src = "model S Real x(start=1, fixed=true); Real y; equation der(x) = -x; x = 2*x + 0*y; end S;"
+    with pytest.raises(StructuralError):
+        reduce_index(build_system(load_dae_source(src, "S")))
