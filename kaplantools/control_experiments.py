@@ -5,22 +5,19 @@ as a first-order model, the PI controller is designed on it, and
 :mod:`KaplanHydro.Examples.DamLevelControl` is run closed loop with the
 designed and the thesis's tunings, with and without anti-windup.
 
-Every run goes through :func:`simulate`, the one place that chooses the
-simulator (today the native rumoca simulator).
+Every run goes through :func:`kaplantools.control_simulation.simulate`; the
+``backend`` argument chooses between the FMU and the native rumoca simulator.
 """
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
 
 import numpy as np
-import rumoca
 
+from kaplantools.control_simulation import Backend, simulate
 from kaplantools.identification import FirstOrderModel, Linearisation, identify_first_order, linearise_level_response
-from kaplantools.native import NativeResult, NativeSimulationError, simulate_native
-from kaplantools.paths import LIBRARY_DIR
 
 GATE_STEP_MODEL = "KaplanHydro.Examples.GateStepResponse"
 DAM_LEVEL_MODEL = "KaplanHydro.Examples.DamLevelControl"
@@ -34,56 +31,6 @@ class AntiWindup(Enum):
     CONDITIONAL_INTEGRATION = "ConditionalIntegration"
 
 
-def simulate(
-    model: str,
-    stop_time: float,
-    interval: float,
-    params: Mapping[str, float] | None = None,
-    outputs: Sequence[str] | None = None,
-    modifiers: Mapping[str, str] | None = None,
-) -> NativeResult:
-    """Simulate a library class; the single switch point between simulators.
-
-    ``params`` are numeric (tunable) parameter overrides. ``modifiers`` are Modelica
-    modifications of structural parameters such as ``{"pi": "antiWindup=..."}``; the
-    native simulator cannot override those at run time, so the class is extended with
-    them in a wrapper model and compiled anew.
-    """
-    if not modifiers:
-        return simulate_native(model, stop_time, interval, params=params, outputs=outputs)
-    return _simulate_modified_native(model, stop_time, interval, params or {}, outputs, modifiers)
-
-
-def _simulate_modified_native(
-    model: str,
-    stop_time: float,
-    interval: float,
-    params: Mapping[str, float],
-    outputs: Sequence[str] | None,
-    modifiers: Mapping[str, str],
-) -> NativeResult:
-    if stop_time <= 0 or interval <= 0:
-        raise ValueError(f"{model}: stop_time ({stop_time}) and interval ({interval}) must be positive")
-    modification = ", ".join(f"{component}({mod})" for component, mod in modifiers.items())
-    wrapper = "Variant"
-    source = f"model {wrapper}\n  extends {model}({modification});\nend {wrapper};\n"
-    # A fresh session per compile: a session that has resolved the library refuses a second load.
-    compiled = rumoca.Session(roots=[str(LIBRARY_DIR)]).loads(source, model=wrapper)
-    try:
-        result = compiled.simulate(t=(0.0, stop_time), dt=interval, params=dict(params))
-    except rumoca.SimulationError as error:
-        raise NativeSimulationError(f"{model}({modification}): {error}") from error
-    names = list(outputs) if outputs is not None else list(result.names)
-    missing = [n for n in names if n not in result]
-    if missing:
-        raise KeyError(f"{model}: no variable(s) {missing} in the native result")
-    return NativeResult(
-        f"{model}({modification})",
-        np.asarray(result.time, dtype=float),
-        {n: np.asarray(result[n], dtype=float) for n in names},
-    )
-
-
 # --------------------------------------------------------------------------- identification
 
 
@@ -95,6 +42,7 @@ class StepIdentification:
     analytic: Linearisation
     delta_step: float
     t_step: float
+    backend: Backend
     time: np.ndarray = field(repr=False)
     delta: np.ndarray = field(repr=False)
     level: np.ndarray = field(repr=False)
@@ -117,6 +65,7 @@ def identify_gate_step(
     interval: float = 50.0,
     h_op: float = 6.0,
     delta_op: float = 1.247,
+    backend: Backend = Backend.FMU,
 ) -> StepIdentification:
     """Run GateStepResponse and identify k, tau of Delta h / Delta delta (thesis Figs 4.3-4.4)."""
     if stop_time - t_step < 5.0 * 20000.0:
@@ -128,6 +77,7 @@ def identify_gate_step(
         interval,
         params={"delta_step": delta_step, "t_step": t_step, "h_op": h_op, "delta_op": delta_op},
         outputs=["gate.delta", "dam.level"],
+        backend=backend,
     )
     identified = identify_first_order(result.time, result["gate.delta"], result["dam.level"], t_step)
     return StepIdentification(
@@ -135,6 +85,7 @@ def identify_gate_step(
         analytic=linearise_level_response(h_op, delta_op),
         delta_step=delta_step,
         t_step=t_step,
+        backend=backend,
         time=result.time,
         delta=result["gate.delta"],
         level=result["dam.level"],
@@ -170,6 +121,7 @@ class ClosedLoopRun:
     K: float
     Ti: float
     anti_windup: AntiWindup
+    backend: Backend
     metrics: LoopMetrics
     time: np.ndarray = field(repr=False)
     level: np.ndarray = field(repr=False)
@@ -237,6 +189,7 @@ def run_dam_level_control(
     h_set: float = 6.0,
     limits: tuple[float, float] = (0.43, 1.4),
     band: float = 0.01,
+    backend: Backend = Backend.FMU,
 ) -> ClosedLoopRun:
     """Run DamLevelControl with the PI (K, Ti) and the given anti-windup scheme."""
     if Ti <= 0:
@@ -249,6 +202,7 @@ def run_dam_level_control(
                 "pi.y_min": limits[0], "pi.y_max": limits[1]},
         outputs=["dam.level", "pi.y", "gate.delta"],
         modifiers={"pi": f"antiWindup=KaplanHydro.Types.AntiWindup.{anti_windup.value}"},
+        backend=backend,
     )
     metrics = loop_metrics(result.time, result["dam.level"], result["pi.y"], h_set, limits, band)
     return ClosedLoopRun(
@@ -256,6 +210,7 @@ def run_dam_level_control(
         K=K,
         Ti=Ti,
         anti_windup=anti_windup,
+        backend=backend,
         metrics=metrics,
         time=result.time,
         level=result["dam.level"],

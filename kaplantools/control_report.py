@@ -22,6 +22,7 @@ from kaplantools.control_design import (
     plot_sensitivities,
     save_figure,
 )
+from kaplantools.control_simulation import Backend
 from kaplantools.control_experiments import (
     AntiWindup,
     ClosedLoopRun,
@@ -57,6 +58,7 @@ class DesignStudy:
         """Plain numbers for JSON (inf becomes None)."""
         step = self.step
         return _finite({
+            "backend": step.backend.value,
             "identification": {
                 "model": "KaplanHydro.Examples.GateStepResponse",
                 "delta_step_rad": step.delta_step,
@@ -113,9 +115,10 @@ def run_design_study(
     phase_margin_deg: float = 60.0,
     delta_step: float = 0.1,
     stop_time: float = 400000.0,
+    backend: Backend = Backend.FMU,
 ) -> DesignStudy:
     """Identify, design and run the closed loop with the designed and the thesis's tunings."""
-    step = identify_gate_step(delta_step=delta_step)
+    step = identify_gate_step(delta_step=delta_step, backend=backend)
     design = design_pi_loop_shaping(step.identified.transfer_function(), omega_c, phase_margin_deg)
     analysis = analyse_loop(step.identified.transfer_function(), design.pi)
     thesis_G = control.tf([THESIS_NUMBERS["k"]], [THESIS_NUMBERS["tau"], 1.0])
@@ -132,7 +135,8 @@ def run_design_study(
         (tuned, AntiWindup.NONE, "thesis tuned K=0.00003, Ti=2 s, no anti-windup"),
     )
     runs = tuple(
-        run_dam_level_control(p.K, p.Ti, scheme, label=label, stop_time=stop_time, h_set=SETPOINT, limits=LIMITS)
+        run_dam_level_control(p.K, p.Ti, scheme, label=label, stop_time=stop_time, h_set=SETPOINT, limits=LIMITS,
+                              backend=backend)
         for p, scheme, label in cases
     )
     return DesignStudy(step=step, design=design, analysis=analysis, thesis_design=thesis_design, runs=runs)

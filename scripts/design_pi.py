@@ -18,6 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 from kaplantools.control_report import THESIS_NUMBERS, run_design_study, write_figures  # noqa: E402
+from kaplantools.control_simulation import Backend  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -26,12 +27,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--phase-margin", type=float, default=60.0, help="phase margin [deg] (thesis: 60)")
     parser.add_argument("--delta-step", type=float, default=0.1, help="gate-angle step [rad] (thesis: 0.1)")
     parser.add_argument("--stop-time", type=float, default=400000.0, help="closed-loop run length [s]")
+    parser.add_argument("--backend", choices=[b.value for b in Backend], default=Backend.FMU.value,
+                        help="simulator: FMU (built on first use, cached in build/fmus/control) or native rumoca")
     parser.add_argument("--json", action="store_true", help="print the numbers as JSON")
     parser.add_argument("--out", type=Path, default=None, help="directory for the figures (PNG)")
     args = parser.parse_args(argv)
 
     try:
-        study = run_design_study(args.omega_c, args.phase_margin, args.delta_step, args.stop_time)
+        study = run_design_study(args.omega_c, args.phase_margin, args.delta_step, args.stop_time,
+                                 Backend(args.backend))
     except ValueError as error:
         parser.error(str(error))
     numbers = study.to_dict()
@@ -44,6 +48,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
 
     ident, design = numbers["identification"], numbers["design"]
+    print(f"Simulator: {numbers['backend']}")
     print(f"Identified  k = {ident['identified']['k_m_per_rad']:.4f} m/rad, tau = {ident['identified']['tau_s']:.0f} s"
           f"  (step {args.delta_step:g} rad)")
     print(f"Analytic    k = {ident['analytic']['k_m_per_rad']:.4f} m/rad, tau = {ident['analytic']['tau_s']:.0f} s"

@@ -1,7 +1,7 @@
 """Closed dam-level loop (KaplanHydro.Examples.DamLevelControl) with the PI designed on the identified model.
 
-Runs use the native rumoca simulator through kaplantools.control_experiments.simulate;
-no FMU is used. The design follows thesis section 4.2.3: identify k, tau from the
+Every test runs twice: with FMUs (kaplantools.fmu, fmpy CVode) and with the native
+rumoca simulator; one test checks that both give the same trajectories. The design follows thesis section 4.2.3: identify k, tau from the
 0.1 rad gate step (Figs 4.3-4.4), then loop shaping with wc = 0.001 rad/s and
 phi_m = 60 deg. Requirements: level within +-1 cm of the 6 m setpoint, gate angle within
 the thesis limits [0.43, 1.4] rad, smaller overshoot after saturation with anti-windup.
@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from kaplantools.control_design import design_pi_loop_shaping
+from kaplantools.control_simulation import Backend
 from kaplantools.control_experiments import (
     AntiWindup,
     ClosedLoopRun,
@@ -27,18 +28,27 @@ BAND = 0.01  # +-1 cm
 STOP = 400000.0
 
 
-@pytest.fixture(scope="module")
-def designed_pi():
-    identified = identify_gate_step(delta_step=0.1).identified
+def designed_pi(backend: Backend):
+    identified = identify_gate_step(delta_step=0.1, backend=backend).identified
     return design_pi_loop_shaping(identified.transfer_function(), 0.001, 60.0).pi
 
 
-@pytest.fixture(scope="module")
-def runs(designed_pi) -> dict[AntiWindup, ClosedLoopRun]:
+def closed_loop_runs(backend: Backend) -> dict[AntiWindup, ClosedLoopRun]:
+    pi = designed_pi(backend)
     return {
-        scheme: run_dam_level_control(designed_pi.K, designed_pi.Ti, scheme, stop_time=STOP, limits=LIMITS)
+        scheme: run_dam_level_control(pi.K, pi.Ti, scheme, stop_time=STOP, limits=LIMITS, backend=backend)
         for scheme in AntiWindup
     }
+
+
+@pytest.fixture(scope="module")
+def all_runs() -> dict[Backend, dict[AntiWindup, ClosedLoopRun]]:
+    return {backend: closed_loop_runs(backend) for backend in Backend}
+
+
+@pytest.fixture(scope="module", params=list(Backend), ids=lambda b: b.value)
+def runs(request, all_runs) -> dict[AntiWindup, ClosedLoopRun]:
+    return all_runs[request.param]
 
 
 @pytest.mark.parametrize("scheme", list(AntiWindup))
@@ -69,6 +79,15 @@ def test_anti_windup_reduces_overshoot_after_saturation(runs, scheme: AntiWindup
     # Without anti-windup the wound-up integrator swings the gate to the opposite limit (thesis Fig. 4.6 peak).
     assert windup.delta_min == pytest.approx(LIMITS[0], abs=1e-9)
     assert protected.delta_min > LIMITS[0] + 0.1
+
+
+@pytest.mark.parametrize("scheme", list(AntiWindup))
+def test_fmu_and_native_runs_agree(all_runs, scheme: AntiWindup) -> None:
+    fmu, native = all_runs[Backend.FMU][scheme], all_runs[Backend.NATIVE][scheme]
+    assert fmu.K == pytest.approx(native.K, rel=1e-4)
+    level = np.interp(native.time, fmu.time, fmu.level)
+    assert np.max(np.abs(level - native.level)) < 1e-3
+    assert fmu.metrics.overshoot == pytest.approx(native.metrics.overshoot, abs=1e-3)
 
 
 def test_metrics_helpers() -> None:

@@ -1,7 +1,7 @@
 """First-order identification and analytic linearisation (kaplantools.identification).
 
-The model-based tests simulate KaplanHydro.Examples.GateStepResponse with the
-native rumoca simulator (kaplantools.control_experiments.simulate); no FMU is used.
+The model-based tests simulate KaplanHydro.Examples.GateStepResponse twice: as an FMU
+(kaplantools.fmu, fmpy CVode) and with the native rumoca simulator.
 """
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from kaplantools.control_experiments import identify_gate_step
+from kaplantools.control_simulation import Backend
 from kaplantools.identification import (
     PlantParameters,
     identify_first_order,
@@ -84,14 +85,19 @@ def test_operating_point_inflow() -> None:
     assert point.Q == pytest.approx(110.67, abs=0.005)
 
 
-@pytest.fixture(scope="module")
-def small_step():
-    return identify_gate_step(delta_step=0.01)
+@pytest.fixture(scope="module", params=list(Backend), ids=lambda b: b.value)
+def backend(request) -> Backend:
+    return request.param
 
 
 @pytest.fixture(scope="module")
-def thesis_step():
-    return identify_gate_step(delta_step=0.1)
+def small_step(backend: Backend):
+    return identify_gate_step(delta_step=0.01, backend=backend)
+
+
+@pytest.fixture(scope="module")
+def thesis_step(backend: Backend):
+    return identify_gate_step(delta_step=0.1, backend=backend)
 
 
 def test_model_starts_settled_at_the_operating_point(thesis_step) -> None:

@@ -1,4 +1,4 @@
-"""scripts/design_pi.py end to end (native rumoca runs, no FMU): JSON numbers and figures."""
+"""scripts/design_pi.py end to end with its default FMU back end: JSON numbers and figures."""
 from __future__ import annotations
 
 import json

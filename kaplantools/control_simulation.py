@@ -1,0 +1,162 @@
+"""Running the controller test benches, natively with rumoca or as FMUs.
+
+The controller's anti-windup scheme is an enumeration parameter, which both
+routes evaluate at compile time. A variant with other structural values is
+therefore compiled from a small wrapper model,
+``model Variant extends <model>(<modifiers>); end Variant;``, natively or into
+its own FMU.
+"""
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+
+import numpy as np
+import rumoca
+
+from kaplantools.paths import DEFAULT_FMU_DIR, LIBRARY_DIR
+
+#: Where FMUs of controller variants are cached (keyed by a digest of model, modifiers and library sources).
+CONTROL_FMU_DIR: Path = DEFAULT_FMU_DIR / "control"
+
+
+class Backend(Enum):
+    """Simulator of :func:`simulate`."""
+
+    NATIVE = "native"
+    """rumoca 0.10.2's own simulator."""
+    FMU = "fmu"
+    """FMI 2.0 Model Exchange FMU from kaplantools.fmu, run with fmpy (CVode)."""
+
+
+class ControlSimulationError(RuntimeError):
+    """A run stopped; the message names the model variant and carries the simulator's message."""
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Output grid and the requested trajectories."""
+
+    model: str
+    time: np.ndarray
+    values: Mapping[str, np.ndarray] = field(repr=False)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.values[name]
+        except KeyError:
+            raise KeyError(f"{self.model}: no variable {name!r} in the result") from None
+
+
+def variant_source(model: str, modifiers: Mapping[str, str], name: str = "Variant") -> str:
+    """Modelica text of a model extending ``model`` with component modifiers, e.g. ``{"pi": "antiWindup=..."}``."""
+    modification = ", ".join(f"{component}({mod})" for component, mod in modifiers.items())
+    extends = f"{model}({modification})" if modification else model
+    return f"model {name}\n  extends {extends};\nend {name};\n"
+
+
+def _compile(model: str, modifiers: Mapping[str, str], roots: Sequence[Path]) -> rumoca.Model:
+    # A fresh session per compile: a session that has resolved the library refuses a second load.
+    session = rumoca.Session(roots=[str(p) for p in (LIBRARY_DIR, *roots)])
+    return session.loads(variant_source(model, modifiers), model="Variant")
+
+
+def _digest(text: bytes, roots: Sequence[Path] = ()) -> str:
+    digest = hashlib.sha256(text)
+    for root in roots:
+        for path in sorted(Path(root).rglob("*.mo")):
+            digest.update(str(path.relative_to(root)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:10]
+
+
+def variant_fmu(
+    model: str,
+    modifiers: Mapping[str, str] | None = None,
+    roots: Sequence[Path] = (),
+    fmu_dir: Path = CONTROL_FMU_DIR,
+) -> Path:
+    """FMU of ``model`` with ``modifiers``, built once per state of the Modelica sources and reused.
+
+    The file name carries a digest of the variant and one of the sources, so an edit of the
+    library leads to a rebuild; the superseded FMU of the same variant is removed then.
+    """
+    from kaplantools.fmu.build import build_fmu_from_dae
+    from kaplantools.fmu.dae import FlatDae
+
+    mods = dict(modifiers or {})
+    source = variant_source(model, mods).encode()
+    variant = f"{model.rsplit('.', 1)[-1]}_{_digest(source)}"
+    fmu = Path(fmu_dir) / f"{variant}_{_digest(source, (LIBRARY_DIR, *roots))}.fmu"
+    if not fmu.is_file():
+        dae = FlatDae.from_dict(_compile(model, mods, roots).to_dict("dae"), model)
+        for stale in Path(fmu_dir).glob(f"{variant}_*.fmu"):
+            stale.unlink()
+        build_fmu_from_dae(dae, Path(fmu_dir), fmu.stem)
+    return fmu
+
+
+def simulate(
+    model: str,
+    stop_time: float,
+    interval: float,
+    params: Mapping[str, float] | None = None,
+    outputs: Sequence[str] = (),
+    modifiers: Mapping[str, str] | None = None,
+    backend: Backend = Backend.NATIVE,
+    rtol: float = 1e-8,
+    roots: Sequence[Path] = (),
+) -> SimulationResult:
+    """Simulate ``model`` (a library class, or a class found under ``roots``) from 0 to ``stop_time``.
+
+    ``params`` override tunable parameters at run time; ``modifiers`` set structural ones
+    (see the module documentation). ``rtol`` is the solver's relative tolerance; the
+    default is tighter than the examples' 1e-6 because the identification reads
+    millimetre level changes off a 6 m level.
+    """
+    if stop_time <= 0 or interval <= 0:
+        raise ValueError(f"{model}: stop_time ({stop_time}) and interval ({interval}) must be positive")
+    if not outputs:
+        raise ValueError(f"{model}: name the outputs to record")
+    mods = dict(modifiers or {})
+    label = variant_source(model, mods).splitlines()[1].strip().removeprefix("extends ").rstrip(";")
+    if backend is Backend.FMU:
+        return _simulate_fmu(variant_fmu(model, mods, roots), label, stop_time, interval, params or {}, outputs, rtol)
+    compiled = _compile(model, mods, roots)
+    try:
+        result = compiled.simulate(
+            t=(0.0, stop_time), dt=interval, params=dict(params or {}),
+            config=rumoca.SimConfig(rtol=rtol, atol=rtol),
+        )
+    except rumoca.SimulationError as error:
+        raise ControlSimulationError(f"{label}: {error}") from error
+    missing = [n for n in outputs if n not in result]
+    if missing:
+        raise KeyError(f"{label}: no variable(s) {missing} in the native result")
+    return SimulationResult(label, np.asarray(result.time, dtype=float),
+                            {n: np.asarray(result[n], dtype=float) for n in outputs})
+
+
+def _simulate_fmu(
+    fmu: Path,
+    label: str,
+    stop_time: float,
+    interval: float,
+    params: Mapping[str, float],
+    outputs: Sequence[str],
+    rtol: float,
+) -> SimulationResult:
+    import fmpy
+
+    try:
+        result = fmpy.simulate_fmu(
+            str(fmu), stop_time=stop_time, output_interval=interval, relative_tolerance=rtol,
+            start_values=dict(params), output=list(outputs),
+        )
+    except Exception as error:  # fmpy reports model asserts and solver failures as plain exceptions
+        raise ControlSimulationError(f"{label} (FMU {fmu.name}): {error}") from error
+    return SimulationResult(label, np.asarray(result["time"], dtype=float),
+                            {n: np.asarray(result[n], dtype=float) for n in outputs})
