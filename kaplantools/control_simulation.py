@@ -29,7 +29,7 @@ class Backend(Enum):
     NATIVE = "native"
     """rumoca 0.10.2's own simulator."""
     FMU = "fmu"
-    """FMI 2.0 Model Exchange FMU from kaplantools.fmu, run with fmpy (CVode)."""
+    """FMI 2.0 Model Exchange FMU from kaplantools.fmu.build, run by kaplantools.fmu.simulate (fmpy, CVode)."""
 
 
 class ControlSimulationError(RuntimeError):
@@ -149,14 +149,12 @@ def _simulate_fmu(
     outputs: Sequence[str],
     rtol: float,
 ) -> SimulationResult:
-    import fmpy
+    from kaplantools.fmu.errors import FmuSimulationError
+    from kaplantools.fmu.simulate import simulate_fmu
 
     try:
-        result = fmpy.simulate_fmu(
-            str(fmu), stop_time=stop_time, output_interval=interval, relative_tolerance=rtol,
-            start_values=dict(params), output=list(outputs),
-        )
-    except Exception as error:  # fmpy reports model asserts and solver failures as plain exceptions
+        result = simulate_fmu(fmu, stop_time, output_interval=interval, start_values=dict(params),
+                              outputs=list(outputs), rtol=rtol)
+    except FmuSimulationError as error:
         raise ControlSimulationError(f"{label} (FMU {fmu.name}): {error}") from error
-    return SimulationResult(label, np.asarray(result["time"], dtype=float),
-                            {n: np.asarray(result[n], dtype=float) for n in outputs})
+    return SimulationResult(label, result.time, {n: result[n] for n in outputs})
