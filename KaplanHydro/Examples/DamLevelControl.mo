@@ -52,7 +52,9 @@ A larger angle moves the vanes away from their optimum (&delta;<sub>0</sub> = 25
 raises the gate loss and so throttles the outflow: the level rises. The controller output
 is limited to [0.43, 1.4] rad as in the thesis (1.4 rad &asymp; 80&deg; end stop; 0.43 rad
 &asymp; 24&deg;, just below the optimum, which keeps the loop on the monotonic branch of the
-U-shaped loss curve 2 &minus; cos(&delta; &minus; &delta;<sub>0</sub>), where linear design applies).</p>
+U-shaped loss curve 2 &minus; cos(&delta; &minus; &delta;<sub>0</sub>), where linear design applies).
+The thesis rounds 80&deg; to 1.4 rad; the gate's end stop is exactly 80&deg; = 1.3963 rad, so
+while the controller output sits at 1.4 rad the gate clips it to 1.3963 rad.</p>
 <h4>Inflow</h4>
 <p>The thesis does not state the inflow of its closed-loop runs. It is chosen here, as in
 <a href=\"modelica://KaplanHydro.Examples.GateStepResponse\">GateStepResponse</a>, so that
@@ -80,5 +82,19 @@ belong to its own identified model 1.5/(1 + 13 400 s); its hand-tuned values
 K = 0.00003, Ti = 2 s (Figs 4.8&ndash;4.9) make an essentially integral-only controller
 with K/Ti = 1.5&middot;10<sup>&minus;5</sup> rad/(m&middot;s), tuned for that model's
 threefold larger gain. Both can be set on <code>pi</code>.</p>
+<h4>Results (h_start = 5.5 m, StopTime 400 000 s)</h4>
+<table border=\"1\" cellspacing=\"0\" cellpadding=\"2\">
+<tr><th>Controller</th><th>Anti-windup</th><th>Settled to &plusmn;1 cm after</th><th>Overshoot</th><th>Output range [rad]</th></tr>
+<tr><td>K = 36.9, Ti = 1554 s</td><td>BackCalculation</td><td>40 100 s</td><td>0.24 cm</td><td>1.210 &ndash; 1.4</td></tr>
+<tr><td>K = 36.9, Ti = 1554 s</td><td>ConditionalIntegration</td><td>40 100 s</td><td>0.10 cm</td><td>1.231 &ndash; 1.4</td></tr>
+<tr><td>K = 36.9, Ti = 1554 s</td><td>None</td><td>186 200 s</td><td>7.19 cm</td><td>0.43 &ndash; 1.4</td></tr>
+<tr><td>K = 7.4, Ti = 1467.7 s (thesis)</td><td>None</td><td>190 700 s</td><td>7.19 cm</td><td>0.43 &ndash; 1.4</td></tr>
+<tr><td>K = 0.00003, Ti = 2 s (thesis, tuned)</td><td>any</td><td>302 500 s</td><td>4.63 cm</td><td>1.247 &ndash; 1.369</td></tr>
+</table>
+<p>Without anti-windup the integral part winds up during the eleven saturated hours of the
+rise; the level then climbs to the top of the gate's range (6.07 m) and the unwinding
+integrator throws the gate to the opposite limit: the peak of thesis Fig. 4.6. The thesis's
+remedy, the slow tuned controller, never saturates but on this plant takes 3.5 days and still
+overshoots by 4.6 cm; anti-windup removes the peak while keeping the designed bandwidth.</p>
 </html>"));
 end DamLevelControl;

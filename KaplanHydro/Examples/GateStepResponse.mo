@@ -61,7 +61,10 @@ model, whose operating point (level 6.10 m, not 6 m, before the step) and parame
 not fully given. The controller design therefore uses the model identified from this
 library's plant, not the thesis's numbers.</p>
 <p>The response is slightly nonlinear: the gate loss grows with sin(&delta; &minus; &delta;<sub>0</sub>),
-so the 0.1 rad step gives a secant gain about 5 % above the tangent gain at 1.247 rad.
-For comparisons with the linearisation use a smaller <code>delta_step</code>.</p>
+so the 0.1 rad step gives a secant gain about 5 % above the tangent gain at 1.247 rad:
+the step response identifies k = 0.4736 m/rad, &tau; = 20 740 s (the thesis's reading rule:
+&tau; is the time to 63 % of the final change). For comparisons with the linearisation use a
+smaller <code>delta_step</code>; 0.01 rad gives k = 0.455 m/rad and &tau; = 20 620 s, within 0.5 %
+of the closed form.</p>
 </html>"));
 end GateStepResponse;
