@@ -6,6 +6,7 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_start(t, u, p_all) -> x0`` -- initial states from start/fixed attributes
 * ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
+* ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
 """
 from __future__ import annotations
 
@@ -51,8 +52,11 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
         ["t", "x", "u", "p"],
         ["failed", "values"],
     )
+    events = model.substitute_mx(system.event_indicators)
+    f_events = ca.Function(f"{prefix}_events", ins, [ca.vertcat(*events) if events else ca.MX(0, 1)],
+                           ["t", "x", "u", "p"], ["z"])
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
-    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert)]
+    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events)]
 
 
 def _dense(f: ca.Function) -> ca.Function:
@@ -139,6 +143,8 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define FN_START {identifier}_start",
         f"#define FN_EVAL {identifier}_eval",
         f"#define FN_ASSERT {identifier}_assert",
+        f"#define FN_EVENTS {identifier}_events",
+        f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
         "typedef enum { PART_TEXT, PART_REAL, PART_INTEGER, PART_BOOLEAN } PartKind;",
         "typedef struct { PartKind kind; const char *text; int value_index; int digits; int min_length; int left_justified; } MessagePart;",
         _c_array("int", "INDEPENDENT", [str(k) for k in layout.independent]),
@@ -146,6 +152,8 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"static const MessagePart MESSAGE_PARTS[{max(1, len(parts))}] = {{{', '.join(parts or [empty_part])}}};",
         _c_array("int", "ASSERT_PART_START", [str(s) for s in starts]),
         _c_array("int", "ASSERT_IS_WARNING", warnings),
+        f"#define N_TIME_EVENTS {len(system.dae.time_events)}",
+        _c_array("double", "TIME_EVENTS", [repr(float(t)) for t in system.dae.time_events]),
         "#endif",
         "",
     ]

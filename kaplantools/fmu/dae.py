@@ -136,6 +136,10 @@ class FlatDae:
     relations: list[int]
     asserts: list[AssertSpec]
     operand_offsets: list[int] = field(default_factory=list)
+    # Relations (indices into ``relations``) whose sign changes are events.
+    roots: list[int] = field(default_factory=list)
+    # Instants at which a relation of time alone switches (e.g. time < startTime).
+    time_events: list[float] = field(default_factory=list)
 
     @classmethod
     def from_dict(cls, export: Mapping[str, Any], model: str) -> "FlatDae":
@@ -193,6 +197,13 @@ class FlatDae:
             asserts=asserts,
         )
         dae.operand_offsets = _operand_offsets(dae.nodes)
+        dae.roots = [r["root"]["relation"] for r in storage.get("roots", []) if "root" in r]
+        for event in storage.get("time_events", []):
+            if "instant" not in event:
+                raise UnsupportedModelError(f"{model}: time event {sorted(event)} is not supported")
+            instant = event["instant"]
+            dae.time_events.append(float(instant["num"]) / float(instant["den"]))
+        dae.time_events = sorted(set(dae.time_events))
         return dae
 
     def operands_of(self, node: int) -> list[int]:
@@ -267,6 +278,13 @@ class ExpressionTranslator:
         if node not in self._memo:
             self._memo[node] = self._translate(node)
         return self._memo[node]
+
+    def zero_crossing(self, relation: int) -> Symbolic | None:
+        """lhs - rhs of an ordering relation (an event indicator), or None for other relations."""
+        (kind, body), = self.dae.nodes[self.dae.relations[relation]].items()
+        if kind != "binary" or body["operator"] not in ("greater", "greater_equal", "less", "less_equal"):
+            return None
+        return self.expr(body["lhs"]) - self.expr(body["rhs"])
 
     def condition(self, index: int) -> Symbolic:
         """A rumoca condition (relation, discrete expression, negation, ...) as 0/1."""

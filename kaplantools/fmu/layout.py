@@ -43,6 +43,7 @@ class FmuLayout:
     independent: list[int]
     # Positions (within the state section) fed by start-value expressions.
     other_nodes: list[Node] = field(default_factory=list)
+    n_event_indicators: int = 0
 
     @property
     def off_der(self) -> int:
@@ -151,6 +152,7 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
         n_other=len(others),
         independent=independent,
         other_nodes=others,
+        n_event_indicators=len(system.event_indicators),
     )
 
 

@@ -32,7 +32,7 @@ def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, d
             "generationTool": "kaplantools.fmu",
             "generationDateAndTime": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
             "variableNamingConvention": "structured",
-            "numberOfEventIndicators": "0",
+            "numberOfEventIndicators": str(layout.n_event_indicators),
         },
     )
     ET.SubElement(

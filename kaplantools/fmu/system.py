@@ -61,6 +61,8 @@ class EquationSystem:
     # Time derivatives of top-level inputs that index reduction needed; they
     # become extra FMU inputs named der(u).
     u_der_sym: dict[int, ca.SX] = field(default_factory=dict)
+    # Event indicators: lhs - rhs of the relations that rumoca marks as roots.
+    event_indicators: list[ca.SX] = field(default_factory=list)
 
     @property
     def inputs(self) -> list[Variable]:
@@ -134,7 +136,9 @@ def build_system(dae: FlatDae) -> EquationSystem:
     for index in [i for (i, order) in node_sym if order == 0] + list(u_sym):
         var = dae.variables[index]
         start[index] = ca.SX(tr.expr(var.start)) if var.start is not None else ca.SX(0.0)
-    system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start)
+    indicators = [z for z in (tr.zero_crossing(r) for r in dict.fromkeys(dae.roots)) if z is not None]
+    system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start,
+                            event_indicators=[ca.SX(z) for z in indicators])
     return system
 
 

@@ -423,13 +423,22 @@ FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component comp) {
 }
 
 FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
-    (void)comp;
+    Instance *c = (Instance *)comp;
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
     info->valuesOfContinuousStatesChanged = fmi2False;
     info->nextEventTimeDefined = fmi2False;
     info->nextEventTime = 0.0;
+    /* Time events: the integrator stops exactly where a relation of time switches. */
+    for (int k = 0; k < N_TIME_EVENTS; k++) {
+        if (TIME_EVENTS[k] > c->time * (1.0 + 1e-15) + 1e-300) {
+            info->nextEventTimeDefined = fmi2True;
+            info->nextEventTime = TIME_EVENTS[k];
+            break;
+        }
+    }
+    c->values_dirty = 1;
     return fmi2OK;
 }
 
@@ -480,10 +489,17 @@ FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], siz
     return fmi2OK;
 }
 
+/* Relations are evaluated literally (no hysteresis); the indicators only make
+ * the integrator stop at each switching point and restart there. */
 FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], size_t nz) {
-    (void)comp;
-    (void)z;
-    return nz == 0 ? fmi2OK : fmi2Error;
+    Instance *c = (Instance *)comp;
+    if (nz != (size_t)N_EVENT_INDICATORS) return fmi2Error;
+    if (nz == 0) return fmi2OK;
+    if (update_parameters(c) != fmi2OK) return fmi2Error;
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    double *out[1] = {z};
+    if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return fmi2Error;
+    return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx) {

@@ -1,0 +1,51 @@
+"""Shared helpers of the FMU tests: build every example once per test session."""
+from __future__ import annotations
+
+import re
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from kaplantools.fmu.build import build_fmu
+from kaplantools.fmu.examples import list_examples, short_name
+from kaplantools.paths import LIBRARY_DIR
+
+EXAMPLES = list_examples(LIBRARY_DIR)
+
+
+@dataclass(frozen=True)
+class BuiltFmus:
+    directory: Path
+    seconds: dict[str, float]
+
+    def path(self, model: str) -> Path:
+        return self.directory / f"{short_name(model)}.fmu"
+
+
+def built_fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
+    """Build into the session's base temp dir; a second module finds them already there."""
+    directory = tmp_path_factory.getbasetemp() / "example_fmus"
+    marker = directory / "build_seconds.txt"
+    if not marker.is_file():
+        directory.mkdir(parents=True, exist_ok=True)
+        lines = []
+        for model in EXAMPLES:
+            t0 = time.perf_counter()
+            build_fmu(model, directory, tool="rumoca")
+            lines.append(f"{model} {time.perf_counter() - t0:.6f}")
+        marker.write_text("\n".join(lines) + "\n")
+    seconds = {}
+    for line in marker.read_text().splitlines():
+        name, value = line.split()
+        seconds[name] = float(value)
+    return BuiltFmus(directory, seconds)
+
+
+def experiment_stop_time(model: str) -> float:
+    """StopTime of the model's experiment annotation (the horizon its author chose)."""
+    path = LIBRARY_DIR / "Examples" / f"{short_name(model)}.mo"
+    match = re.search(r"experiment\s*\([^)]*StopTime\s*=\s*([0-9.eE+-]+)", path.read_text())
+    assert match, f"{model} has no experiment(StopTime=...) annotation"
+    return float(match.group(1))

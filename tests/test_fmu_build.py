@@ -1,0 +1,169 @@
+"""FMUs of every example: validity, interface, build time, agreement with rumoca's native simulator."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rumoca
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+from fmu_support import EXAMPLES, BuiltFmus, built_fmus, experiment_stop_time
+from kaplantools.fmu import omc
+from kaplantools.fmu.build import resolve_tool
+from kaplantools.fmu.examples import list_examples
+from kaplantools.fmu.simulate import simulate_fmu
+from kaplantools.paths import LIBRARY_PACKAGE, REPO_ROOT
+
+COMPARED = ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in"]
+# Top-level inputs cannot be driven in rumoca's native simulator; this example is
+# OpenLoopPlant with its set-points as inputs, so it is compared with OpenLoopPlant.
+NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant"}
+
+
+@pytest.fixture(scope="session")
+def fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
+    return built_fmus(tmp_path_factory)
+
+
+def test_the_library_has_the_expected_examples() -> None:
+    # KaplanHydro/Examples/package.order lists these four simulatable models.
+    assert set(EXAMPLES) >= {
+        "KaplanHydro.Examples.OpenLoopPlant",
+        "KaplanHydro.Examples.OpenLoopPlantIO",
+        "KaplanHydro.Examples.GateStepResponse",
+        "KaplanHydro.Examples.DamLevelControl",
+    }
+
+
+def test_list_examples_skips_partial_and_non_model_classes(tmp_path: Path) -> None:
+    pkg = tmp_path / "Lib" / "Examples"
+    pkg.mkdir(parents=True)
+    (pkg / "package.order").write_text("Base\nRun\nHelpers\nMissing\n")
+    (pkg / "Base.mo").write_text("within Lib.Examples;\npartial model Base\n  Real x;\nend Base;\n")
+    (pkg / "Run.mo").write_text("within Lib.Examples;\n// a partial comment\nmodel Run\n  extends Base;\nend Run;\n")
+    (pkg / "Helpers.mo").write_text("within Lib.Examples;\npackage Helpers\nend Helpers;\n")
+    assert list_examples(tmp_path / "Lib") == ["Lib.Examples.Run"]
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_fmu_passes_fmpy_validation(fmus: BuiltFmus, model: str) -> None:
+    assert validate_fmu(str(fmus.path(model))) == []
+
+
+def test_fmu_builds_are_fast(fmus: BuiltFmus) -> None:
+    # Project targets: all examples < 60 s, a few seconds each.
+    assert sum(fmus.seconds.values()) < 60.0
+    assert max(fmus.seconds.values()) < 10.0
+
+
+def test_fmu_contents_and_interface(fmus: BuiltFmus) -> None:
+    path = fmus.path("KaplanHydro.Examples.OpenLoopPlantIO")
+    with zipfile.ZipFile(path) as zf:
+        names = set(zf.namelist())
+        root = ET.fromstring(zf.read("modelDescription.xml"))
+    identifier = root.find("ModelExchange").get("modelIdentifier")
+    assert identifier == "OpenLoopPlantIO"
+    assert f"binaries/linux64/{identifier}.so" in names
+    assert any(n.startswith("sources/") for n in names)
+    md = read_model_description(str(path))
+    by_name = {v.name: v for v in md.modelVariables}
+    # The three top-level inputs declared in OpenLoopPlantIO.mo, with their units and starts.
+    assert by_name["delta"].causality == "input" and by_name["delta"].unit == "rad"
+    assert float(by_name["delta"].start) == pytest.approx(0.4363323129985824)
+    assert by_name["Q_in"].causality == "input" and by_name["Q_in"].unit == "m3/s"
+    assert by_name["theta"].causality == "input"
+    # Library units (KaplanHydro.Units) reach the FMU under the flat names.
+    assert by_name["dam.h"].unit == "m"
+    assert by_name["penstock.Q"].unit == "m3/s"
+    assert by_name["turbine.w"].unit == "rad/s"
+    assert by_name["penstock.L"].causality == "parameter"
+    # Every state has a derivative variable (ModelStructure/Derivatives).
+    assert len(md.derivatives) >= 3
+    states = {d.variable.derivative.name for d in md.derivatives}
+    assert "penstock.Q" in states  # fixed start in Penstock.mo, so kept as a state
+
+
+def test_dependent_parameters_are_calculated(fmus: BuiltFmus) -> None:
+    md = read_model_description(str(fmus.path("KaplanHydro.Examples.GateStepResponse")))
+    by_name = {v.name: v for v in md.modelVariables}
+    # GateStepResponse.mo: Q_op is bound to other parameters, h_op is a literal.
+    assert by_name["Q_op"].causality == "calculatedParameter"
+    assert by_name["h_op"].causality == "parameter"
+
+
+def _native(model: str, stop_time: float, points: int):
+    compiled = rumoca.Session().load(str(LIBRARY_PACKAGE), model=NATIVE_TWIN.get(model, model))
+    return compiled.simulate(t=(0.0, stop_time), dt=stop_time / points)
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_fmu_trajectories_match_native_simulation(fmus: BuiltFmus, model: str) -> None:
+    stop_time = experiment_stop_time(model)
+    points = 200
+    fmu = simulate_fmu(fmus.path(model), stop_time, output_interval=stop_time / points, outputs=COMPARED, rtol=1e-6)
+    native = _native(model, stop_time, points)
+    t_native = np.asarray(native.time)
+    # At an event both simulators record the left and the right limit at (almost)
+    # the same time; there the value is ambiguous, so only regular points are compared.
+    near = np.isclose(t_native[:, None], t_native[None, :], rtol=0, atol=1e-6 * stop_time).sum(axis=1) > 1
+    near_fmu = np.isclose(t_native[:, None], fmu.time[None, :], rtol=0, atol=1e-6 * stop_time).sum(axis=1) > 1
+    keep = ~(near | near_fmu)
+    assert keep.sum() >= 50
+    for name in COMPARED:
+        ref = np.asarray(native[name])[keep]
+        got = np.interp(t_native[keep], fmu.time, fmu[name])
+        floor = 1e-6 * np.max(np.abs(ref))
+        err = np.abs(got - ref)
+        assert np.all(err <= 1e-4 * np.abs(ref) + floor), (
+            f"{model} {name}: max relative deviation {np.max(err / (np.abs(ref) + floor)):.2e}"
+        )
+
+
+def test_open_loop_plant_reaches_the_documented_steady_state(fmus: BuiltFmus) -> None:
+    # Steady state given in OpenLoopPlant.mo's documentation: h = 18.96 m,
+    # Q = 200 m3/s, w = 200/12.6 = 15.87 rad/s, M_in = 1.560 MN.m.  After 200000 s
+    # (5.5 level time constants of ~10 h) the level is within 0.01 m of it.
+    res = simulate_fmu(fmus.path("KaplanHydro.Examples.OpenLoopPlant"), 200000.0, output_interval=1000.0, outputs=COMPARED)
+    assert res["dam.h"][-1] == pytest.approx(18.958, abs=0.01)
+    assert res["penstock.Q"][-1] == pytest.approx(200.0, abs=0.1)
+    assert res["turbine.w"][-1] == pytest.approx(200.0 / 12.6, abs=0.01)
+    assert res["turbine.M_in"][-1] == pytest.approx(1.56e6, rel=0.005)
+    # Fixed start values of Dam (h_start = 18) and Penstock (Q_start = 200).
+    assert res["dam.h"][0] == pytest.approx(18.0, abs=1e-9)
+    assert res["penstock.Q"][0] == pytest.approx(200.0, abs=1e-9)
+
+
+def test_auto_tool_prefers_omc_only_when_it_is_on_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(omc.shutil, "which", lambda name: None)
+    assert resolve_tool("auto") == "rumoca"
+    monkeypatch.setattr(omc.shutil, "which", lambda name: "/opt/omc/bin/omc" if name == "omc" else None)
+    assert resolve_tool("auto") == "omc"
+    assert resolve_tool("rumoca") == "rumoca"
+    with pytest.raises(ValueError):
+        resolve_tool("dymola")
+
+
+def test_committed_mos_script_is_up_to_date() -> None:
+    committed = (REPO_ROOT / "scripts" / "build_fmus.mos").read_text()
+    assert committed == omc.mos_script(EXAMPLES)
+    assert 'loadFile("KaplanHydro/package.mo")' in committed
+    for model in EXAMPLES:
+        short = model.rsplit(".", 1)[-1]
+        line = f'buildModelFMU({model}, version="2.0", fmuType="me_cs", fileNamePrefix="{short}")'
+        assert line in committed
+
+
+def test_build_script_builds_a_named_example(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--tool", "rumoca", "--out", str(tmp_path), "GateStepResponse"],
+        capture_output=True, text=True, cwd=REPO_ROOT,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "GateStepResponse.fmu").is_file()
+    assert validate_fmu(str(tmp_path / "GateStepResponse.fmu")) == []
