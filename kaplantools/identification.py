@@ -15,9 +15,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    import control
 
 #: Fraction of the final change that defines the time constant of a first-order step response.
 TAU_FRACTION: float = 1.0 - math.exp(-1.0)
@@ -90,9 +94,9 @@ class FirstOrderModel:
     tau: float
     """Time constant [s]."""
 
-    def transfer_function(self):  # -> control.TransferFunction (import kept local: optional heavy dependency)
+    def transfer_function(self) -> control.TransferFunction:
         """The model as a python-control transfer function."""
-        import control
+        import control  # local: the identification itself needs only numpy
 
         return control.tf([self.k], [self.tau, 1.0])
 

@@ -65,12 +65,14 @@ def test_design_meets_other_specifications(omega_c: float, phi_m: float) -> None
     assert analysis.phase_margin_deg == pytest.approx(phi_m, rel=1e-6)
 
 
-def test_design_on_a_plant_with_more_than_180_degrees_of_lag() -> None:
-    """Unwrapped plant phase: a third-order lag beyond -180 deg is still designed to spec (python-control margins)."""
-    G = control.tf([1.0], [1.0, 3.0, 3.0, 1.0])  # (s + 1)^-3: -180 deg at sqrt(3) rad/s
+def test_plant_phase_is_unwrapped() -> None:
+    """(s + 1)^-6 lags 6*atan(1.86) = 370 deg at 1.86 rad/s; folded into (-180, 180] that would read -10 deg
+    and make phi_m = 85 deg look reachable (arctan(wc Ti) = 5 deg). Unwrapped, no PI can stabilise it there."""
+    G = control.tf([1.0], np.poly(-np.ones(6)))
     with pytest.raises(ValueError, match="cannot reach"):
-        design_pi_loop_shaping(G, 2.0, 45.0)
-    design = design_pi_loop_shaping(G, 0.3, 45.0)
+        design_pi_loop_shaping(G, 1.86, 85.0)
+    # Where the lag is moderate the same plant is designed to spec (python-control margins).
+    design = design_pi_loop_shaping(G, 0.3, 45.0)  # arg G = -100 deg
     analysis = analyse_loop(G, design.pi)
     assert analysis.crossover == pytest.approx(0.3, rel=1e-6)
     assert analysis.phase_margin_deg == pytest.approx(45.0, rel=1e-6)
