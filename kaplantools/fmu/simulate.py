@@ -101,6 +101,15 @@ def simulate_fmu(
             if name not in input_names:
                 raise UnknownVariableError(f"{name!r} is not an input of model {md.modelName} (inputs: {input_names})")
         input_arr = inputs if isinstance(inputs, np.ndarray) else _input_array(inputs, input_names, stop_time)
+        # Inputs not driven keep their start values (fmpy would warn and leave them unset).
+        missing = [n for n in input_names if n not in input_arr.dtype.names]
+        if missing:
+            full = np.zeros(len(input_arr), dtype=list(input_arr.dtype.descr) + [(n, np.float64) for n in missing])
+            for name in input_arr.dtype.names:
+                full[name] = input_arr[name]
+            for name in missing:
+                full[name] = float(start_values.get(name, by_name[name].start or 0.0))
+            input_arr = full
     if outputs is None:
         outputs = [
             v.name for v in md.modelVariables

@@ -1,0 +1,36 @@
+"""FMI 2.0 Model Exchange FMUs of the KaplanHydro examples, without OpenModelica.
+
+Route (``tool="rumoca"``): rumoca 0.10.2 flattens the model (``to_dict("dae")``);
+:mod:`.dae` and :mod:`.system` translate it to CasADi; :mod:`.index_reduction`
+applies Pantelides' algorithm and the dummy-derivative method; :mod:`.blt`
+sorts the index-1 system into blocks and solves them (exact linear solves,
+Newton for non-linear blocks); :mod:`.initialization` computes initial states
+from ``start``/``fixed``; :mod:`.codegen` generates C with CasADi;
+:mod:`.layout` and :mod:`.model_description` describe the FMI interface;
+``wrapper.c`` is the FMI 2.0 C layer; :mod:`.build` compiles and zips.
+With ``tool="omc"`` (or ``"auto"`` when ``omc`` is on PATH) :mod:`.omc` runs
+OpenModelica on a generated ``.mos`` script instead.
+
+Limits of the rumoca route, each refused with a clear error where it applies:
+no initial equations (use ``start`` + ``fixed=true``), no ``when``/``reinit``,
+``pre`` or clocks, no arrays or user functions.  State selection is static.
+Relations are evaluated literally; they are reported as event indicators and
+time events so that the integrator restarts at each switch.  Where index
+reduction needs the derivative of a top-level input ``u``, the FMU has an extra
+input ``der(u)`` (start 0, i.e. piecewise-constant ``u``).
+"""
+from .build import build_all, build_fmu
+from .errors import FmuBuildError, FmuSimulationError, ModelAssertionError, UnknownVariableError, UnsupportedModelError
+from .simulate import SimulationResult, simulate_fmu
+
+__all__ = [
+    "build_all",
+    "build_fmu",
+    "simulate_fmu",
+    "SimulationResult",
+    "FmuBuildError",
+    "FmuSimulationError",
+    "ModelAssertionError",
+    "UnknownVariableError",
+    "UnsupportedModelError",
+]
