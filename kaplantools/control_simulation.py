@@ -64,12 +64,13 @@ def _compile(model: str, modifiers: Mapping[str, str], roots: Sequence[Path]) ->
     return session.loads(variant_source(model, modifiers), model="Variant")
 
 
-def _digest(text: bytes, roots: Sequence[Path] = ()) -> str:
+def _digest(text: bytes, roots: Sequence[Path] = (), patterns: Sequence[str] = ("*.mo",)) -> str:
     digest = hashlib.sha256(text)
     for root in roots:
-        for path in sorted(Path(root).rglob("*.mo")):
-            digest.update(str(path.relative_to(root)).encode())
-            digest.update(path.read_bytes())
+        for pattern in patterns:
+            for path in sorted(Path(root).rglob(pattern)):
+                digest.update(str(path.relative_to(root)).encode())
+                digest.update(path.read_bytes())
     return digest.hexdigest()[:10]
 
 
@@ -81,21 +82,23 @@ def variant_fmu(
 ) -> Path:
     """FMU of ``model`` with ``modifiers``, built once per state of the Modelica sources and reused.
 
-    The file name carries a digest of the variant and one of the sources, so an edit of the
-    library leads to a rebuild; the superseded FMU of the same variant is removed then.
+    The file name carries a digest of the variant and one of the Modelica sources and the
+    FMU builder, so an edit of either leads to a rebuild; the superseded FMU of the same
+    variant is removed then.
     """
-    from kaplantools.fmu.build import build_fmu_from_dae
+    from kaplantools.fmu import build as fmu_build
     from kaplantools.fmu.dae import FlatDae
 
     mods = dict(modifiers or {})
     source = variant_source(model, mods).encode()
     variant = f"{model.rsplit('.', 1)[-1]}_{_digest(source)}"
-    fmu = Path(fmu_dir) / f"{variant}_{_digest(source, (LIBRARY_DIR, *roots))}.fmu"
+    sources = _digest(source, (LIBRARY_DIR, *roots)) + _digest(b"", (Path(fmu_build.__file__).parent,), ("*.py", "*.c"))
+    fmu = Path(fmu_dir) / f"{variant}_{_digest(sources.encode())}.fmu"
     if not fmu.is_file():
         dae = FlatDae.from_dict(_compile(model, mods, roots).to_dict("dae"), model)
         for stale in Path(fmu_dir).glob(f"{variant}_*.fmu"):
             stale.unlink()
-        build_fmu_from_dae(dae, Path(fmu_dir), fmu.stem)
+        fmu_build.build_fmu_from_dae(dae, Path(fmu_dir), fmu.stem)
     return fmu
 
 
