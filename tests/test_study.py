@@ -1,0 +1,105 @@
+"""The thesis's section 3.3 claims as assertions on FMU results (issue: reproduce the study).
+
+The expected directions come from the plant equations (kaplantools.plant_equations:
+outflow capacity at the start level, steady torque), or from the thesis's own
+statements where the model agrees with them; the numbers are FMU trajectories.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from kaplantools.claims import evaluate_claims, level_response_time, torque_response_time
+from kaplantools.experiments import ExperimentResults, experiment, run_experiments
+from kaplantools.plant_equations import PlantParameters
+from kaplantools.simulators import fmu_simulator
+from kaplantools.study import reproduce
+from fmu_support import built_fmus
+
+PLANT = "KaplanHydro.Examples.OpenLoopPlant"
+
+
+@pytest.fixture(scope="module")
+def fmu_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    # The session's example FMUs, shared with the FMU tests (built once).
+    return built_fmus(tmp_path_factory).directory
+
+
+@pytest.fixture(scope="module")
+def results(fmu_dir: Path) -> ExperimentResults:
+    return run_experiments(fmu_simulator(fmu_dir, build_missing=False))
+
+
+def runs(results: ExperimentResults, key: str):
+    cases = experiment(key).cases
+    return [results[key][c.label] for c in cases]
+
+
+def test_open_loop_level_direction_follows_inflow_minus_outflow_capacity(results: ExperimentResults) -> None:
+    (run,) = runs(results, "open_loop")
+    h = run["dam.h"]
+    capacity = PlantParameters().steady_flow(float(h[0]))  # closed-form, eqs 3.1-3.27 at dQ/dt = dw/dt = 0
+    expected_sign = np.sign(200.0 - capacity)
+    assert expected_sign != 0
+    assert np.sign(h[-1] - h[0]) == expected_sign
+
+
+def test_inflow_lowest_level_and_rise(results: ExperimentResults) -> None:
+    low, high = runs(results, "inflow")
+    # Thesis Fig. 3.13: the lowest level is (not lower) with 500 m3/s than with 300 m3/s.
+    assert np.min(high["dam.h"]) >= np.min(low["dam.h"]) - 1e-9
+    capacity = PlantParameters().steady_flow(float(high["dam.h"][0]))
+    assert capacity < 500.0
+    # Inflow above the outflow capacity at the start level: the level must end above its start.
+    assert high["dam.h"][-1] > high["dam.h"][0]
+
+
+def test_torque_increases_with_inflow(results: ExperimentResults) -> None:
+    low, high = runs(results, "inflow")
+    assert high["turbine.M_in"][-1] > low["turbine.M_in"][-1]
+    assert np.mean(high["turbine.M_in"]) > np.mean(low["turbine.M_in"])
+
+
+def test_larger_dam_changes_level_more_slowly_same_final_torque(results: ExperimentResults) -> None:
+    small, large = runs(results, "dam_area")
+    assert level_response_time(large) > level_response_time(small)
+    # Thesis §3.3.2: the torque is not influenced by the dam area (1 % allowed by the issue).
+    assert large["turbine.M_in"][-1] == pytest.approx(small["turbine.M_in"][-1], rel=0.01)
+
+
+def test_longer_penstock_delays_torque_response(results: ExperimentResults) -> None:
+    short, long_ = runs(results, "penstock_length")
+    assert torque_response_time(long_) > torque_response_time(short)
+
+
+def test_larger_runner_radius_lowers_torque_as_the_equations_imply(results: ExperimentResults) -> None:
+    r2, r5 = runs(results, "runner_radius")
+    # Direction from the closed-form steady torque 1/2*J*w^2 + Km*w with w = Q/k, k ~ r (eqs 3.24-3.27).
+    implied = np.sign(PlantParameters(r=5.0).steady_torque(200.0) - PlantParameters(r=2.0).steady_torque(200.0))
+    assert implied < 0
+    assert np.sign(r5["turbine.M_in"][-1] - r2["turbine.M_in"][-1]) == implied
+
+
+def test_claims_report_the_torque_difference_next_to_the_thesis_value(results: ExperimentResults) -> None:
+    r2, r5 = runs(results, "runner_radius")
+    drop = r2["turbine.M_in"][-1] - r5["turbine.M_in"][-1]
+    (claim,) = [c for c in evaluate_claims(results) if c.experiment == "runner_radius" and "90 000" in c.thesis]
+    assert f"{drop:,.0f} N.m" in claim.model
+    assert claim.agrees == (drop > 90000)
+
+
+def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: Path) -> None:
+    report = reproduce(tmp_path / "results", fmu_dir)
+    out = report.parent
+    for number in range(12, 21):
+        assert (out / f"fig_3_{number}.png").stat().st_size > 10_000
+    data = json.loads((out / "results.json").read_text())
+    assert set(data["experiments"]) == {"open_loop", "inflow", "dam_area", "penstock_length", "runner_radius"}
+    text = report.read_text()
+    for number in range(12, 21):
+        assert f"fig_3_{number}.png" in text
+    direction = "rises" if data["experiments"]["open_loop"]["cases"]["Q_in = 200 m3/s"]["h_end_m"] > 18.0 else "falls"
+    assert f"The level {direction}" in text
