@@ -61,7 +61,13 @@ def variant_source(model: str, modifiers: Mapping[str, str], name: str = "Varian
 def _compile(model: str, modifiers: Mapping[str, str], roots: Sequence[Path]) -> rumoca.Model:
     # A fresh session per compile: a session that has resolved the library refuses a second load.
     session = rumoca.Session(roots=[str(p) for p in (LIBRARY_DIR, *roots)])
-    return session.loads(variant_source(model, modifiers), model="Variant")
+    source = variant_source(model, modifiers)
+    if roots:
+        # rumoca 0.10.2 loads a root only for top-level names that the compiled text itself
+        # mentions, not for those of the classes it extends; a model outside the library
+        # therefore needs the library named here (an otherwise unused import).
+        source = source.replace("\n", "\n  import KaplanHydro.Types;\n", 1)
+    return session.loads(source, model="Variant")
 
 
 def _digest(text: bytes, roots: Sequence[Path] = (), patterns: Sequence[str] = ("*.mo",)) -> str:
