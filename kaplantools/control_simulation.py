@@ -9,6 +9,8 @@ its own FMU.
 from __future__ import annotations
 
 import hashlib
+import os
+import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
@@ -102,9 +104,15 @@ def variant_fmu(
     fmu = Path(fmu_dir) / f"{variant}_{_digest(sources.encode())}.fmu"
     if not fmu.is_file():
         dae = FlatDae.from_dict(_compile(model, mods, roots).to_dict("dae"), model)
-        for stale in Path(fmu_dir).glob(f"{variant}_*.fmu"):
-            stale.unlink()
-        fmu_build.build_fmu_from_dae(dae, Path(fmu_dir), fmu.stem)
+        fmu.parent.mkdir(parents=True, exist_ok=True)
+        # Built in a private directory and moved into place in one step, so that parallel
+        # test runs sharing the cache never see (or write into) a half-written FMU.
+        with tempfile.TemporaryDirectory(dir=fmu.parent, prefix=".build_") as tmp:
+            built = fmu_build.build_fmu_from_dae(dae, Path(tmp), fmu.stem)
+            for stale in fmu.parent.glob(f"{variant}_*.fmu"):
+                if stale != fmu:
+                    stale.unlink(missing_ok=True)
+            os.replace(built, fmu)
     return fmu
 
 
