@@ -35,11 +35,14 @@ ROBUSTNESS_RANGES = {
 }
 ROBUSTNESS_CASES = 200
 
-# Horizon, output grid and tolerance of the robustness sweep: measured (see the report of
-# issue 6) to close the volume balance to 1e-6 in every case. A shorter horizon than the
-# example's 200 000 s keeps the fine output grid needed by the trapezoidal inflow-outflow
-# integral affordable in CI; 20 000 s is still more than five dam time constants at the
-# largest area of the range ... see ROBUSTNESS_HORIZON below.
+# Horizon, output grid and tolerance of the robustness sweep, measured on these 200 cases:
+# the balance error is set by the quadrature of the flow over the output grid in the first
+# seconds (penstock transients of a few seconds) and by the solver tolerance. Simpson on a
+# 10 s grid with rtol 1e-9 leaves at most 4e-8 (20 s grid: 6e-7; rtol 1e-6: 1.4e-6), 25x inside
+# the bound. The horizon is 20 000 s instead of the example's 200 000 s because the run time
+# grows with the number of output points (fmpy samples each one from Python): 2001 points
+# keep the 200 runs at a few seconds on 2 cores, and the transients that test the balance
+# lie in the first hour anyway.
 ROBUSTNESS_HORIZON = 20000.0
 ROBUSTNESS_INTERVAL = 10.0
 ROBUSTNESS_RTOL = 1e-9
@@ -107,6 +110,16 @@ def test_a_reservoir_that_runs_dry_is_a_failed_row_naming_the_reason(open_loop_f
     assert EXPLAINED_FAILURES[0].match(row.error), row.error
 
 
+def test_a_case_after_others_sees_the_default_parameters_again(open_loop_fmu):
+    # One FMU instance serves all runs of a worker (reset in between): a case that sets nothing
+    # must give the same row after cases that changed dam.A (also after a failed one) as alone.
+    [alone] = run_sweep(_spec([{}]), fmu_dir=open_loop_fmu.parent)
+    rows = run_sweep(_spec([{"dam.A": 1e4}, {}, {"dam.A": -1.0}, {}]), fmu_dir=open_loop_fmu.parent)
+    assert [r.status for r in rows] == [OK, OK, FAILED, OK]
+    assert rows[1].results == alone.results == rows[3].results
+    assert rows[0].results != alone.results
+
+
 def test_parallel_sweep_rows_equal_serial_rows(open_loop_fmu):
     cases = random_cases(24, ROBUSTNESS_RANGES, seed=7) + [{"dam.A": -5.0}]
     spec = _spec(cases, stop_time=20000.0, interval=200.0)
@@ -117,12 +130,18 @@ def test_parallel_sweep_rows_equal_serial_rows(open_loop_fmu):
     assert serial[-1].status == FAILED
 
 
-def test_default_case_matches_the_documented_steady_state(open_loop_fmu):
-    # Steady level 18.958 m and flow 200 m3/s: README table / OpenLoopPlant documentation.
-    [row] = run_sweep(SweepSpec(OPEN_LOOP, 200000.0, 1000.0, ({},), OUTPUTS), fmu_dir=open_loop_fmu.parent)
+def test_default_case_settles_at_the_closed_form_steady_state(open_loop_fmu):
+    # Steady state of OpenLoopPlant (its documentation): Q = Q_in and
+    # rho g h = (Cf_pen + Cf_gate + Cf_tur + J/(2 k^3)) Q^2 + Km/k^2 Q with k = 1/2 r sin(2 theta) A,
+    # parameters of KaplanHydro/Examples/OpenLoopPlant.mo, g = 9.8 and rho = 1000 of Environment.mo.
+    k = 0.5 * 2.0 * math.sin(2.0 * 0.7853981633974483) * 12.6
+    c = 1.0 + 0.5 + 0.05 + 0.5 * 12385.0 / k**3
+    h_steady = (c * 200.0**2 + 1.0 / k**2 * 200.0) / (1000.0 * 9.8)
+    # 1e6 s is about 28 dam time constants (about 10 h), so the run has settled to ~1e-12.
+    [row] = run_sweep(SweepSpec(OPEN_LOOP, 1e6, 1e4, ({},), OUTPUTS), fmu_dir=open_loop_fmu.parent)
     assert row.ok, row.error
-    assert row.results["dam.h:final"] == pytest.approx(18.958, abs=1e-3)
-    assert row.results["penstock.Q:final"] == pytest.approx(200.0, rel=1e-4)
+    assert row.results["dam.h:final"] == pytest.approx(h_steady, rel=1e-8)
+    assert row.results["penstock.Q:final"] == pytest.approx(200.0, rel=1e-8)
 
 
 def test_cli_writes_one_row_per_case(open_loop_fmu, tmp_path):
@@ -177,7 +196,7 @@ def test_non_finite_output_is_a_failed_row_not_a_number():
 
 def test_statistics_of_a_ramp():
     [row] = _fake_rows([{"a": 2.0}])
-    # y = 2 t on [0, 10]: exact values, the trapezoidal integral of a line is exact (100).
+    # y = 2 t on [0, 10]: exact values; Simpson's rule integrates a line exactly (100).
     assert row.results == {"y:initial": 0.0, "y:final": 20.0, "y:min": 0.0, "y:max": 20.0, "y:integral": 100.0}
 
 
