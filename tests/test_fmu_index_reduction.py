@@ -158,3 +158,34 @@ def test_unbalanced_or_unsupported_models_are_refused() -> None:
     src = "model S Real x(start=1, fixed=true); Real y; equation der(x) = -x; x = 2*x + 0*y; end S;"
     with pytest.raises(StructuralError):
         reduce_index(build_system(load_dae_source(src, "S")))
+
+
+def test_generated_fmus_of_small_models_integrate_correctly(tmp_path) -> None:
+    """The C code (including the code-generated Newton solver) reproduces known solutions."""
+    from fmpy.validation import validate_fmu
+    from scipy.integrate import solve_ivp
+
+    from kaplantools.fmu.build import build_fmu_from_dae
+    from kaplantools.fmu.simulate import simulate_fmu
+
+    masses = build_fmu_from_dae(load_dae_source(TWO_MASSES, "TwoMasses"), tmp_path)
+    assert validate_fmu(str(masses)) == []
+    res = simulate_fmu(masses, 5.0, output_interval=0.05, outputs=["x1", "x2", "f"], rtol=1e-9)
+    t = res.time
+    # a = 10 sin(t)/(m1 + m2) = 2 sin t, v(0) = 0, x(0) = 0.5  =>  x = 0.5 + 2 (t - sin t)
+    exact = 0.5 + 2.0 * (t - np.sin(t))
+    np.testing.assert_allclose(res["x1"], exact, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(res["x2"], exact, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(res["f"], -3.0 * 2.0 * np.sin(t), rtol=1e-6, atol=1e-8)
+
+    loop = build_fmu_from_dae(load_dae_source(NONLINEAR_LOOP, "NonlinearLoop"), tmp_path)
+    assert validate_fmu(str(loop)) == []
+    res = simulate_fmu(loop, 3.0, output_interval=0.03, outputs=["x", "y"], rtol=1e-9)
+
+    def rhs(_t: float, x: np.ndarray) -> list[float]:
+        y = np.roots([1.0, 0.0, 1.0, -x[0]])
+        return [-float(np.real(y[np.argmin(np.abs(np.imag(y)))]))]
+
+    ref = solve_ivp(rhs, (0.0, 3.0), [2.0], t_eval=res.time, rtol=1e-11, atol=1e-12)
+    np.testing.assert_allclose(res["x"], ref.y[0], rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(res["y"] + res["y"] ** 3, res["x"], rtol=1e-9, atol=1e-12)
