@@ -11,7 +11,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from kaplantools.experiments import ExperimentResults, experiment
-from kaplantools.plant_equations import PlantParameters
+from kaplantools.plant_equations import DELTA_OPTIMAL, PlantParameters, steady_flow
 from kaplantools.trajectories import Trajectories, time_to_extremum_fraction, time_to_fraction
 
 
@@ -56,7 +56,7 @@ def evaluate_claims(results: ExperimentResults, plant: PlantParameters | None = 
 
     run = results["open_loop"][experiment("open_loop").cases[0].label]
     h = run["dam.h"]
-    capacity = plant.steady_flow(float(h[0]))
+    capacity = steady_flow(float(h[0]), DELTA_OPTIMAL, plant)
     direction = level_direction(run)
     claims.append(Claim(
         "open_loop", "The dam level decreases with Q_in = 200 m3/s (Fig. 3.12).",
@@ -71,7 +71,7 @@ def evaluate_claims(results: ExperimentResults, plant: PlantParameters | None = 
         f"Lowest level {min_low:.3f} m (300 m3/s) and {min_high:.3f} m (500 m3/s): in both cases the inflow "
         f"exceeds the outflow capacity from the start, so the level never falls below its start value.",
         min_high > min_low + 1e-3))
-    capacity_high = plant.steady_flow(float(high["dam.h"][0]))
+    capacity_high = steady_flow(float(high["dam.h"][0]), DELTA_OPTIMAL, plant)
     claims.append(Claim(
         "inflow", "With 500 m3/s the level rises, because the inflow exceeds the outflow (Fig. 3.13).",
         f"The level {level_direction(high)}: {high['dam.h'][0]:.2f} m -> {high['dam.h'][-1]:.2f} m; outflow "

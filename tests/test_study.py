@@ -14,7 +14,7 @@ import pytest
 
 from kaplantools.claims import evaluate_claims, level_response_time, torque_response_time
 from kaplantools.experiments import ExperimentResults, experiment, run_experiments
-from kaplantools.plant_equations import PlantParameters
+from kaplantools.plant_equations import DELTA_OPTIMAL, PlantParameters, steady_flow, steady_torque
 from kaplantools.simulators import fmu_simulator
 from kaplantools.study import reproduce
 from fmu_support import built_fmus
@@ -41,7 +41,7 @@ def runs(results: ExperimentResults, key: str):
 def test_open_loop_level_direction_follows_inflow_minus_outflow_capacity(results: ExperimentResults) -> None:
     (run,) = runs(results, "open_loop")
     h = run["dam.h"]
-    capacity = PlantParameters().steady_flow(float(h[0]))  # closed-form, eqs 3.1-3.27 at dQ/dt = dw/dt = 0
+    capacity = steady_flow(float(h[0]), DELTA_OPTIMAL)  # closed-form, eqs 3.1-3.27 at dQ/dt = dw/dt = 0
     expected_sign = np.sign(200.0 - capacity)
     assert expected_sign != 0
     assert np.sign(h[-1] - h[0]) == expected_sign
@@ -51,7 +51,7 @@ def test_inflow_lowest_level_and_rise(results: ExperimentResults) -> None:
     low, high = runs(results, "inflow")
     # Thesis Fig. 3.13: the lowest level is (not lower) with 500 m3/s than with 300 m3/s.
     assert np.min(high["dam.h"]) >= np.min(low["dam.h"]) - 1e-9
-    capacity = PlantParameters().steady_flow(float(high["dam.h"][0]))
+    capacity = steady_flow(float(high["dam.h"][0]), DELTA_OPTIMAL)
     assert capacity < 500.0
     # Inflow above the outflow capacity at the start level: the level must end above its start.
     assert high["dam.h"][-1] > high["dam.h"][0]
@@ -78,7 +78,7 @@ def test_longer_penstock_delays_torque_response(results: ExperimentResults) -> N
 def test_larger_runner_radius_lowers_torque_as_the_equations_imply(results: ExperimentResults) -> None:
     r2, r5 = runs(results, "runner_radius")
     # Direction from the closed-form steady torque 1/2*J*w^2 + Km*w with w = Q/k, k ~ r (eqs 3.24-3.27).
-    implied = np.sign(PlantParameters(r=5.0).steady_torque(200.0) - PlantParameters(r=2.0).steady_torque(200.0))
+    implied = np.sign(steady_torque(200.0, PlantParameters(r=5.0)) - steady_torque(200.0, PlantParameters(r=2.0)))
     assert implied < 0
     assert np.sign(r5["turbine.M_in"][-1] - r2["turbine.M_in"][-1]) == implied
 
