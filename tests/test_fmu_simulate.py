@@ -41,7 +41,9 @@ def test_gate_step_away_from_the_optimum_raises_the_level(fmus: BuiltFmus) -> No
     assert step["delta"][-1] == pytest.approx(35 * DEG)
     assert step["delta"][0] == pytest.approx(25 * DEG)
     before = step.time < t_step
-    np.testing.assert_allclose(step["dam.h"][before], np.interp(step.time[before], const.time, const["dam.h"]), rtol=1e-9)
+    # Same inputs before the step: equal to the integration tolerance (the step
+    # changes where the integrator stops, hence not bit-identical).
+    np.testing.assert_allclose(step["dam.h"][before], np.interp(step.time[before], const.time, const["dam.h"]), rtol=1e-6)
     assert step["dam.h"][-1] > const["dam.h"][-1] + 0.01
 
 
@@ -104,3 +106,43 @@ def test_result_contains_requested_outputs_on_the_grid(fmus: BuiltFmus) -> None:
     assert len(res.time) == 101 and res.time[-1] == pytest.approx(1000.0)
     with pytest.raises(UnknownVariableError):
         res["penstock.Q"]
+
+
+# OpenLoopPlant with the blade angle ramped inside the model: the reference for
+# driving OpenLoopPlantIO's theta input (and its derivative input) from outside.
+THETA_RAMP = """
+model ThetaRamp
+  extends KaplanHydro.Examples.OpenLoopPlant(turbine(use_theta_in=true));
+  KaplanHydro.Control.Ramp ramp(offset=0.7, height=-0.2, duration=200, startTime=1000);
+equation
+  connect(ramp.y, turbine.theta_in);
+end ThetaRamp;
+"""
+
+
+def test_blade_angle_ramp_through_inputs_matches_the_ramp_inside_the_model(fmus: BuiltFmus, tmp_path) -> None:
+    # Q = k(theta)*w ties the flow to the speed, so index reduction needs der(theta):
+    # the FMU takes it as the extra input der(theta).  Driving theta and der(theta)
+    # from outside must reproduce the model whose Ramp block is differentiated inside.
+    import rumoca
+
+    from kaplantools.fmu.build import build_fmu_from_dae
+    from kaplantools.fmu.dae import FlatDae
+    from kaplantools.paths import LIBRARY_DIR
+
+    compiled = rumoca.Session(roots=[str(LIBRARY_DIR)]).loads(THETA_RAMP, model="ThetaRamp")
+    inside = build_fmu_from_dae(FlatDae.from_dict(compiled.to_dict("dae"), "ThetaRamp"), tmp_path)
+    stop_time, names = 3000.0, ["dam.h", "penstock.Q", "turbine.w"]
+    ref = simulate_fmu(inside, stop_time, output_interval=10.0, outputs=names, rtol=1e-9)
+    theta = ([0.0, 1000.0, 1200.0, stop_time], [0.7, 0.7, 0.5, 0.5])
+    steps = [0.0, 1000.0, 1000.0, 1200.0, 1200.0, stop_time]
+    rate = [0.0, 0.0, -0.2 / 200, -0.2 / 200, 0.0, 0.0]
+    driven = simulate_fmu(fmus.path(OPEN_LOOP_IO), stop_time, output_interval=10.0, outputs=names, rtol=1e-9,
+                          inputs={"theta": theta, "der(theta)": (steps, rate)})
+    for name in names:
+        np.testing.assert_allclose(np.interp(ref.time, driven.time, driven[name]), ref[name], rtol=1e-7)
+    # Leaving der(theta) at its default 0 (piecewise-constant input) is visibly worse.
+    held = simulate_fmu(fmus.path(OPEN_LOOP_IO), stop_time, output_interval=10.0, outputs=names, rtol=1e-9,
+                        inputs={"theta": theta})
+    err = np.max(np.abs(np.interp(ref.time, held.time, held["penstock.Q"]) - ref["penstock.Q"]) / ref["penstock.Q"])
+    assert err > 1e-5

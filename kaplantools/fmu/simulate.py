@@ -5,6 +5,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+import shutil
+
 import numpy as np
 
 from .errors import FmuSimulationError, ModelAssertionError, UnknownVariableError
@@ -36,31 +38,65 @@ def _is_assert_message(status: int, category: str) -> bool:
     return status >= 3 and "assert" in category.lower()
 
 
+def _limits(t: np.ndarray, v: np.ndarray, at: float) -> tuple[float, float]:
+    """Left and right limit of a piecewise-linear signal; a repeated time point is a step."""
+    hits = np.flatnonzero(t == at)
+    if len(hits):
+        return float(v[hits[0]]), float(v[hits[-1]])
+    value = float(np.interp(at, t, v))
+    return value, value
+
+
 def _input_array(signals: Mapping[str, InputSignal], input_names: Sequence[str], stop_time: float) -> np.ndarray:
     """fmpy's structured input array from {name: constant | (times, values)}.
 
-    Signals that share one time vector keep it exactly (a repeated time point
-    is a step, as fmpy interprets it); otherwise they are interpolated on the
-    union of their time points.
+    The rows are the union of all time points; where any signal steps (a
+    repeated time point, fmpy's convention) two rows carry the left and the
+    right limits of every signal.
     """
-    series = {n: s for n, s in signals.items() if not np.isscalar(s)}
-    times_list = [np.asarray(s[0], dtype=float) for s in series.values()]
-    if times_list and all(len(t) == len(times_list[0]) and np.array_equal(t, times_list[0]) for t in times_list):
-        grid = times_list[0]
-    elif times_list:
-        grid = np.unique(np.concatenate(times_list))
-    else:
-        grid = np.array([0.0, float(stop_time)])
-    dtype = [("time", np.float64)] + [(n, np.float64) for n in signals]
-    arr = np.zeros(len(grid), dtype=dtype)
-    arr["time"] = grid
-    for name, sig in signals.items():
-        if np.isscalar(sig):
-            arr[name] = float(sig)  # type: ignore[arg-type]
-        else:
-            t, v = np.asarray(sig[0], dtype=float), np.asarray(sig[1], dtype=float)
-            arr[name] = v if np.array_equal(t, grid) else np.interp(grid, t, v)
+    series = {n: (np.asarray(s[0], dtype=float), np.asarray(s[1], dtype=float))
+              for n, s in signals.items() if not np.isscalar(s)}
+    for name, (t, v) in series.items():
+        if t.shape != v.shape or np.any(np.diff(t) < 0):
+            raise ValueError(f"input {name!r}: times must be non-decreasing and match the values")
+    times = np.unique(np.concatenate([t for t, _ in series.values()])) if series else np.array([0.0, float(stop_time)])
+    steps = {float(x) for t, _ in series.values() for x in t[1:][np.diff(t) == 0]}
+    rows: list[tuple[float, dict[str, float]]] = []
+    for at in times:
+        left, right = {}, {}
+        for name, sig in signals.items():
+            if np.isscalar(sig):
+                left[name] = right[name] = float(sig)  # type: ignore[arg-type]
+            else:
+                left[name], right[name] = _limits(*series[name], float(at))
+        rows.append((float(at), left))
+        if float(at) in steps:
+            rows.append((float(at), right))
+    arr = np.zeros(len(rows), dtype=[("time", np.float64)] + [(n, np.float64) for n in signals])
+    arr["time"] = [r[0] for r in rows]
+    for name in signals:
+        arr[name] = [r[1][name] for r in rows]
     return arr
+
+
+def _apply_inputs_at_every_time(fmu: Any, md: Any, table: np.ndarray) -> None:
+    """Set the interpolated inputs whenever the integrator sets the time.
+
+    fmpy's CVode right-hand side sets time and states but not the inputs (it
+    refreshes them only at communication points and in the root function), so
+    between those points an input ramp would be seen as a staircase.
+    """
+    from fmpy.simulation import Input
+
+    driver = Input(fmu, md, table)
+    set_time = fmu.setTime
+
+    def set_time_and_inputs(time: float) -> Any:
+        status = set_time(time)
+        driver.apply(time)
+        return status
+
+    fmu.setTime = set_time_and_inputs
 
 
 def simulate_fmu(
@@ -80,7 +116,8 @@ def simulate_fmu(
     :class:`ModelAssertionError` carrying the Modelica assert message.
     """
     import fmpy
-    from fmpy import read_model_description
+    from fmpy import extract, read_model_description
+    from fmpy.simulation import instantiate_fmu
 
     path = Path(fmu_path)
     if not path.is_file():
@@ -127,9 +164,14 @@ def simulate_fmu(
 
         messages.append((int(status), text(category), text(message)))
 
+    unzipdir = Path(extract(str(path)))
+    fmu = None
     try:
+        fmu = instantiate_fmu(str(unzipdir), md, fmi_type="ModelExchange", logger=logger)
+        if input_arr is not None:
+            _apply_inputs_at_every_time(fmu, md, input_arr)
         res = fmpy.simulate_fmu(
-            str(path),
+            str(unzipdir),
             validate=False,
             stop_time=stop_time,
             solver="CVode",
@@ -139,7 +181,8 @@ def simulate_fmu(
             start_values=start_values,
             input=input_arr,
             output=list(outputs),
-            logger=logger,
+            model_description=md,
+            fmu_instance=fmu,
         )
     except Exception as exc:
         asserts = [m for s, c, m in messages if _is_assert_message(s, c)]
@@ -147,6 +190,10 @@ def simulate_fmu(
             raise ModelAssertionError(asserts[0], model=md.modelName) from exc
         errors = "; ".join(m for s, c, m in messages if s >= 3)
         raise FmuSimulationError(f"simulation of {md.modelName} failed: {exc}" + (f" ({errors})" if errors else "")) from exc
+    finally:
+        if fmu is not None:
+            fmu.freeInstance()
+        shutil.rmtree(unzipdir, ignore_errors=True)
     return SimulationResult(
         model=md.modelName,
         time=np.asarray(res["time"], dtype=float),
