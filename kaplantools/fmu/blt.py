@@ -1,9 +1,10 @@
 """Causalisation of the index-1 system: matching, BLT sorting (Tarjan), block solves.
 
-Each strongly connected block is solved on its own: exactly by a symbolic
-linear solve when its Jacobian does not depend on the block's unknowns, else by
-a Newton iteration (CasADi ``fast_newton``, which can be code-generated)
-started from the unknowns' start values.  The result is one CasADi function
+Each strongly connected block is solved on its own.  A block whose Jacobian
+does not depend on its unknowns is linear and solved exactly: a scalar by
+division, a larger one by CasADi's sparse QR on the numbers at run time.
+Other blocks use Newton's method (CasADi ``fast_newton``, which can be
+code-generated) started from the unknowns' start values.  The result is one CasADi function
 per block, chained in an MX graph whose inputs are time, states, inputs and
 parameters.
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 from .errors import StructuralError
 from .index_reduction import ReducedSystem
@@ -36,6 +38,8 @@ class CausalModel:
     p: ca.MX
     # Every node (state or unknown) as an MX expression of (t, x, u, p).
     values: dict[Node, ca.MX]
+    # The same, plus time, inputs and parameters, keyed by the SX symbol's name.
+    symbols: dict[str, ca.MX]
 
     def state_derivatives(self) -> ca.MX:
         r = self.reduced
@@ -43,7 +47,6 @@ class CausalModel:
 
     def substitute_mx(self, exprs: list[ca.SX]) -> list[ca.MX]:
         """Evaluate SX expressions of system symbols (nodes, t, u, p) on the causal solution."""
-        system = self.reduced.system
         out = []
         for e in exprs:
             syms = ca.symvar(e)
@@ -51,24 +54,8 @@ class CausalModel:
                 out.append(ca.MX(ca.evalf(e)))
                 continue
             f = ca.Function("f", syms, [e])
-            out.append(f(*[self._mx_of(s.name()) for s in syms]))
+            out.append(f(*[self.symbols[s.name()] for s in syms]))
         return out
-
-    def _mx_of(self, name: str) -> ca.MX:
-        return self._by_name()[name]
-
-    def _by_name(self) -> dict[str, ca.MX]:
-        if not hasattr(self, "_names"):
-            system = self.reduced.system
-            names: dict[str, ca.MX] = {system.time.name(): self.t}
-            for k, (_, sym, _, _) in enumerate(system.input_symbols()):
-                names[sym.name()] = self.u[k]
-            for k, i in enumerate(system.p_sym):
-                names[system.p_sym[i].name()] = self.p[k]
-            for n, v in self.values.items():
-                names[system.node_sym[n].name()] = v
-            self._names = names
-        return self._names
 
 
 def _match(n_eq: int, inc: list[list[Node]], unknowns: list[Node]) -> dict[int, Node]:
@@ -194,4 +181,41 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
     missing = [node_name(system.dae, n) for n in reduced.unknowns if n not in values]
     if missing:
         raise StructuralError(f"unsolved unknowns: {missing}")
-    return CausalModel(reduced=reduced, blocks=blocks, t=t, x=x, u=u, p=p, values=values)
+    return CausalModel(reduced=reduced, blocks=blocks, t=t, x=x, u=u, p=p, values=values, symbols=known)
+
+
+def check_solution(model: CausalModel, t: float, x: list[float], u: list[float], p: list[float],
+                   rel_tol: float = 1e-8) -> None:
+    """Put the causal solution back into every equation of the reduced system.
+
+    Catches a wrong block solve before it turns into a wrong FMU: each
+    residual must be small compared with the largest term of its equation.
+    """
+    reduced = model.reduced
+    system = reduced.system
+    nodes = sorted(model.values)
+    f_vals = ca.Function("vals", [model.t, model.x, model.u, model.p], [ca.vertcat(*[model.values[n] for n in nodes])])
+    node_vals = [float(v) for v in ca.DM(f_vals(t, x, u, p)).full().ravel()]
+    named = {system.node_sym[n].name(): v for n, v in zip(nodes, node_vals)}
+    named[system.time.name()] = t
+    for k, (_, sym, _, _) in enumerate(system.input_symbols()):
+        named[sym.name()] = u[k]
+    for k, i in enumerate(system.p_sym):
+        named[system.p_sym[i].name()] = p[k]
+    bad = []
+    for e, eq in enumerate(reduced.equations):
+        syms = ca.symvar(eq)
+        vec = ca.vertcat(*syms) if syms else ca.SX(0, 1)
+        f = ca.Function("r", [vec], [eq, ca.jacobian(eq, vec)])
+        point = [named[s.name()] for s in syms]
+        r, jac = f(point)
+        terms = np.abs(np.asarray(ca.DM(jac).full()).ravel() * np.asarray(point)) if syms else np.zeros(1)
+        scale = max(1.0, float(np.max(terms)) if terms.size else 1.0)
+        residual = float(r)
+        if not np.isfinite(residual) or abs(residual) > rel_tol * scale:
+            bad.append(f"{eq} = {residual:.3g}")
+    if bad:
+        raise StructuralError(
+            f"{system.dae.model}: the solved system does not satisfy {len(bad)} equation(s) at the start point: "
+            + "; ".join(bad[:5])
+        )

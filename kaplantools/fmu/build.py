@@ -11,10 +11,8 @@ import hashlib
 import shutil
 import subprocess
 import tempfile
-import time
 import uuid
 import zipfile
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
@@ -23,7 +21,7 @@ import casadi as ca
 from ..paths import DEFAULT_FMU_DIR, LIBRARY_PACKAGE
 import numpy as np
 
-from .blt import CausalModel, causalize
+from .blt import CausalModel, causalize, check_solution
 from .codegen import write_sources
 from .dae import FlatDae, load_dae
 from .errors import FmuBuildError
@@ -36,13 +34,6 @@ from .omc import build_with_omc, omc_available
 from .system import Node, build_system
 
 TOOLS = ("auto", "omc", "rumoca")
-
-
-@dataclass(frozen=True)
-class BuildReport:
-    model: str
-    fmu: Path
-    seconds: float
 
 
 def resolve_tool(tool: str) -> str:
@@ -78,7 +69,9 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
     reduced = reduce_index(system)
     guess = _unknown_guess(reduced)
     causal = causalize(reduced, guess)
-    layout = make_layout(causal, dae.model, _default_initial_states(causal))
+    x0, u0, p0 = _default_point(causal)
+    check_solution(causal, 0.0, x0, u0, p0)
+    layout = make_layout(causal, dae.model, x0)
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"fmu_{identifier}_") as tmp:
         work = Path(tmp)
@@ -99,7 +92,8 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
         md = model_description_xml(layout, identifier, guid, description=f"{dae.model} (index-reduced, {len(reduced.states)} states)")
         (work / "modelDescription.xml").write_text(md)
         fmu = out_dir / f"{identifier}.fmu"
-        tmp_fmu = out_dir / f".{identifier}.fmu.part"
+        # Unique per build so that concurrent builds of one model cannot mix files.
+        tmp_fmu = out_dir / f".{identifier}.{uuid.uuid4().hex}.part"
         with zipfile.ZipFile(tmp_fmu, "w", zipfile.ZIP_DEFLATED) as zf:
             zf.write(work / "modelDescription.xml", "modelDescription.xml")
             zf.write(binary, f"binaries/linux64/{identifier}.so")
@@ -109,19 +103,17 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
     return fmu
 
 
-def build_timed(model_name: str, out_dir: Path, library: Path = LIBRARY_PACKAGE) -> BuildReport:
-    t0 = time.perf_counter()
-    fmu = build_fmu(model_name, out_dir, "rumoca", library)
-    return BuildReport(model_name, fmu, time.perf_counter() - t0)
-
-
-def _default_initial_states(causal: CausalModel) -> list[float]:
+def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[float]]:
+    """Initial states, inputs and parameters at the defaults (start values, bindings)."""
     system = causal.reduced.system
     layout0 = make_layout(causal, system.dae.model)
-    u0 = [v.start or 0.0 for v in layout0.variables if v.causality == "input"]
+    u0 = [float(v.start or 0.0) for v in layout0.variables if v.causality == "input"]
     p0 = [p.default for p in system.parameters]
     f = initial_state_function(causal, "x0_default")
-    return [float(v) for v in np.array(f(0.0, u0, p0)).ravel()]
+    x0 = [float(v) for v in np.array(f(0.0, u0, p0)).ravel()]
+    if not all(np.isfinite(x0)):
+        raise FmuBuildError(f"{system.dae.model}: the initial states are not finite: {x0}")
+    return x0, u0, p0
 
 
 def _unknown_guess(reduced: ReducedSystem) -> dict[Node, float]:

@@ -31,7 +31,6 @@ class GeneratedSources:
 
 def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[ca.Function]:
     system = model.reduced.system
-    p_all_syms = list(system.p_sym.values())
     ind_syms = [system.p_sym[system.parameters[k].variable.index] for k in layout.independent]
     p_ind = ca.vertcat(*ind_syms) if ind_syms else ca.SX(0, 1)
     p_exprs = ca.vertcat(*[p.expression for p in system.parameters]) if system.parameters else ca.SX(0, 1)
