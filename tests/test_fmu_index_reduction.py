@@ -5,6 +5,7 @@ Each expected value is derived in the test from the model's equations.
 from __future__ import annotations
 
 import math
+import re
 
 import casadi as ca
 import numpy as np
@@ -189,3 +190,35 @@ def test_generated_fmus_of_small_models_integrate_correctly(tmp_path) -> None:
     ref = solve_ivp(rhs, (0.0, 3.0), [2.0], t_eval=res.time, rtol=1e-11, atol=1e-12)
     np.testing.assert_allclose(res["x"], ref.y[0], rtol=1e-6, atol=1e-9)
     np.testing.assert_allclose(res["y"] + res["y"] ** 3, res["x"], rtol=1e-9, atol=1e-12)
+
+
+ASSERTS = """
+model Asserts
+  parameter Integer n = 3;
+  parameter Boolean b = true;
+  Real x(start = 1, fixed = true);
+equation
+  assert(x > 0.5, "x below 0.5: " + String(x, significantDigits=3), AssertionLevel.warning);
+  assert(x > 0.1, "x = " + String(x, significantDigits=3) + ", n = " + String(n) + ", b = " + String(b));
+  der(x) = -x;
+end Asserts;
+"""
+
+
+def test_assert_levels_and_string_formatting(tmp_path) -> None:
+    from kaplantools.fmu.build import build_fmu_from_dae
+    from kaplantools.fmu.errors import ModelAssertionError
+    from kaplantools.fmu.simulate import simulate_fmu
+
+    fmu = build_fmu_from_dae(load_dae_source(ASSERTS, "Asserts"), tmp_path)
+    # x = exp(-t) passes 0.5 at t = ln 2: one warning, reported once, and the run goes on.
+    res = simulate_fmu(fmu, 1.5, outputs=["x"])
+    assert res["x"][-1] == pytest.approx(math.exp(-1.5), rel=1e-5)
+    assert len(res.warnings) == 1 and res.warnings[0].startswith("x below 0.5: 0.")
+    # x reaches 0.1 at t = ln 10 = 2.30: the error-level assert stops the run with
+    # Modelica's String() formatting (3 significant digits; Integer and Boolean as such).
+    with pytest.raises(ModelAssertionError) as info:
+        simulate_fmu(fmu, 5.0, outputs=["x"])
+    match = re.fullmatch(r"x = (0\.1|0\.0\d{1,3}), n = 3, b = true", str(info.value))
+    assert match, str(info.value)
+    assert 0.09 < float(match.group(1)) <= 0.1

@@ -118,9 +118,10 @@ MessagePart = str | NumberPart
 class AssertSpec:
     """``assert(condition, message)``: the guard is true when the assertion fails."""
 
-    guard: int  # index into FlatDae.conditions
+    guard: int | None  # index into FlatDae.conditions (errors)
     message: int  # expression node of the message
     level: str = "error"
+    condition: int | None = None  # expression node that must hold (warnings)
 
 
 @dataclass
@@ -183,7 +184,11 @@ class FlatDae:
             kind = action["kind"]
             if isinstance(kind, dict) and "assert" in kind:
                 spec = kind["assert"]
-                asserts.append(AssertSpec(guard=action["guard"], message=spec["message"], level=str(spec.get("level", "error"))))
+                asserts.append(AssertSpec(guard=action["guard"], message=spec["message"]))
+            elif isinstance(kind, dict) and "warning" in kind:
+                # AssertionLevel.warning: rumoca keeps the condition itself (not a guard).
+                spec = kind["warning"]
+                asserts.append(AssertSpec(guard=None, message=spec["message"], level="warning", condition=spec["condition"]))
             else:
                 raise UnsupportedModelError(f"{model}: event action {kind!r} (when/reinit) is not supported")
         dae = cls(

@@ -19,6 +19,8 @@ class SimulationResult:
     model: str
     time: np.ndarray
     values: dict[str, np.ndarray] = field(default_factory=dict)
+    # Messages of assertions with AssertionLevel.warning, in order, without repeats.
+    warnings: list[str] = field(default_factory=list)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self.values:
@@ -198,4 +200,5 @@ def simulate_fmu(
         model=md.modelName,
         time=np.asarray(res["time"], dtype=float),
         values={name: np.asarray(res[name], dtype=float) for name in outputs},
+        warnings=list(dict.fromkeys(m for s, c, m in messages if s == 1 and "assert" in c.lower())),
     )

@@ -131,7 +131,11 @@ def build_system(dae: FlatDae) -> EquationSystem:
     for spec in dae.asserts:
         parts = tr.message_parts(spec.message)
         values = [ca.SX(tr.expr(p.node)) for p in parts if isinstance(p, NumberPart)]
-        asserts.append(AssertInfo(failed=ca.SX(tr.condition(spec.guard)), parts=parts, values=values, level=spec.level))
+        if spec.guard is not None:
+            failed = ca.SX(tr.condition(spec.guard))
+        else:
+            failed = ca.logic_not(ca.SX(tr.expr(spec.condition)))
+        asserts.append(AssertInfo(failed=failed, parts=parts, values=values, level=spec.level))
     start = {}
     for index in [i for (i, order) in node_sym if order == 0] + list(u_sym):
         var = dae.variables[index]

@@ -78,6 +78,7 @@ typedef struct {
     casadi_real *w;
     double assert_failed[N_ASSERTS > 0 ? N_ASSERTS : 1];
     double assert_values[N_ASSERT_VALUES > 0 ? N_ASSERT_VALUES : 1];
+    int warned[N_ASSERTS > 0 ? N_ASSERTS : 1];
 } Instance;
 
 static void log_message(Instance *c, fmi2Status status, const char *category, const char *text) {
@@ -166,7 +167,12 @@ static fmi2Status check_asserts(Instance *c) {
     if (call_fn(c, FN_ASSERT, in, 4, out, 2)) return fmi2Error;
     fmi2Status status = fmi2OK;
     for (int a = 0; a < N_ASSERTS; a++) {
-        if (c->assert_failed[a] == 0.0) continue;
+        if (c->assert_failed[a] == 0.0) {
+            c->warned[a] = 0;
+            continue;
+        }
+        /* A warning is reported when its condition starts to fail, not on every step. */
+        if (ASSERT_IS_WARNING[a] && c->warned[a]) continue;
         char msg[2048];
         size_t used = 0;
         msg[0] = 0;
@@ -175,6 +181,7 @@ static fmi2Status check_asserts(Instance *c) {
             used = strlen(msg);
         }
         if (ASSERT_IS_WARNING[a]) {
+            c->warned[a] = 1;
             log_message(c, fmi2Warning, "logAssert", msg);
             if (status < fmi2Warning) status = fmi2Warning;
         } else {
