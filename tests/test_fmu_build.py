@@ -167,3 +167,29 @@ def test_build_script_builds_a_named_example(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "GateStepResponse.fmu").is_file()
     assert validate_fmu(str(tmp_path / "GateStepResponse.fmu")) == []
+
+
+def test_omc_route_runs_the_script_and_collects_the_fmus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """With an ``omc`` on PATH, --tool auto hands the examples to it (a stand-in here)."""
+    from kaplantools.fmu.build import build_all
+
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    fake = bin_dir / "omc"
+    # Records the script it was given and writes <fileNamePrefix>.fmu into its working directory.
+    fake.write_text(
+        f"#!{sys.executable}\n"
+        "import pathlib, re, sys\n"
+        "text = pathlib.Path(sys.argv[1]).read_text()\n"
+        "pathlib.Path('seen.mos').write_text(text)\n"
+        "for prefix in re.findall(r'fileNamePrefix=\"(\\w+)\"', text):\n"
+        "    pathlib.Path(prefix + '.fmu').write_bytes(b'PK')\n"
+    )
+    fake.chmod(0o755)
+    monkeypatch.setenv("PATH", f"{bin_dir}:{Path(sys.executable).parent}:/usr/bin:/bin")
+    out = tmp_path / "out"
+    paths = build_all(out, tool="auto", models=EXAMPLES[:2])
+    assert [p.name for p in paths] == [f"{m.rsplit('.', 1)[-1]}.fmu" for m in EXAMPLES[:2]]
+    seen = (out / "seen.mos").read_text()
+    assert f'loadFile("{LIBRARY_PACKAGE.resolve().as_posix()}")' in seen
+    assert seen.count("buildModelFMU(") == 2 and 'fmuType="me_cs"' in seen
