@@ -15,7 +15,11 @@ Limits of the rumoca route, each refused with a clear error where it applies:
 no initial equations (use ``start`` + ``fixed=true``), no ``when``/``reinit``,
 ``pre`` or clocks, no arrays or user functions.  State selection is static.
 Relations are evaluated literally; they are reported as event indicators and
-time events so that the integrator restarts at each switch.  Where index
+time events so that the integrator restarts at each switch.  Error-level
+asserts are checked at initialisation and after every accepted step; a failure
+is logged (category ``logAssert``) with the Modelica message and the call
+returns fmi2Error, which :func:`simulate_fmu` turns into
+:class:`ModelAssertionError`; warning-level asserts are logged once per violation.  Where index
 reduction needs the derivative of a top-level input ``u``, the FMU has an extra
 input ``der(u)`` (start 0, i.e. piecewise-constant ``u``).
 """

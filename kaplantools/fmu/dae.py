@@ -216,9 +216,6 @@ class FlatDae:
         start = self.operand_offsets[node]
         return self.operands[start : start + int(body["operand_count"])]
 
-    def by_role(self, *roles: str) -> list[Variable]:
-        return [v for v in self.variables if v.role in roles]
-
 
 def load_dae(library: Path, model: str) -> FlatDae:
     """Flatten ``model`` from the package file ``library`` with rumoca."""

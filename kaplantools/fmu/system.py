@@ -64,10 +64,6 @@ class EquationSystem:
     # Event indicators: lhs - rhs of the relations that rumoca marks as roots.
     event_indicators: list[ca.SX] = field(default_factory=list)
 
-    @property
-    def inputs(self) -> list[Variable]:
-        return [self.dae.variables[i] for i in self.u_sym]
-
     def input_symbols(self) -> list[tuple[str, ca.SX, Variable, int]]:
         """(FMI name, symbol, variable, derivative order) of every FMU input, in order."""
         out = [(self.dae.variables[i].name, s, self.dae.variables[i], 0) for i, s in self.u_sym.items()]
@@ -78,9 +74,6 @@ class EquationSystem:
         if index not in self.u_der_sym:
             self.u_der_sym[index] = ca.SX.sym(f"der({self.dae.variables[index].name})")
         return self.u_der_sym[index]
-
-    def all_parameter_symbols(self) -> ca.SX:
-        return ca.vertcat(*self.p_sym.values()) if self.p_sym else ca.SX(0, 1)
 
     def new_node(self, node: Node) -> ca.SX:
         if node not in self.node_sym:
