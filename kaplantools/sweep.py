@@ -140,11 +140,16 @@ def _run_serial(factory: RunnerFactory, cases: Sequence[Case], outputs: Sequence
         raise SweepSetupError(f"{type(error).__name__}: {error}") from error
     rows: list[CaseRow] = []
     failed = 0
-    for i, case in enumerate(cases):
-        rows.append(run_case(runner, i, case, outputs, stop_time))
-        failed += not rows[-1].ok
-        if progress:
-            progress(i + 1, len(cases), failed)
+    try:
+        for i, case in enumerate(cases):
+            rows.append(run_case(runner, i, case, outputs, stop_time))
+            failed += not rows[-1].ok
+            if progress:
+                progress(i + 1, len(cases), failed)
+    finally:
+        close = getattr(runner, "close", None)
+        if close is not None:
+            close()
     return rows
 
 
@@ -177,13 +182,15 @@ def _run_parallel(factory: RunnerFactory, cases: Sequence[Case], outputs: Sequen
     return [rows[i] for i in range(len(cases))]
 
 
-def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR) -> RunnerFactory:
-    """The runner factory of a spec: ``"fmu"`` (``<fmu_dir>/<Model>.fmu``) or ``"native"``."""
+def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR,
+                driver: str = "lean") -> RunnerFactory:
+    """The runner factory of a spec: ``"fmu"`` (``<fmu_dir>/<Model>.fmu``, run by ``driver``) or ``"native"``."""
     if backend == "fmu":
         path = fmu_dir / f"{short_model_name(spec.qualified_model)}.fmu"
         if not path.is_file():
             raise FileNotFoundError(f"no FMU for {spec.qualified_model} at {path}; build it first")
-        return FmuRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs, spec.relative_tolerance)
+        return FmuRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs, spec.relative_tolerance,
+                                driver)
     if backend == "native":
         return NativeRunnerFactory(spec.qualified_model, spec.stop_time, spec.output_interval, spec.outputs,
                                    spec.relative_tolerance)
@@ -191,9 +198,9 @@ def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_F
 
 
 def run_sweep(spec: SweepSpec, workers: int = 1, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR,
-              progress: ProgressCallback | None = None) -> list[CaseRow]:
+              progress: ProgressCallback | None = None, driver: str = "lean") -> list[CaseRow]:
     """All cases of ``spec`` as rows, in case order."""
-    factory = factory_for(spec, backend, fmu_dir)
+    factory = factory_for(spec, backend, fmu_dir, driver)
     return run_cases(factory, spec.cases, spec.outputs, spec.stop_time, workers, progress)
 
 

@@ -16,6 +16,9 @@ from typing import Protocol
 import numpy as np
 from scipy.integrate import simpson
 
+#: FMU simulation loops: this package's lean loop (see sweep_fmu_driver) or fmpy.simulate_fmu.
+DRIVERS: tuple[str, ...] = ("lean", "fmpy")
+
 #: Statistics kept per output, in CSV column order.
 STATISTICS: tuple[str, ...] = ("initial", "final", "min", "max", "integral")
 
@@ -98,11 +101,17 @@ class FmuRunner:
     default parameters and costs far less than loading the binary and
     instantiating anew. After a failed run the instance is freed and replaced,
     since FMI 2.0 leaves an instance that returned fmi2Error in an unusable state.
+    fmpy's logger proxy holds one logger per process, so the model's messages reach
+    the runner that instantiated its FMU last: use one runner per process at a time.
     """
 
     def __init__(self, fmu_path: Path, workdir: Path, stop_time: float, output_interval: float,
-                 outputs: Sequence[str], relative_tolerance: float | None) -> None:
+                 outputs: Sequence[str], relative_tolerance: float | None, driver: str = "lean") -> None:
         from fmpy import extract, read_model_description
+
+        if driver not in DRIVERS:
+            raise ValueError(f"unknown driver {driver!r}; use one of {DRIVERS}")
+        self._driver = driver
 
         if not fmu_path.is_file():
             raise FileNotFoundError(f"no FMU at {fmu_path}")
@@ -114,7 +123,8 @@ class FmuRunner:
         self._output_interval = output_interval
         self._outputs = list(outputs)
         self._rtol = relative_tolerance
-        self._known = {v.name for v in self._model_description.modelVariables}
+        self._refs = {v.name: v.valueReference for v in self._model_description.modelVariables}
+        self._known = set(self._refs)
         missing = [n for n in self._outputs if n not in self._known]
         if missing:
             raise KeyError(f"{fmu_path.name}: no variable(s) {missing} in the model description")
@@ -146,11 +156,18 @@ class FmuRunner:
     def run(self, parameters: Mapping[str, float]) -> Trajectories:
         from fmpy import simulate_fmu
 
+        from kaplantools.sweep_fmu_driver import simulate_me
+
         unknown = [n for n in parameters if n not in self._known]
         if unknown:
             raise CaseFailure(f"no variable(s) {unknown} in the FMU")
         self._messages.clear()
         try:
+            if self._driver == "lean":
+                time, values = simulate_me(self._ready_instance(), self._model_description, parameters,
+                                           self._stop_time, self._output_interval, self._rtol,
+                                           [self._refs[n] for n in self._outputs])
+                return Trajectories(time, {n: values[:, i] for i, n in enumerate(self._outputs)})
             result = simulate_fmu(
                 self._unzipdir,
                 model_description=self._model_description,
@@ -163,6 +180,8 @@ class FmuRunner:
                 relative_tolerance=self._rtol,
                 start_values=dict(parameters),
                 output=self._outputs,
+                # Grid points only, as the lean driver: an event adds no row to the result.
+                record_events=False,
             )
         except Exception as error:  # fmpy raises plain Exception for a failed FMI call
             self._discard_instance()
@@ -179,7 +198,9 @@ def _failure_message(messages: Sequence[tuple[int, str]], error: BaseException) 
     logged = [text.strip() for status, text in messages if status >= _FMI2_WARNING and text.strip()]
     if logged:
         return " | ".join(dict.fromkeys(logged))
-    return f"{type(error).__name__}: {error}"
+    from kaplantools.sweep_fmu_driver import DriverFailure
+
+    return str(error) if isinstance(error, DriverFailure) else f"{type(error).__name__}: {error}"
 
 
 @dataclass(frozen=True)
@@ -189,10 +210,11 @@ class FmuRunnerFactory:
     output_interval: float
     outputs: tuple[str, ...]
     relative_tolerance: float | None = None
+    driver: str = "lean"
 
     def create(self, workdir: Path) -> FmuRunner:
         return FmuRunner(self.fmu_path, workdir, self.stop_time, self.output_interval,
-                         self.outputs, self.relative_tolerance)
+                         self.outputs, self.relative_tolerance, self.driver)
 
 
 # --- native back end -----------------------------------------------------------------------

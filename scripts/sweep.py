@@ -19,6 +19,7 @@ from pathlib import Path
 
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
 from kaplantools.sweep import StderrProgress, SweepSetupError, default_workers, failure_counts, run_sweep, write_csv
+from kaplantools.sweep_runners import DRIVERS
 from kaplantools.sweep_spec import (
     DEFAULT_OUTPUTS,
     parse_range_option,
@@ -44,6 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--rtol", type=float, help="solver relative tolerance")
     p.add_argument("--workers", type=int, default=default_workers(), help="worker processes (default: all cores)")
     p.add_argument("--backend", choices=("fmu", "native"), default="fmu")
+    p.add_argument("--driver", choices=DRIVERS, default="lean",
+                   help="FMU simulation loop: the package's lean loop or fmpy.simulate_fmu (same results)")
     p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
     p.add_argument("--out", type=Path, help="CSV file (default results/sweep_<Model>.csv)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -83,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     out = args.out or DEFAULT_RESULTS_DIR / f"sweep_{short_model_name(spec.qualified_model)}.csv"
     try:
         rows = run_sweep(spec, workers=args.workers, backend=args.backend, fmu_dir=args.fmu_dir,
-                         progress=None if args.quiet else StderrProgress())
+                         progress=None if args.quiet else StderrProgress(), driver=args.driver)
     except (FileNotFoundError, SweepSetupError) as error:
         print(f"sweep: {error}", file=sys.stderr)
         return 2

@@ -19,7 +19,7 @@ import pytest
 from kaplantools.fmu.build import build_fmu
 from kaplantools.paths import REPO_ROOT
 from kaplantools.sweep import FAILED, OK, read_csv, run_cases, run_sweep, write_csv
-from kaplantools.sweep_runners import CaseFailure, Trajectories
+from kaplantools.sweep_runners import DRIVERS, CaseFailure, FmuRunner, Trajectories
 from kaplantools.sweep_spec import SweepSpec, grid_cases, random_cases, spec_from_dict
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
@@ -54,8 +54,13 @@ EXPLAINED_FAILURES = (re.compile(r"^Dam: the reservoir has run dry \(level h = [
 
 
 @pytest.fixture(scope="session")
-def open_loop_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return build_fmu(OPEN_LOOP, tmp_path_factory.mktemp("sweep_fmus"))
+def sweep_fmu_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("sweep_fmus")
+
+
+@pytest.fixture(scope="session")
+def open_loop_fmu(sweep_fmu_dir: Path) -> Path:
+    return build_fmu(OPEN_LOOP, sweep_fmu_dir)
 
 
 def _spec(cases: list[dict[str, float]], stop_time: float = 2000.0, interval: float = 100.0,
@@ -142,6 +147,36 @@ def test_default_case_settles_at_the_closed_form_steady_state(open_loop_fmu):
     assert row.ok, row.error
     assert row.results["dam.h:final"] == pytest.approx(h_steady, rel=1e-8)
     assert row.results["penstock.Q:final"] == pytest.approx(200.0, rel=1e-8)
+
+
+@pytest.mark.parametrize("case", [{}, {"turbine.r": 6.0, "gate.delta_fixed": 0.0},
+                                  {"source.Q_fixed": 600.0, "dam.A": 1e4, "penstock.L": 1e5}])
+def test_lean_driver_reproduces_fmpy_simulate_fmu_exactly(open_loop_fmu, tmp_path, case):
+    # Reference: fmpy.simulate_fmu with the same FMU, grid and tolerance; the lean loop makes the
+    # same FMI and CVode calls, so the trajectories agree to the last bit.
+    runs = {}
+    for driver in DRIVERS:
+        runner = FmuRunner(open_loop_fmu, tmp_path / driver, 200000.0, 100.0, OUTPUTS, 1e-6, driver)
+        runs[driver] = runner.run(case)
+        runner.close()
+    lean, reference = runs["lean"], runs["fmpy"]
+    assert np.array_equal(lean.time, reference.time) and len(lean.time) == 2001
+    for name in OUTPUTS:
+        assert np.array_equal(lean.values[name], reference.values[name]), name
+
+
+def test_lean_driver_handles_the_time_event_of_the_gate_step(sweep_fmu_dir, tmp_path):
+    # GateStepResponse steps the gate angle at a time event; reference again fmpy.simulate_fmu.
+    fmu = build_fmu("KaplanHydro.Examples.GateStepResponse", sweep_fmu_dir)
+    runs = {}
+    for driver in DRIVERS:
+        runner = FmuRunner(fmu, tmp_path / driver, 200000.0, 100.0, ("dam.h", "gate.delta"), None, driver)
+        runs[driver] = runner.run({})
+        runner.close()
+    delta = runs["lean"].values["gate.delta"]
+    assert delta[-1] != delta[0]  # the step happened inside the run
+    for name in ("dam.h", "gate.delta"):
+        assert np.array_equal(runs["lean"].values[name], runs["fmpy"].values[name]), name
 
 
 def test_cli_writes_one_row_per_case(open_loop_fmu, tmp_path):

@@ -1,0 +1,186 @@
+"""A lean FMI 2.0 Model Exchange simulation loop for many short runs of one FMU.
+
+``fmpy.simulate_fmu`` spends about 20 us of Python per output point (its loop,
+its recorder and the status-checking wrapper around every FMI call); with the
+2001 output points of a 200 000 s OpenLoopPlant run that is most of the run
+time, the model itself being cheap. This loop makes the same FMI calls in the
+same order with fmpy's own CVode set-up (:class:`fmpy.sundials.CVodeSolver`:
+BDF, dense Newton, abstol = rtol * nominal, at most T/50 per step, 500 steps
+per output point), but calls the raw C functions and writes the outputs
+straight into a preallocated array. State and time events are handled as in
+fmpy: ``fmi2EnterEventMode``, the ``fmi2NewDiscreteStates`` iteration, and a
+solver restart. Outputs are sampled on the regular grid only (fmpy's
+``record_events=False``), so every row of the result is one grid point.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from ctypes import CFUNCTYPE, POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p, cast
+
+import numpy as np
+
+_FMI2_WARNING = 1
+_FMI2_TRUE = 1
+
+
+_GET_REAL_BY_ADDRESS = CFUNCTYPE(c_int, c_void_p, POINTER(c_uint), c_size_t, c_void_p)
+
+
+class DriverFailure(Exception):
+    """An FMI call or the solver failed; the message names which."""
+
+
+def output_grid(stop_time: float, interval: float) -> np.ndarray:
+    """0, dt, 2 dt, ... and ``stop_time`` last, as fmpy's loop steps (a near-multiple is not repeated)."""
+    times = []
+    k = 0
+    while True:
+        t = k * interval
+        if t > stop_time or math.isclose(t, stop_time):
+            break
+        times.append(t)
+        k += 1
+    times.append(stop_time)
+    return np.asarray(times, dtype=float)
+
+
+def _check(name: str, status: int) -> None:
+    if status > _FMI2_WARNING:
+        raise DriverFailure(f"{name} failed with status {status}")
+
+
+def _event_iteration(fmu) -> tuple[bool, float | None]:
+    """``fmi2NewDiscreteStates`` until converged; (terminate requested, next time event or None)."""
+    while True:
+        (needed, terminate, _nominals_changed, _values_changed,
+         next_defined, next_time) = fmu.newDiscreteStates()
+        if terminate:
+            return True, None
+        if not needed:
+            return False, next_time if next_defined else None
+
+
+def _raw_solver(raw, component, **solver_args):
+    """fmpy's CVodeSolver with its right-hand side and root function calling the FMU's C functions directly.
+
+    A failing FMI call makes the callback return -1, which CVode reports as an unrecoverable
+    error instead of fmpy's exception raised (and lost) inside a ctypes callback.
+    """
+    from fmpy.sundials import CVodeSolver
+    from fmpy.sundials.nvector_serial import NV_DATA_S
+
+    set_time, set_states = raw["fmi2SetTime"], raw["fmi2SetContinuousStates"]
+    get_derivatives, get_indicators = raw["fmi2GetDerivatives"], raw["fmi2GetEventIndicators"]
+
+    class RawCVodeSolver(CVodeSolver):
+        def f(self, t, y, ydot, user_data):
+            if self.discrete:
+                return super().f(t, y, ydot, user_data)
+            nx = self.nx
+            if (set_time(component, t) > _FMI2_WARNING or set_states(component, NV_DATA_S(y), nx) > _FMI2_WARNING
+                    or get_derivatives(component, NV_DATA_S(ydot), nx) > _FMI2_WARNING):
+                return -1
+            return 0
+
+        def g(self, t, y, gout, user_data):
+            if set_time(component, t) > _FMI2_WARNING:
+                return -1
+            if not self.discrete and set_states(component, NV_DATA_S(y), self.nx) > _FMI2_WARNING:
+                return -1
+            return -1 if get_indicators(component, gout, self.nz) > _FMI2_WARNING else 0
+
+    return RawCVodeSolver(**solver_args)
+
+
+def simulate_me(fmu, model_description, start_values: Mapping[str, float], stop_time: float,
+                output_interval: float, relative_tolerance: float | None,
+                output_refs: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """Run an instantiated (or reset) ME FMU from 0 to ``stop_time``; (time, values[point, output])."""
+    from fmpy.simulation import Input, apply_start_values, settable_in_initialization_mode, settable_in_instantiated
+    from fmpy.sundials import CV_NORMAL, CV_ROOT_RETURN, CVode
+
+    # fmpy's default when neither the caller nor the FMU's default experiment gives one.
+    rtol = relative_tolerance
+    if rtol is None:
+        experiment = model_description.defaultExperiment
+        rtol = float(experiment.tolerance) if experiment is not None and experiment.tolerance else 1e-5
+
+    fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
+    remaining = apply_start_values(fmu, model_description, dict(start_values), settable=settable_in_instantiated)
+    fmu.enterInitializationMode()
+    remaining = apply_start_values(fmu, model_description, remaining, settable=settable_in_initialization_mode)
+    fmu.exitInitializationMode()
+    if remaining:
+        raise DriverFailure(f"the start values of {', '.join(remaining)} could not be set")
+    terminate, next_event = _event_iteration(fmu)
+    if terminate:
+        raise DriverFailure("the model requested termination during initialization")
+    fmu.enterContinuousTimeMode()
+
+    nx = model_description.numberOfContinuousStates
+    nz = model_description.numberOfEventIndicators
+    raw = fmu._functions  # the C functions with their argtypes, without fmpy's per-call wrapper
+    component = fmu.component
+    solver = _raw_solver(raw, component, nx=nx, nz=nz, get_x=fmu.getContinuousStates,
+                         set_x=fmu.setContinuousStates, get_dx=fmu.getDerivatives, get_z=fmu.getEventIndicators,
+                         get_nominals=fmu.getNominalsOfContinuousStates, set_time=fmu.setTime,
+                         input=Input(fmu, model_description, None), startTime=0.0,
+                         maxStep=stop_time / 50.0, relativeTolerance=rtol)
+    set_states, set_time = raw["fmi2SetContinuousStates"], raw["fmi2SetTime"]
+    completed = raw["fmi2CompletedIntegratorStep"]
+    # fmi2GetReal re-typed to take the output address as an integer: each grid point's outputs
+    # go straight into their row of ``values`` without a ctypes pointer object per point.
+    get_real = _GET_REAL_BY_ADDRESS(cast(raw["fmi2GetReal"], c_void_p).value)
+    states_ptr, solver_x, solver_mem = solver.px, solver.x, solver.cvode_mem
+    discrete = nx == 0  # fmpy integrates a dummy state then; the FMU sees none
+
+    grid = output_grid(stop_time, output_interval)
+    n_out = len(output_refs)
+    values = np.empty((len(grid), n_out), dtype=float)
+    refs = (c_uint * n_out)(*output_refs)
+    base, stride = values.ctypes.data, n_out * values.itemsize
+    enter_event, terminate_flag = c_int(), c_int()
+    t_ret = c_double(0.0)
+
+    def sample(k: int) -> None:
+        _check("fmi2GetReal", get_real(component, refs, n_out, base + k * stride))
+
+    sample(0)
+    t = 0.0
+    for k in range(1, len(grid)):
+        target = grid[k]
+        while True:
+            t_next = target
+            if next_event is not None and next_event < t_next and not math.isclose(next_event, t_next):
+                t_next = next_event
+            # fmpy copies the FMU's states into the output vector first; CVode in CV_NORMAL mode
+            # only writes that vector, and after an event solver.reset() restarts from the FMU's states.
+            flag = CVode(solver_mem, t_next, solver_x, byref(t_ret), CV_NORMAL)
+            if flag < 0:
+                raise DriverFailure("CVode error (code %s) in module %s, function %s: %s" % solver.error_info
+                                    if solver.error_info else f"CVode failed with flag {flag}")
+            t = t_ret.value
+            if not discrete:
+                _check("fmi2SetContinuousStates", set_states(component, states_ptr, nx))
+            _check("fmi2SetTime", set_time(component, t))
+            _check("fmi2CompletedIntegratorStep",
+                   completed(component, _FMI2_TRUE, byref(enter_event), byref(terminate_flag)))
+            if terminate_flag.value:
+                raise DriverFailure(f"the model requested termination at t = {t:.6g} s")
+            state_event = flag == CV_ROOT_RETURN
+            time_event = next_event is not None and math.isclose(t, next_event)
+            if state_event or time_event or enter_event.value:
+                fmu.enterEventMode()
+                terminate, next_event = _event_iteration(fmu)
+                if terminate:
+                    raise DriverFailure(f"the model requested termination at t = {t:.6g} s")
+                fmu.enterContinuousTimeMode()
+                solver.reset(t)
+            if math.isclose(t, target) or t >= target:
+                break
+        sample(k)
+    fmu.terminate()
+    del solver
+    return grid, values
+
