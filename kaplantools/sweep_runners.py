@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import Protocol
 
 import numpy as np
-from scipy.integrate import simpson
 
 #: FMU simulation loops: this package's lean loop (see sweep_fmu_driver) or fmpy.simulate_fmu.
 DRIVERS: tuple[str, ...] = ("lean", "fmpy")
@@ -51,6 +50,34 @@ class RunnerFactory(Protocol):
         ...
 
 
+def simpson(y: np.ndarray, t: np.ndarray) -> float:
+    """Composite Simpson integral of samples ``y(t)`` on a (not necessarily uniform) grid.
+
+    Pairs of intervals are integrated by the parabola through their three points; an odd
+    interval left at the end by the parabola through the last three points. Exact for
+    quadratics, and for cubics on pairs. Written here rather than taken from scipy, whose
+    import would add half a second to the start of every sweep worker.
+    """
+    y = np.asarray(y, dtype=float)
+    t = np.asarray(t, dtype=float)
+    n = len(t) - 1  # intervals
+    if n < 1:
+        return 0.0
+    if n == 1:
+        return float(0.5 * (t[1] - t[0]) * (y[0] + y[1]))
+    h = np.diff(t)
+    m = n - n % 2  # intervals covered by pairs
+    h0, h1 = h[0:m:2], h[1:m:2]
+    y0, y1, y2 = y[0:m:2], y[1:m + 1:2], y[2:m + 1:2]
+    total = float(np.sum((h0 + h1) / 6.0 * ((2.0 - h1 / h0) * y0 + (h0 + h1) ** 2 / (h0 * h1) * y1
+                                             + (2.0 - h0 / h1) * y2)))
+    if n % 2:
+        a, b = h[-2], h[-1]  # the last interval b after its neighbour a
+        total += float(y[-1] * (2 * b * b + 3 * a * b) / (6 * (a + b)) + y[-2] * (b * b + 3 * a * b) / (6 * a)
+                       - y[-3] * b ** 3 / (6 * a * (a + b)))
+    return total
+
+
 def summarise(traj: Trajectories, outputs: Sequence[str], stop_time: float) -> dict[str, float]:
     """``{"<output>:<statistic>": value}`` for every output, or :class:`CaseFailure`.
 
@@ -79,7 +106,7 @@ def summarise(traj: Trajectories, outputs: Sequence[str], stop_time: float) -> d
             "max": float(y.max()),
             # Simpson, not trapezoids: on the uniform output grid its error falls as dt^4, which
             # closes the plant's volume balance to 1e-7 on a 10 s grid where trapezoids reach 1e-5.
-            "integral": float(simpson(y, x=time)),
+            "integral": simpson(y, time),
         }
         row.update({f"{name}:{key}": stats[key] for key in STATISTICS})
     return row

@@ -19,7 +19,7 @@ import pytest
 from kaplantools.fmu.build import build_fmu
 from kaplantools.paths import REPO_ROOT
 from kaplantools.sweep import FAILED, OK, read_csv, run_cases, run_sweep, write_csv
-from kaplantools.sweep_runners import DRIVERS, CaseFailure, FmuRunner, Trajectories
+from kaplantools.sweep_runners import DRIVERS, CaseFailure, FmuRunner, Trajectories, simpson
 from kaplantools.sweep_spec import SweepSpec, grid_cases, random_cases, spec_from_dict
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
@@ -233,6 +233,14 @@ def test_statistics_of_a_ramp():
     [row] = _fake_rows([{"a": 2.0}])
     # y = 2 t on [0, 10]: exact values; Simpson's rule integrates a line exactly (100).
     assert row.results == {"y:initial": 0.0, "y:final": 20.0, "y:min": 0.0, "y:max": 20.0, "y:integral": 100.0}
+
+
+@pytest.mark.parametrize("grid", [[0.0, 0.3, 1.0, 1.7, 2.0, 3.5], [0.0, 0.5, 1.5, 2.0, 3.5]])
+def test_simpson_integrates_a_quadratic_exactly_on_uneven_grids(grid):
+    # Odd and even interval counts; exact value of the integral of 3 t^2 - t + 2 over [0, 3.5].
+    t = np.array(grid)
+    exact = 3.5**3 - 3.5**2 / 2 + 2 * 3.5
+    assert simpson(3 * t**2 - t + 2, t) == pytest.approx(exact, rel=1e-14)
 
 
 def test_backend_failure_and_early_stop_are_failed_rows():
