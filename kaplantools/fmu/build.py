@@ -25,7 +25,7 @@ from .blt import CausalModel, causalize, check_solution
 from .codegen import write_sources
 from .dae import FlatDae, load_dae
 from .errors import FmuBuildError
-from .examples import list_examples, short_name
+from .examples import experiment_annotation, list_examples, short_name
 from .index_reduction import ReducedSystem, reduce_index
 from .initialization import initial_state_function
 from .layout import make_layout
@@ -49,7 +49,8 @@ def build_fmu(model_name: str, out_dir: Path = DEFAULT_FMU_DIR, tool: str = "aut
     """Build ``<out_dir>/<short name>.fmu`` for the fully qualified ``model_name``."""
     if resolve_tool(tool) == "omc":
         return build_with_omc([model_name], Path(out_dir), library)[0]
-    return build_fmu_from_dae(load_dae(Path(library), model_name), Path(out_dir))
+    experiment = experiment_annotation(model_name, Path(library).parent)
+    return build_fmu_from_dae(load_dae(Path(library), model_name), Path(out_dir), experiment=experiment)
 
 
 def build_all(out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto", models: Sequence[str] | None = None,
@@ -63,7 +64,9 @@ def build_all(out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto", models: Seque
     return [build_fmu(name, out_dir, "rumoca", library) for name in names]
 
 
-def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = None) -> Path:
+def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = None,
+                       experiment: dict[str, float] | None = None) -> Path:
+    """Build ``<out_dir>/<identifier>.fmu`` from a flattened model (``experiment``: DefaultExperiment)."""
     identifier = identifier or short_name(dae.model).replace(".", "_")
     system = build_system(dae)
     reduced = reduce_index(system)
@@ -89,7 +92,8 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
             raise FmuBuildError(f"compiling {identifier} failed:\n{proc.stderr}")
-        md = model_description_xml(layout, identifier, guid, description=f"{dae.model} (index-reduced, {len(reduced.states)} states)")
+        md = model_description_xml(layout, identifier, guid, experiment=experiment,
+                                   description=f"{dae.model} (index-reduced, {len(reduced.states)} states)")
         (work / "modelDescription.xml").write_text(md)
         fmu = out_dir / f"{identifier}.fmu"
         # Unique per build so that concurrent builds of one model cannot mix files.

@@ -42,3 +42,25 @@ def list_examples(library_dir: Path = LIBRARY_DIR, package: str = "Examples") ->
 
 def short_name(model_name: str) -> str:
     return model_name.rsplit(".", 1)[-1]
+
+
+_EXPERIMENT = re.compile(r"\bexperiment\s*\((?P<args>[^()]*)\)")
+_EXPERIMENT_ARG = re.compile(r"(?P<key>StartTime|StopTime|Tolerance|Interval)\s*=\s*(?P<value>[-+0-9.eE]+)")
+
+
+def experiment_annotation(model_name: str, library_dir: Path = LIBRARY_DIR) -> dict[str, float]:
+    """StartTime/StopTime/Tolerance/Interval of a library class's ``experiment`` annotation.
+
+    The class is looked up as one-class-per-file under ``library_dir``; an
+    absent file or annotation gives an empty dict (annotations are not inherited).
+    """
+    parts = model_name.split(".")
+    if not parts or parts[0] != library_dir.name:
+        return {}
+    path = library_dir.joinpath(*parts[1:]).with_suffix(".mo")
+    if not path.is_file():
+        return {}
+    match = _EXPERIMENT.search(_strip_comments(path.read_text()))
+    if not match:
+        return {}
+    return {m.group("key"): float(m.group("value")) for m in _EXPERIMENT_ARG.finditer(match.group("args"))}

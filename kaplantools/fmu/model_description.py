@@ -21,7 +21,8 @@ def _fmt(value: float, ftype: str) -> str:
     return repr(float(value))
 
 
-def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, description: str = "") -> str:
+def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, description: str = "",
+                          experiment: dict[str, float] | None = None) -> str:
     root = ET.Element(
         "fmiModelDescription",
         {
@@ -57,6 +58,9 @@ def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, d
     cats = ET.SubElement(root, "LogCategories")
     for name, desc in LOG_CATEGORIES.items():
         ET.SubElement(cats, "Category", {"name": name, "description": desc})
+    if experiment:
+        keys = {"StartTime": "startTime", "StopTime": "stopTime", "Tolerance": "tolerance", "Interval": "stepSize"}
+        ET.SubElement(root, "DefaultExperiment", {keys[k]: repr(float(v)) for k, v in experiment.items() if k in keys})
     model_vars = ET.SubElement(root, "ModelVariables")
     index_of: dict[int, int] = {}
     for position, var in enumerate(layout.variables, start=1):
