@@ -88,7 +88,7 @@ def test_fmu_contents_and_interface(fmus: BuiltFmus) -> None:
     states = {d.variable.derivative.name for d in md.derivatives}
     assert "penstock.Q" in states  # fixed start in Penstock.mo, so kept as a state
     # DefaultExperiment from the experiment annotation of OpenLoopPlantIO.mo.
-    assert md.defaultExperiment.stopTime == experiment_stop_time("KaplanHydro.Examples.OpenLoopPlantIO")
+    assert float(md.defaultExperiment.stopTime) == experiment_stop_time("KaplanHydro.Examples.OpenLoopPlantIO")
 
 
 def test_dependent_parameters_are_calculated(fmus: BuiltFmus) -> None:
