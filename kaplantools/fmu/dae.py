@@ -13,7 +13,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import casadi as ca
 
-from .errors import UnsupportedModelError
+from .errors import FmuBuildError, UnsupportedModelError
 
 Symbolic = Any  # casadi.SX or casadi.MX
 
@@ -221,8 +221,12 @@ def load_dae(library: Path, model: str) -> FlatDae:
     """Flatten ``model`` from the package file ``library`` with rumoca."""
     import rumoca
 
-    compiled = rumoca.Session().load(str(library), model=model)
-    return FlatDae.from_dict(compiled.to_dict("dae"), model)
+    try:
+        compiled = rumoca.Session().load(str(library), model=model)
+        export = compiled.to_dict("dae")
+    except rumoca.RumocaError as error:
+        raise FmuBuildError(f"rumoca could not flatten {model} from {library}: {error}") from error
+    return FlatDae.from_dict(export, model)
 
 
 def load_dae_source(source: str, model: str) -> FlatDae:
