@@ -51,6 +51,14 @@ TARGETS = {
 }
 
 
+NOTES = {
+    "fmu": "per run, FMU unzipped once beforehand: reset, start values, initialization, simulation, outputs",
+    "native": "per run: rumoca compile (a fresh session per run, as kaplantools.native requires) and simulation",
+    "sweep": "whole sweep: worker start-up (spawn), unzipping per worker, all runs, rows back in order",
+    "build_all": "kaplantools.fmu.build.build_all of every example into the FMU directory",
+}
+
+
 @dataclass(frozen=True)
 class BenchmarkConfig:
     fmu_dir: Path
@@ -122,10 +130,14 @@ def bench_single_run(model: str, stop_time: float, interval: float, fmu_dir: Pat
         result["fmu"] = {"unavailable": f"no FMU at {path}"}
         return result
     with tempfile.TemporaryDirectory(prefix="kaplan-bench-") as tmp:
-        runner = FmuRunner(path, Path(tmp), stop_time, interval, outputs, None)
-        result["fmu"] = median_time(lambda: runner.run({}), repeats)
+        # "fmu" is the sweep's default loop; "fmu_simulate_fmu" the same FMU through fmpy.simulate_fmu.
+        for key, driver in (("fmu", "lean"), ("fmu_simulate_fmu", "fmpy")):
+            runner = FmuRunner(path, Path(tmp) / driver, stop_time, interval, outputs, None, driver)
+            result[key] = median_time(lambda: runner.run({}), repeats)
+            runner.close()
     if "median_s" in result["native"]:
         result["speedup"] = result["native"]["median_s"] / result["fmu"]["median_s"]
+        result["speedup_simulate_fmu"] = result["native"]["median_s"] / result["fmu_simulate_fmu"]["median_s"]
     return result
 
 
@@ -167,16 +179,19 @@ def bench_scaling(fmu_dir: Path, repeats: int, base_horizon: float = 200000.0,
             runner = FmuRunner(path, Path(tmp) / f"h{factor}", stop, stop / points, outputs, None)
             horizon_rows.append({"horizon_factor": factor, "stop_time": stop, "output_points": points,
                                  **median_time(lambda: runner.run({}), repeats)})
+            runner.close()
         for n in (200, 2000, 20000, 200000):
             runner = FmuRunner(path, Path(tmp) / f"p{n}", base_horizon, base_horizon / n, outputs, None)
             point_rows.append({"stop_time": base_horizon, "output_points": n,
                                **median_time(lambda: runner.run({}), repeats)})
+            runner.close()
     return {"vs_horizon": horizon_rows, "vs_output_points": point_rows}
 
 
 def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda _msg: None) -> dict[str, Any]:
     """All sections; ``log`` hears which one is running."""
-    results: dict[str, Any] = {"machine": machine_info(), "repeats": config.repeats, "targets": TARGETS}
+    results: dict[str, Any] = {"machine": machine_info(), "repeats": config.repeats, "targets": TARGETS,
+                               "notes": NOTES}
     config.fmu_dir.mkdir(parents=True, exist_ok=True)
     if config.build:
         log("building all example FMUs")
@@ -256,9 +271,12 @@ def format_table(results: Mapping[str, Any]) -> str:
         rows.append((f"{label}: native (compile + run)", _fmt_time(sec.get("native", {"unavailable": "-"}))))
         if "native_compile_only" in sec:
             rows.append((f"{label}: native compile only", _fmt_time(sec["native_compile_only"])))
-        rows.append((f"{label}: FMU in fmpy", _fmt_time(sec.get("fmu", {"unavailable": "-"}))))
+        rows.append((f"{label}: FMU, lean loop", _fmt_time(sec.get("fmu", {"unavailable": "-"}))))
+        if "fmu_simulate_fmu" in sec:
+            rows.append((f"{label}: FMU, fmpy.simulate_fmu", _fmt_time(sec["fmu_simulate_fmu"])))
         if "speedup" in sec:
-            rows.append((f"{label}: native / FMU", f"{sec['speedup']:.1f}x"))
+            rows.append((f"{label}: native / FMU (lean; simulate_fmu)",
+                         f"{sec['speedup']:.1f}x; {sec['speedup_simulate_fmu']:.1f}x"))
     for key in ("sweep", "sweep_large"):
         sec = results.get(key, {})
         if "unavailable" in sec:
