@@ -283,6 +283,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     Instance *c = (Instance *)comp;
     for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
     for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
+    for (int a = 0; a < N_ASSERTS; a++) c->warned[a] = 0;
     c->time = 0.0;
     c->mode = MODE_INSTANTIATED;
     c->params_dirty = 1;
