@@ -6,6 +6,7 @@ FMU route. The machinery tests that need no simulator use a small fake back end.
 from __future__ import annotations
 
 import math
+import os
 import re
 import subprocess
 import sys
@@ -35,16 +36,16 @@ ROBUSTNESS_RANGES = {
 }
 ROBUSTNESS_CASES = 200
 
-# Horizon, output grid and tolerance of the robustness sweep, measured on these 200 cases:
-# the balance error is set by the quadrature of the flow over the output grid in the first
-# seconds (penstock transients of a few seconds) and by the solver tolerance. Simpson on a
-# 10 s grid with rtol 1e-9 leaves at most 4e-8 (20 s grid: 6e-7; rtol 1e-6: 1.4e-6), 25x inside
-# the bound. The horizon is 20 000 s instead of the example's 200 000 s because the run time
-# grows with the number of output points (fmpy samples each one from Python): 2001 points
-# keep the 200 runs at a few seconds on 2 cores, and the transients that test the balance
-# lie in the first hour anyway.
+# Horizon, output grid and tolerance of the robustness sweep, measured on 200-case samples of
+# these ranges (seeds 1-5): the balance error comes from the quadrature of the flow over the
+# output grid during the penstock transients of the first seconds and from the solver
+# tolerance. Simpson on a 5 s grid with rtol 1e-9 leaves at most 2.4e-8, 40x inside the bound
+# (10 s grid: up to 3.6e-7; rtol 1e-6: 1.2e-6, too much). The horizon is 20 000 s rather than the
+# example's 200 000 s because the run time grows with the number of output points, not with
+# the horizon: 4001 points keep the 200 runs at a few seconds on 2 cores, and the transients
+# that test the balance lie in the first hours.
 ROBUSTNESS_HORIZON = 20000.0
-ROBUSTNESS_INTERVAL = 10.0
+ROBUSTNESS_INTERVAL = 5.0
 ROBUSTNESS_RTOL = 1e-9
 BALANCE_TOLERANCE = 1e-6  # issue 6: relative to the volume moved
 
@@ -199,7 +200,8 @@ def test_cli_writes_one_row_per_case(open_loop_fmu, tmp_path):
 
 @dataclass(frozen=True)
 class _FakeFactory:
-    """y(t) = a t on [0, 10]; ``a`` < 0 raises, ``stop`` cuts the run short, ``bad`` = v puts v at t = 5."""
+    """y(t) = a t on [0, 10]; ``a`` < 0 raises, ``stop`` cuts the run short, ``bad`` = v puts v at t = 5,
+    ``crash`` ends the worker process."""
 
     def create(self, workdir: Path) -> "_FakeRunner":
         return _FakeRunner()
@@ -208,6 +210,8 @@ class _FakeFactory:
 class _FakeRunner:
     def run(self, parameters: Mapping[str, float]) -> Trajectories:
         a = parameters["a"]
+        if parameters.get("crash"):
+            os._exit(3)
         if a < 0:
             raise CaseFailure(f"negative a = {a}")
         t = np.linspace(0.0, parameters.get("stop", 10.0), 11)
@@ -248,6 +252,16 @@ def test_backend_failure_and_early_stop_are_failed_rows():
     assert rows[0].error == "negative a = -1.0"
     assert rows[1].error.startswith("simulation stopped early at t = 5 s")
     assert rows[2].ok
+
+
+def test_a_crashing_worker_costs_rows_not_the_sweep():
+    # Case 3 kills its worker process as a segfault in an FMU would; the pool breaks, the sweep
+    # still returns one row per case, the crashed case among the failed ones.
+    cases = [{"a": 1.0}, {"a": 2.0}, {"a": 3.0}, {"a": 4.0, "crash": 1.0}] + [{"a": 5.0}] * 8
+    rows = _fake_rows(cases, workers=2)
+    assert [r.index for r in rows] == list(range(len(cases)))
+    assert rows[3].status == FAILED and "terminated abruptly" in rows[3].error
+    assert all(r.ok or "terminated abruptly" in r.error for r in rows)
 
 
 def test_fake_parallel_rows_equal_serial_rows():
