@@ -21,8 +21,9 @@ DRIVERS: tuple[str, ...] = ("lean", "fmpy")
 #: Statistics kept per output, in CSV column order.
 STATISTICS: tuple[str, ...] = ("initial", "final", "min", "max", "integral")
 
-# fmi2Status values at or above which a logged message explains a failure.
+# fmi2Status values of logged messages that explain a failure.
 _FMI2_WARNING = 1
+_FMI2_ERROR = 3
 
 
 class CaseFailure(Exception):
@@ -221,10 +222,15 @@ class FmuRunner:
 
 
 def _failure_message(messages: Sequence[tuple[int, str]], error: BaseException) -> str:
-    """The model's own words when it logged any (e.g. its assert message), else the exception's."""
-    logged = [text.strip() for status, text in messages if status >= _FMI2_WARNING and text.strip()]
-    if logged:
-        return " | ".join(dict.fromkeys(logged))
+    """The model's own words when it logged any (its assert message first), else the exception's.
+
+    Errors (fmi2Error and worse) come before warnings: a run may have logged an
+    assertion warning long before the assert that stopped it.
+    """
+    for level in (_FMI2_ERROR, _FMI2_WARNING):
+        logged = [text.strip() for status, text in messages if status >= level and text.strip()]
+        if logged:
+            return " | ".join(dict.fromkeys(logged))
     from kaplantools.sweep_fmu_driver import DriverFailure
 
     return str(error) if isinstance(error, DriverFailure) else f"{type(error).__name__}: {error}"
