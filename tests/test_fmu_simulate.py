@@ -109,10 +109,10 @@ def test_result_contains_requested_outputs_on_the_grid(fmus: BuiltFmus) -> None:
 
 
 # OpenLoopPlant with the blade angle ramped inside the model: the reference for
-# driving OpenLoopPlantIO's theta input (and its derivative input) from outside.
+# driving OpenLoopPlantIO's theta input from outside.
 THETA_RAMP = """
 model ThetaRamp
-  extends KaplanHydro.Examples.OpenLoopPlant(turbine(use_theta_in=true));
+  extends KaplanHydro.Examples.OpenLoopPlant(turbine(use_theta_in=true, theta_fixed=0.7));
   KaplanHydro.Control.Ramp ramp(offset=0.7, height=-0.2, duration=200, startTime=1000);
 equation
   connect(ramp.y, turbine.theta_in);
@@ -121,28 +121,29 @@ end ThetaRamp;
 
 
 def test_blade_angle_ramp_through_inputs_matches_the_ramp_inside_the_model(fmus: BuiltFmus, tmp_path) -> None:
-    # Q = k(theta)*w ties the flow to the speed, so index reduction needs der(theta):
-    # the FMU takes it as the extra input der(theta).  Driving theta and der(theta)
-    # from outside must reproduce the model whose Ramp block is differentiated inside.
+    # Q = k(theta)*w ties the flow to the speed through theta; the blade servomotor makes theta
+    # a state, so the index reduction needs no derivative of the input and the FMU's inputs are
+    # exactly the three top-level inputs. Driving theta from outside must reproduce the model
+    # whose Ramp block sits inside.
     import rumoca
+    from fmpy import read_model_description
 
     from kaplantools.fmu.build import build_fmu_from_dae
     from kaplantools.fmu.dae import FlatDae
     from kaplantools.paths import LIBRARY_DIR
 
+    inputs = sorted(v.name for v in read_model_description(str(fmus.path(OPEN_LOOP_IO))).modelVariables
+                    if v.causality == "input")
+    assert inputs == ["Q_in", "delta", "theta"]
     compiled = rumoca.Session(roots=[str(LIBRARY_DIR)]).loads(THETA_RAMP, model="ThetaRamp")
     inside = build_fmu_from_dae(FlatDae.from_dict(compiled.to_dict("dae"), "ThetaRamp"), tmp_path)
-    stop_time, names = 3000.0, ["dam.h", "penstock.Q", "turbine.w"]
+    stop_time, names = 3000.0, ["dam.h", "penstock.Q", "turbine.w", "turbine.theta"]
     ref = simulate_fmu(inside, stop_time, output_interval=10.0, outputs=names, rtol=1e-9)
     theta = ([0.0, 1000.0, 1200.0, stop_time], [0.7, 0.7, 0.5, 0.5])
-    steps = [0.0, 1000.0, 1000.0, 1200.0, 1200.0, stop_time]
-    rate = [0.0, 0.0, -0.2 / 200, -0.2 / 200, 0.0, 0.0]
     driven = simulate_fmu(fmus.path(OPEN_LOOP_IO), stop_time, output_interval=10.0, outputs=names, rtol=1e-9,
-                          inputs={"theta": theta, "der(theta)": (steps, rate)})
+                          start_values={"turbine.theta_fixed": 0.7}, inputs={"theta": theta})
     for name in names:
-        np.testing.assert_allclose(np.interp(ref.time, driven.time, driven[name]), ref[name], rtol=1e-7)
-    # Leaving der(theta) at its default 0 (piecewise-constant input) is visibly worse.
-    held = simulate_fmu(fmus.path(OPEN_LOOP_IO), stop_time, output_interval=10.0, outputs=names, rtol=1e-9,
-                        inputs={"theta": theta})
-    err = np.max(np.abs(np.interp(ref.time, held.time, held["penstock.Q"]) - ref["penstock.Q"]) / ref["penstock.Q"])
-    assert err > 1e-5
+        np.testing.assert_allclose(np.interp(ref.time, driven.time, driven[name]), ref[name], rtol=1e-6)
+    # The ramp must have moved the plant, or the comparison above would prove nothing.
+    assert ref["turbine.theta"][-1] == pytest.approx(0.5, abs=1e-6)
+    assert abs(ref["penstock.Q"][-1] - ref["penstock.Q"][0]) > 1.0

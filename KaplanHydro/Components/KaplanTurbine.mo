@@ -14,6 +14,9 @@ model KaplanTurbine "Kaplan runner with adjustable blades: pressure drop, torque
   parameter KaplanHydro.Units.Angle theta_fixed = 0.7853981633974483
     "Blade angle when use_theta_in = false, 45 deg (thesis Fig. 3.12)"
     annotation (Dialog(group="Blade angle", enable=not use_theta_in));
+  parameter KaplanHydro.Units.Time T_servo = 1
+    "Time constant of the blade servomotor that moves the blades to the commanded angle"
+    annotation (Dialog(group="Blade angle"));
   parameter KaplanHydro.Units.Power P_hydro_small = 1
     "Hydraulic power below which the efficiency is reported as zero (avoids 0/0 at Q = 0)"
     annotation (Dialog(tab="Advanced"));
@@ -24,7 +27,8 @@ model KaplanTurbine "Kaplan runner with adjustable blades: pressure drop, torque
   KaplanHydro.Interfaces.Flange_b flange "Turbine shaft"
     annotation (Placement(transformation(extent={{-10,-110},{10,-90}})));
 
-  KaplanHydro.Units.Angle theta "Blade angle to the horizontal plane (theta in thesis Fig. 3.4)";
+  KaplanHydro.Units.Angle theta(start=theta_fixed, fixed=true)
+    "Blade angle to the horizontal plane (theta in thesis Fig. 3.4)";
   KaplanHydro.Units.Area k_runner "Effective runner factor 1/2*r*sin(2*theta)*A (eqs 3.22, 3.24)";
   KaplanHydro.Units.PressureDifference dp_friction "Friction pressure drop (eq 3.18)";
   KaplanHydro.Units.PressureDifference p_m "Pressure drop converted into shaft torque (eq 3.17)";
@@ -41,6 +45,7 @@ protected
 equation
   assert(r > 0, "KaplanTurbine: mean runner radius r = " + String(r) + " m must be positive");
   assert(A > 0, "KaplanTurbine: runner area A = " + String(A) + " m2 must be positive");
+  assert(T_servo > 0, "KaplanTurbine: servo time constant T_servo = " + String(T_servo) + " s must be positive");
   assert(Cf >= 0, "KaplanTurbine: friction coefficient Cf = " + String(Cf) + " Pa.s2/m6 must not be negative");
   assert(use_theta_in or (theta_fixed > 0 and theta_fixed < 1.5707963267948966),
     "KaplanTurbine: blade angle theta_fixed = " + String(theta_fixed) + " rad lies outside (0, 90 deg): the runner would transmit no torque");
@@ -51,7 +56,10 @@ equation
   if not use_theta_in then
     theta_command = theta_fixed;
   end if;
-  theta = theta_command;
+  // The blades follow the command through their servomotor, so theta is continuous and
+  // differentiable: eq 3.24 ties the flow to the speed through theta, and a model that
+  // reduces the index of the plant differentiates theta.
+  T_servo*der(theta) = theta_command - theta;
 
   // Eqs 3.15, 3.17, 3.18: part of the drop is friction, the rest (p_m) drives the runner.
   dp_friction = Cf*Q*abs(Q);
@@ -121,6 +129,15 @@ index 2; the rotor inertia then adds J/k<sup>2</sup> to the water inertia
 <li>Eq 3.23 (p<sub>m</sub>&middot;Q = M<sub>in</sub>&middot;w) follows from 3.22 and 3.24 and is therefore not
 written separately: P_shaft equals p<sub>m</sub>&middot;Q, and &eta; = p<sub>m</sub>/(p<sub>m</sub> + Cf&middot;Q|Q|).</li>
 <li>Q<sup>2</sup> of eq 3.18 is written Q&middot;|Q| (flow reversal).</li>
+<li>The blade angle is not set instantly: the blades follow the commanded angle
+(<code>theta_fixed</code> or the input <code>theta_in</code>) through a first-order servomotor,
+T_servo&middot;d&theta;/dt = &theta;<sub>command</sub> &minus; &theta;, starting at <code>theta_fixed</code>.
+The thesis treats &theta; as a constant. The servo is needed once &theta; varies: through eq 3.24
+the rigid coupling of flow and speed involves &theta;, and the index reduction of the assembled
+plant differentiates it, which a raw input signal cannot provide. With a constant command equal to
+<code>theta_fixed</code> the servo stays at rest and the thesis's model is reproduced exactly. Real
+Kaplan blade servomotors take seconds to tens of seconds for their stroke; the default
+T_servo = 1 s keeps the blades close to the command.</li>
 <li>The blade angle must lie strictly within (0, 90&deg;): at the limits
 sin(2&theta;) = 0 and the runner transmits no torque, which eq 3.24 turns into an infinite speed.</li>
 </ul>

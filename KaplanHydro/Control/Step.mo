@@ -21,10 +21,9 @@ equation
     Documentation(info="<html>
 <p>y = offset for time &lt; startTime and y = offset + height afterwards, e.g. the
 wicket-gate step 1.247 &rarr; 1.347 rad of thesis figs. 4.3&ndash;4.4.</p>
-<p>The jump is written as a plain <code>if</code> expression. Back ends that handle
-events stop the integration at startTime; back ends that do not (the FMU route of this
-library) see a discontinuous right-hand side, which variable-step solvers resolve by
-step-size reduction. Where a continuous signal is needed use
+<p>The jump is written as a plain <code>if</code> expression on time, which Modelica tools
+(and the FMUs built by the library's tooling) turn into a time event, so the integration
+stops exactly at startTime. Where a continuous signal is needed use
 <a href=\"modelica://KaplanHydro.Control.Ramp\">Ramp</a> with a short duration.</p>
 </html>"));
 end Step;

@@ -31,5 +31,8 @@ set-points as top-level inputs, so that an FMU of it has the inputs
 <code>Q_in</code> (river inflow [m<sup>3</sup>/s]) that another tool or a Python script
 drives. The start values of the inputs are the set-points of the open-loop
 example; a tool that simulates this model without driving the inputs uses them.</p>
+<p>The runner blades follow <code>theta</code> through the turbine's blade servomotor
+(time constant <code>turbine.T_servo</code>) and start at <code>turbine.theta_fixed</code>: set that
+parameter to the first value of the blade-angle signal for a start at rest.</p>
 </html>"));
 end OpenLoopPlantIO;
