@@ -18,7 +18,8 @@ import sys
 from pathlib import Path
 
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
-from kaplantools.sweep import StderrProgress, SweepSetupError, default_workers, failure_counts, run_sweep, write_csv
+from kaplantools.sweep import SweepSetupError, default_workers, run_sweep
+from kaplantools.sweep_output import StderrProgress, failure_counts, write_csv
 from kaplantools.sweep_runners import DRIVERS
 from kaplantools.sweep_spec import (
     DEFAULT_OUTPUTS,

@@ -19,7 +19,8 @@ import pytest
 
 from kaplantools.fmu.build import build_fmu
 from kaplantools.paths import REPO_ROOT
-from kaplantools.sweep import FAILED, OK, read_csv, run_cases, run_sweep, write_csv
+from kaplantools.sweep import FAILED, OK, run_cases, run_sweep
+from kaplantools.sweep_output import read_csv, write_csv
 from kaplantools.sweep_runners import DRIVERS, CaseFailure, FmuRunner, Trajectories, simpson
 from kaplantools.sweep_spec import SweepSpec, grid_cases, random_cases, spec_from_dict
 
