@@ -165,6 +165,17 @@ def bench_sweep(fmu_dir: Path, n_cases: int, workers: Sequence[int], repeats: in
     return result
 
 
+def bench_pool_startup(fmu_dir: Path, workers: int, repeats: int) -> dict[str, Any]:
+    """Wall time of a sweep of one short case per worker: process start-up, imports and unzipping."""
+    path = _fmu_path(fmu_dir, OPEN_LOOP)
+    if not path.is_file():
+        return {"unavailable": f"no FMU at {path}"}
+    factory = FmuRunnerFactory(path, 100.0, 100.0, ("dam.h",))
+    timing = median_time(lambda: run_cases(factory, [{}] * workers, ("dam.h",), 100.0, workers=workers), repeats)
+    timing["workers"] = workers
+    return timing
+
+
 def bench_scaling(fmu_dir: Path, repeats: int, base_horizon: float = 200000.0,
                   points: int = 2000) -> dict[str, Any]:
     """FMU run time vs horizon (fixed number of output points) and vs output points (fixed horizon)."""
@@ -204,6 +215,8 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     log(f"sweep throughput, {config.sweep_cases} cases")
     worker_counts = sorted({1, config.workers})
     results["sweep"] = bench_sweep(config.fmu_dir, config.sweep_cases, worker_counts, config.repeats)
+    log("worker pool start-up")
+    results["pool_startup"] = bench_pool_startup(config.fmu_dir, config.workers, config.repeats)
     log(f"sweep of {config.large_sweep_cases} cases on {config.workers} workers")
     results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers], config.repeats)
     log("horizon and output-point scaling")
@@ -287,6 +300,9 @@ def format_table(results: Mapping[str, Any]) -> str:
                 rows.append((f"sweep {sec['cases']} cases, {name.split('_')[1]} worker(s)",
                              f"{value['median_s']:.2f} s = {value['runs_per_s']:.1f} runs/s "
                              f"({value['failed_rows']} failed rows)"))
+    startup = results.get("pool_startup", {})
+    if "median_s" in startup:
+        rows.append((f"worker pool start-up ({startup['workers']} workers)", f"{startup['median_s']:.2f} s"))
     build = results.get("build_all")
     if build is not None:
         rows.append(("build all example FMUs", "n/a (" + build["unavailable"] + ")" if "unavailable" in build
