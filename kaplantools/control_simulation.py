@@ -12,14 +12,14 @@ import hashlib
 import os
 import tempfile
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
-import numpy as np
 import rumoca
 
+from kaplantools.native import NativeSimulationError, simulate_compiled
 from kaplantools.paths import DEFAULT_FMU_DIR, LIBRARY_DIR
+from kaplantools.trajectories import Trajectories
 
 #: Where FMUs of controller variants are cached (keyed by a digest of model, modifiers and library sources).
 CONTROL_FMU_DIR: Path = DEFAULT_FMU_DIR / "control"
@@ -36,21 +36,6 @@ class Backend(Enum):
 
 class ControlSimulationError(RuntimeError):
     """A run stopped; the message names the model variant and carries the simulator's message."""
-
-
-@dataclass(frozen=True)
-class SimulationResult:
-    """Output grid and the requested trajectories."""
-
-    model: str
-    time: np.ndarray
-    values: Mapping[str, np.ndarray] = field(repr=False)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        try:
-            return self.values[name]
-        except KeyError:
-            raise KeyError(f"{self.model}: no variable {name!r} in the result") from None
 
 
 def variant_source(model: str, modifiers: Mapping[str, str], name: str = "Variant") -> str:
@@ -126,7 +111,7 @@ def simulate(
     backend: Backend = Backend.NATIVE,
     rtol: float = 1e-8,
     roots: Sequence[Path] = (),
-) -> SimulationResult:
+) -> Trajectories:
     """Simulate ``model`` (a library class, or a class found under ``roots``) from 0 to ``stop_time``.
 
     ``params`` override tunable parameters at run time; ``modifiers`` set structural ones
@@ -142,19 +127,10 @@ def simulate(
     label = variant_source(model, mods).splitlines()[1].strip().removeprefix("extends ").rstrip(";")
     if backend is Backend.FMU:
         return _simulate_fmu(variant_fmu(model, mods, roots), label, stop_time, interval, params or {}, outputs, rtol)
-    compiled = _compile(model, mods, roots)
     try:
-        result = compiled.simulate(
-            t=(0.0, stop_time), dt=interval, params=dict(params or {}),
-            config=rumoca.SimConfig(rtol=rtol, atol=rtol),
-        )
-    except rumoca.SimulationError as error:
-        raise ControlSimulationError(f"{label}: {error}") from error
-    missing = [n for n in outputs if n not in result]
-    if missing:
-        raise KeyError(f"{label}: no variable(s) {missing} in the native result")
-    return SimulationResult(label, np.asarray(result.time, dtype=float),
-                            {n: np.asarray(result[n], dtype=float) for n in outputs})
+        return simulate_compiled(_compile(model, mods, roots), label, stop_time, interval, params, outputs, rtol)
+    except NativeSimulationError as error:
+        raise ControlSimulationError(str(error)) from error
 
 
 def _simulate_fmu(
@@ -165,7 +141,7 @@ def _simulate_fmu(
     params: Mapping[str, float],
     outputs: Sequence[str],
     rtol: float,
-) -> SimulationResult:
+) -> Trajectories:
     from kaplantools.fmu.errors import FmuSimulationError
     from kaplantools.fmu.simulate import simulate_fmu
 
@@ -174,4 +150,4 @@ def _simulate_fmu(
                               outputs=list(outputs), rtol=rtol)
     except FmuSimulationError as error:
         raise ControlSimulationError(f"{label} (FMU {fmu.name}): {error}") from error
-    return SimulationResult(label, result.time, {n: result[n] for n in outputs})
+    return Trajectories(result.time, {n: result[n] for n in outputs}, label)

@@ -11,8 +11,7 @@ from kaplantools.trajectories import Simulator, Trajectories
 def native_simulator(model: str, stop_time: float, interval: float,
                      start_values: Mapping[str, float], outputs: Sequence[str]) -> Trajectories:
     """rumoca 0.10.2's native simulator, parameters overridden by ``start_values``."""
-    result = simulate_native(model, stop_time, interval, params=start_values, outputs=outputs)
-    return Trajectories(result.time, result.values)
+    return simulate_native(model, stop_time, interval, params=start_values, outputs=outputs)
 
 
 def fmu_simulator(fmu_dir: Path, build_missing: bool = True) -> Simulator:
@@ -27,8 +26,7 @@ def fmu_simulator(fmu_dir: Path, build_missing: bool = True) -> Simulator:
             if not build_missing:
                 raise FileNotFoundError(f"{model}: no FMU at {fmu}")
             build_fmu(model, fmu_dir)
-        result = simulate_fmu(fmu, stop_time, output_interval=interval,
-                              start_values=dict(start_values), outputs=list(outputs))
-        return Trajectories(result.time, {name: result[name] for name in outputs})
+        return simulate_fmu(fmu, stop_time, output_interval=interval,
+                            start_values=dict(start_values), outputs=list(outputs))
 
     return run

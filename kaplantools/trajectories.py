@@ -9,16 +9,25 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Trajectories:
-    """Output grid and the trajectories of the requested variables."""
+    """Output grid and the trajectories of the recorded variables of one run."""
 
     time: np.ndarray
     values: Mapping[str, np.ndarray]
+    model: str = ""
 
     def __getitem__(self, name: str) -> np.ndarray:
         try:
             return self.values[name]
         except KeyError:
-            raise KeyError(f"no variable {name!r} in the result (have {sorted(self.values)})") from None
+            raise KeyError(f"{self.model or 'result'}: no variable {name!r} recorded "
+                           f"(have {sorted(self.values)})") from None
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.values
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.values)
 
 
 # (model name, stop time [s], output interval [s], start values, outputs) -> trajectories

@@ -10,22 +10,23 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kaplantools.control_simulation import Backend, SimulationResult, simulate
+from kaplantools.control_simulation import Backend, simulate
+from kaplantools.trajectories import Trajectories
 
 MODELS = Path(__file__).resolve().parent / "models"
 
 
 @pytest.fixture(scope="module", params=list(Backend), ids=lambda b: b.value)
-def result(request) -> SimulationResult:
+def result(request) -> Trajectories:
     return simulate("SourcesTest", 100.0, 0.5, outputs=["const.y", "step.y", "ramp.y", "x_step", "x_ramp"],
                     backend=request.param, rtol=1e-10, roots=[MODELS])
 
 
-def test_constant(result: SimulationResult) -> None:
+def test_constant(result: Trajectories) -> None:
     np.testing.assert_allclose(result["const.y"], 6.0, rtol=0, atol=0)
 
 
-def test_step(result: SimulationResult) -> None:
+def test_step(result: Trajectories) -> None:
     t, y = result.time, result["step.y"]
     np.testing.assert_allclose(y[t < 50.0], 1.247, rtol=0, atol=1e-12)
     np.testing.assert_allclose(y[t > 50.0], 1.347, rtol=0, atol=1e-12)
@@ -33,7 +34,7 @@ def test_step(result: SimulationResult) -> None:
     np.testing.assert_allclose(result["x_step"], expected, rtol=0, atol=1e-6)
 
 
-def test_ramp_is_continuous_and_clipped(result: SimulationResult) -> None:
+def test_ramp_is_continuous_and_clipped(result: Trajectories) -> None:
     t, y = result.time, result["ramp.y"]
     s = np.clip((t - 30.0) / 20.0, 0.0, 1.0)
     np.testing.assert_allclose(y, 1.0 - 2.0 * s, rtol=0, atol=1e-12)

@@ -1,7 +1,7 @@
 """Simulate an FMU (Model Exchange, CVode) with fmpy and return plain numpy arrays."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -9,30 +9,23 @@ import shutil
 
 import numpy as np
 
+from ..trajectories import Trajectories
 from .errors import FmuSimulationError, ModelAssertionError, UnknownVariableError
 
 InputSignal = float | tuple[Sequence[float], Sequence[float]]
 
 
-@dataclass
-class SimulationResult:
-    model: str
-    time: np.ndarray
-    values: dict[str, np.ndarray] = field(default_factory=dict)
+@dataclass(frozen=True)
+class SimulationResult(Trajectories):
+    """Trajectories of an FMU run, plus the messages of warning-level assertions."""
+
     # Messages of assertions with AssertionLevel.warning, in order, without repeats.
-    warnings: list[str] = field(default_factory=list)
+    warnings: tuple[str, ...] = ()
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self.values:
             raise UnknownVariableError(f"{name!r} was not recorded in the simulation of {self.model}")
         return self.values[name]
-
-    def __contains__(self, name: object) -> bool:
-        return name in self.values
-
-    @property
-    def names(self) -> list[str]:
-        return list(self.values)
 
 
 def _is_assert_message(status: int, category: str) -> bool:
@@ -200,5 +193,5 @@ def simulate_fmu(
         model=md.modelName,
         time=np.asarray(res["time"], dtype=float),
         values={name: np.asarray(res[name], dtype=float) for name in outputs},
-        warnings=list(dict.fromkeys(m for s, c, m in messages if s == 1 and "assert" in c.lower())),
+        warnings=tuple(dict.fromkeys(m for s, c, m in messages if s == 1 and "assert" in c.lower())),
     )
