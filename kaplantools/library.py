@@ -34,8 +34,13 @@ class ModelicaClass:
         return self.restriction in ("model", "block") and not self.partial
 
 
+def _strip_comments(text: str) -> str:
+    text = re.sub(r"/\*.*?\*/", " ", text, flags=re.DOTALL)
+    return re.sub(r"//[^\n]*", " ", text)
+
+
 def _read_header(path: Path) -> tuple[str, bool]:
-    text = path.read_text(encoding="utf-8")
+    text = _strip_comments(path.read_text(encoding="utf-8"))
     body = re.sub(r"^\s*within[^;]*;", "", text, count=1)
     match = _HEADER.search(body)
     if match is None:
@@ -65,21 +70,16 @@ def library_classes(package_dir: Path = LIBRARY_DIR, prefix: str | None = None) 
 
 
 def example_models(package_dir: Path = LIBRARY_DIR) -> list[str]:
-    """Fully qualified names of the non-partial models of ``KaplanHydro.Examples``."""
-    examples = f"{package_dir.name}.Examples."
-    return [c.name for c in library_classes(package_dir) if c.name.startswith(examples) and c.simulatable_kind]
+    """Fully qualified names of the non-partial models and blocks of the library's ``Examples`` package."""
+    examples = package_dir / "Examples"
+    if not examples.is_dir():
+        return []
+    return [c.name for c in library_classes(examples, f"{package_dir.name}.Examples") if c.simulatable_kind]
 
 
-def experiment_annotation(model_class: ModelicaClass) -> dict[str, float]:
-    """StopTime, Interval and Tolerance of a class's ``experiment`` annotation."""
-    text = model_class.path.read_text(encoding="utf-8")
-    match = re.search(r"experiment\s*\(([^)]*)\)", text)
-    if match is None:
-        raise ValueError(f"{model_class.name}: no experiment annotation")
-    values: dict[str, float] = {}
-    for key, value in re.findall(r"(\w+)\s*=\s*([-+0-9.eE]+)", match.group(1)):
-        values[key] = float(value)
-    return values
+def short_name(model: str) -> str:
+    """The last part of a fully qualified class name: ``KaplanHydro.Examples.OpenLoopPlant`` -> ``OpenLoopPlant``."""
+    return model.rsplit(".", 1)[-1]
 
 
 def find_class(name: str, package_dir: Path = LIBRARY_DIR) -> ModelicaClass:
@@ -88,3 +88,19 @@ def find_class(name: str, package_dir: Path = LIBRARY_DIR) -> ModelicaClass:
         if cls.name == name:
             return cls
     raise KeyError(f"the library has no class {name!r}")
+
+
+_EXPERIMENT = re.compile(r"\bexperiment\s*\((?P<args>[^()]*)\)")
+_EXPERIMENT_ARG = re.compile(r"(?P<key>StartTime|StopTime|Tolerance|Interval)\s*=\s*(?P<value>[-+0-9.eE]+)")
+
+
+def experiment_annotation(name: str, package_dir: Path = LIBRARY_DIR) -> dict[str, float]:
+    """StartTime, StopTime, Interval and Tolerance of a class's own ``experiment`` annotation.
+
+    Empty when the class has none (annotations are not inherited).
+    """
+    text = _strip_comments(find_class(name, package_dir).path.read_text(encoding="utf-8"))
+    match = _EXPERIMENT.search(text)
+    if match is None:
+        return {}
+    return {m.group("key"): float(m.group("value")) for m in _EXPERIMENT_ARG.finditer(match.group("args"))}

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from kaplantools.fmu.build import TOOLS, build_all, resolve_tool
 from kaplantools.fmu.errors import FmuBuildError
-from kaplantools.fmu.examples import list_examples
+from kaplantools.library import example_models
 from kaplantools.fmu.omc import write_mos
 from kaplantools.paths import DEFAULT_FMU_DIR, LIBRARY_DIR, REPO_ROOT
 
@@ -39,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=DEFAULT_FMU_DIR, help="output directory (default: build/fmus)")
     parser.add_argument("models", nargs="*", metavar="MODEL")
     args = parser.parse_args(argv)
-    examples = list_examples(LIBRARY_DIR)
+    examples = example_models(LIBRARY_DIR)
     write_mos(MOS_PATH, examples)
     models = [_full_name(m, examples) for m in args.models] or examples
     tool = resolve_tool(args.tool)

@@ -1,7 +1,6 @@
 """Shared helpers of the FMU tests: build every example once per test session."""
 from __future__ import annotations
 
-import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -9,10 +8,10 @@ from pathlib import Path
 import pytest
 
 from kaplantools.fmu.build import build_fmu
-from kaplantools.fmu.examples import list_examples, short_name
+from kaplantools.library import example_models, experiment_annotation, short_name
 from kaplantools.paths import LIBRARY_DIR
 
-EXAMPLES = list_examples(LIBRARY_DIR)
+EXAMPLES = example_models(LIBRARY_DIR)
 
 
 @dataclass(frozen=True)
@@ -45,7 +44,6 @@ def built_fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
 
 def experiment_stop_time(model: str) -> float:
     """StopTime of the model's experiment annotation (the horizon its author chose)."""
-    path = LIBRARY_DIR / "Examples" / f"{short_name(model)}.mo"
-    match = re.search(r"experiment\s*\([^)]*StopTime\s*=\s*([0-9.eE+-]+)", path.read_text())
-    assert match, f"{model} has no experiment(StopTime=...) annotation"
-    return float(match.group(1))
+    experiment = experiment_annotation(model)
+    assert "StopTime" in experiment, f"{model} has no experiment(StopTime=...) annotation"
+    return experiment["StopTime"]

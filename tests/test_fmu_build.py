@@ -16,7 +16,7 @@ from fmpy.validation import validate_fmu
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus, experiment_stop_time
 from kaplantools.fmu import omc
 from kaplantools.fmu.build import resolve_tool
-from kaplantools.fmu.examples import list_examples
+from kaplantools.library import example_models
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.paths import LIBRARY_PACKAGE, REPO_ROOT
 
@@ -41,14 +41,19 @@ def test_the_library_has_the_expected_examples() -> None:
     }
 
 
-def test_list_examples_skips_partial_and_non_model_classes(tmp_path: Path) -> None:
+def test_example_models_skips_partial_and_non_model_classes(tmp_path: Path) -> None:
     pkg = tmp_path / "Lib" / "Examples"
     pkg.mkdir(parents=True)
-    (pkg / "package.order").write_text("Base\nRun\nHelpers\nMissing\n")
+    (pkg / "package.mo").write_text("within Lib;\npackage Examples\nend Examples;\n")
+    (pkg / "package.order").write_text("Base\nRun\nHelpers\n")
     (pkg / "Base.mo").write_text("within Lib.Examples;\npartial model Base\n  Real x;\nend Base;\n")
     (pkg / "Run.mo").write_text("within Lib.Examples;\n// a partial comment\nmodel Run\n  extends Base;\nend Run;\n")
     (pkg / "Helpers.mo").write_text("within Lib.Examples;\npackage Helpers\nend Helpers;\n")
-    assert list_examples(tmp_path / "Lib") == ["Lib.Examples.Run"]
+    assert example_models(tmp_path / "Lib") == ["Lib.Examples.Run"]
+    # A class that package.order lists but no file holds is a broken library, not a class to skip.
+    (pkg / "package.order").write_text("Run\nMissing\n")
+    with pytest.raises(FileNotFoundError, match="Missing"):
+        example_models(tmp_path / "Lib")
 
 
 @pytest.mark.parametrize("model", EXAMPLES)

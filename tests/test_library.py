@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from kaplantools.library import experiment_annotation, find_class, library_classes
+from kaplantools.library import experiment_annotation, library_classes
 from kaplantools.native import NativeSimulationError, compile_model, simulate_native
 
 PLANT = "KaplanHydro.Examples.OpenLoopPlant"
@@ -37,7 +37,7 @@ def test_every_model_and_block_compiles_balanced(name: str) -> None:
 
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_every_example_simulates_to_its_stop_time(name: str) -> None:
-    experiment = experiment_annotation(find_class(name))
+    experiment = experiment_annotation(name)
     assert "StopTime" in experiment and "Tolerance" in experiment
     model = compile_model(name)
     if len(model.inputs.names) > 0:

@@ -25,7 +25,7 @@ from .blt import CausalModel, causalize, check_solution
 from .codegen import write_sources
 from .dae import FlatDae, load_dae
 from .errors import FmuBuildError
-from .examples import experiment_annotation, list_examples, short_name
+from ..library import example_models, experiment_annotation, short_name
 from .index_reduction import ReducedSystem, reduce_index
 from .initialization import initial_state_function
 from .layout import make_layout
@@ -56,7 +56,7 @@ def build_fmu(model_name: str, out_dir: Path = DEFAULT_FMU_DIR, tool: str = "aut
 def build_all(out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto", models: Sequence[str] | None = None,
               library: Path = LIBRARY_PACKAGE) -> list[Path]:
     """Build every example (or ``models``); returns the FMU paths in the same order."""
-    names = list(models) if models else list_examples(Path(library).parent)
+    names = list(models) if models else example_models(Path(library).parent)
     if not names:
         raise FmuBuildError(f"no example models found next to {library}")
     if resolve_tool(tool) == "omc":

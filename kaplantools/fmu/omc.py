@@ -8,7 +8,7 @@ from typing import Sequence
 
 from ..paths import LIBRARY_PACKAGE, REPO_ROOT
 from .errors import FmuBuildError
-from .examples import short_name
+from ..library import short_name
 
 
 def omc_available() -> bool:
