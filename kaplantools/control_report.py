@@ -156,3 +156,47 @@ def write_figures(study: DesignStudy, out_dir: Path) -> list[Path]:
             thesis, SETPOINT, LIMITS, "Thesis tunings on this plant (cf. thesis Figs 4.6-4.9)"),
     }
     return [save_figure(fig, out_dir / name) for name, fig in figures.items()]
+
+
+def control_markdown(numbers: dict[str, Any], figures: list[Path]) -> str:
+    """The control chapter of the main report: identification, design and closed loop next to the thesis."""
+    ident, design = numbers["identification"], numbers["design"]
+    lines = [
+        "# Dam-level PI control (thesis chapter 4)",
+        "",
+        f"Simulated with the {numbers['backend']} back end. The level loop is identified from "
+        f"`KaplanHydro.Examples.GateStepResponse` (a {ident['delta_step_rad']:g} rad gate step at "
+        f"h = {ident['operating_point']['h_m']:g} m, delta = {ident['operating_point']['delta_rad']:.3f} rad, "
+        f"Q_in = {ident['operating_point']['Q_m3_per_s']:.2f} m3/s), the PI is designed by loop shaping "
+        "(eqs 4.3-4.6) and `KaplanHydro.Examples.DamLevelControl` closes the loop with the gate limits "
+        "[0.43, 1.4] rad.",
+        "",
+        "| quantity | model | thesis |",
+        "|---|---|---|",
+        f"| identified gain k [m/rad] | {ident['identified']['k_m_per_rad']:.4f} "
+        f"(analytic linearisation {ident['analytic']['k_m_per_rad']:.4f}) | {ident['thesis']['k_m_per_rad']} |",
+        f"| identified time constant tau [s] | {ident['identified']['tau_s']:.0f} "
+        f"(analytic {ident['analytic']['tau_s']:.0f}) | {ident['thesis']['tau_s']:.0f} |",
+        f"| K, Ti from the loop shaping of the thesis's G = 1.5/(1 + 13400 s) | "
+        f"{design['thesis_model_design']['K']:.3f}, {design['thesis_model_design']['Ti_s']:.1f} s | "
+        f"{design['thesis']['K']}, {design['thesis']['Ti_s']} s |",
+        f"| K, Ti from the loop shaping of the identified model | {design['K']:.2f}, {design['Ti_s']:.1f} s | – |",
+        f"| achieved crossover [rad/s], phase margin [deg] | {design['achieved_crossover_rad_per_s']:.4g}, "
+        f"{design['achieved_phase_margin_deg']:.2f} | spec {design['omega_c_rad_per_s']:g}, "
+        f"{design['phase_margin_spec_deg']:g} |",
+        f"| max abs(S) | {design['max_sensitivity']:.3f} | – |",
+        "",
+        "The model's level is less sensitive to the gate than the thesis's: its loss law "
+        "Cf(2 - cos(delta - delta0))Q|Q| (eq 3.13) with the section 3.2.3 parameters gives the gain above; "
+        "the thesis's Dymola model is not fully specified, so its k = 1.5 cannot be reproduced from its equations.",
+        "",
+        "| closed loop (start at 5.5 m, setpoint 6 m) | settles within 1 cm after | overshoot [cm] | gate command range [rad] |",
+        "|---|---|---|---|",
+    ]
+    for run in numbers["closed_loop"]:
+        settle = run["settling_time_1cm_s"]
+        lines.append(f"| {run['label']} | {'never' if settle is None else f'{settle:.0f} s'} | "
+                     f"{100 * run['overshoot_m']:.2f} | {run['delta_min_rad']:.3f} – {run['delta_max_rad']:.3f} |")
+    lines.append("")
+    lines += [f"![{path.stem}]({path.name})\n" for path in figures]
+    return "\n".join(lines)

@@ -6,6 +6,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 from kaplantools.claims import evaluate_claims
+from kaplantools.control_report import control_markdown, run_design_study, write_figures
+from kaplantools.control_simulation import Backend
 from kaplantools.experiments import EXPERIMENTS, run_experiments
 from kaplantools.report import plot_experiment, write_report, write_results_json
 from kaplantools.simulators import fmu_simulator, native_simulator
@@ -30,10 +32,18 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
     results = run_experiments(run, progress=progress)
     claims = evaluate_claims(results)
     figures = {exp.key: plot_experiment(exp, results[exp.key], out_dir) for exp in EXPERIMENTS}
+    if progress is not None:
+        progress("[4.2] identifying the level loop, designing the PI, running the closed loop")
+    control_study = run_design_study(backend=Backend(simulator))
+    control_numbers = control_study.to_dict()
+    control_figures = write_figures(control_study, out_dir)
     elapsed = time.perf_counter() - started
     write_results_json(results, claims, out_dir / "results.json",
-                       {"simulator": simulator, "wall_time_s": elapsed})
+                       {"control": control_numbers, "simulator": simulator, "wall_time_s": elapsed})
     report = out_dir / "report.md"
     backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
-    write_report(results, claims, figures, report, PREAMBLE + f" Simulated with {backend}.")
+    write_report(results, claims, figures, report, PREAMBLE + f" Simulated with {backend}.",
+                 appendix=control_markdown(control_numbers, control_figures))
+    if progress is not None:
+        progress(f"done in {elapsed:.1f} s")
     return report

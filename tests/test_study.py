@@ -103,3 +103,11 @@ def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: 
         assert f"fig_3_{number}.png" in text
     direction = "rises" if data["experiments"]["open_loop"]["cases"]["Q_in = 200 m3/s"]["h_end_m"] > 18.0 else "falls"
     assert f"The level {direction}" in text
+    # The control chapter (thesis chapter 4) joins the main report.
+    assert "# Dam-level PI control (thesis chapter 4)" in text
+    for name in ("step_identification", "loop_bode", "sensitivities", "closed_loop_designed"):
+        assert (out / f"{name}.png").stat().st_size > 10_000
+        assert f"({name}.png)" in text
+    design = data["control"]["design"]
+    assert design["thesis_model_design"]["K"] == pytest.approx(7.4, rel=0.01)  # thesis section 4.2.3
+    assert design["thesis_model_design"]["Ti_s"] == pytest.approx(1467.7, rel=0.01)
