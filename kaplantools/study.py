@@ -1,6 +1,7 @@
 """The main job: run the section 3.3 study and write figures, numbers and the report."""
 from __future__ import annotations
 
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -23,27 +24,35 @@ PREAMBLE = (
 
 def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
               progress: Callable[[str], None] | None = None) -> Path:
-    """Run every experiment and write ``out_dir``/{fig_*.png, results.json, report.md}."""
+    """Run every experiment and write ``out_dir``/{fig_*.png, results.json, report.md}.
+
+    Everything is simulated before anything is written, and the files are written to
+    a staging folder first, so a failed run leaves ``out_dir`` as it was.
+    """
     if simulator not in ("fmu", "native"):
         raise ValueError(f"unknown simulator {simulator!r}: use 'fmu' or 'native'")
-    out_dir.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     run = fmu_simulator(fmu_dir) if simulator == "fmu" else native_simulator
     results = run_experiments(run, progress=progress)
     claims = evaluate_claims(results)
-    figures = {exp.key: plot_experiment(exp, results[exp.key], out_dir) for exp in EXPERIMENTS}
     if progress is not None:
         progress("[4.2] identifying the level loop, designing the PI, running the closed loop")
     control_study = run_design_study(backend=Backend(simulator))
     control_numbers = control_study.to_dict()
-    control_figures = write_figures(control_study, out_dir)
     elapsed = time.perf_counter() - started
-    write_results_json(results, claims, out_dir / "results.json",
-                       {"control": control_numbers, "simulator": simulator, "wall_time_s": elapsed})
-    report = out_dir / "report.md"
-    backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
-    write_report(results, claims, figures, report, PREAMBLE + f" Simulated with {backend}.",
-                 appendix=control_markdown(control_numbers, control_figures))
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=out_dir.parent, prefix=f".{out_dir.name}.") as staging_name:
+        staging = Path(staging_name)
+        figures = {exp.key: plot_experiment(exp, results[exp.key], staging) for exp in EXPERIMENTS}
+        control_figures = write_figures(control_study, staging)
+        write_results_json(results, claims, staging / "results.json",
+                           {"control": control_numbers, "simulator": simulator, "wall_time_s": elapsed})
+        backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
+        write_report(results, claims, figures, staging / "report.md", PREAMBLE + f" Simulated with {backend}.",
+                     appendix=control_markdown(control_numbers, control_figures))
+        for produced in sorted(staging.iterdir()):
+            produced.replace(out_dir / produced.name)
     if progress is not None:
         progress(f"done in {elapsed:.1f} s")
-    return report
+    return out_dir / "report.md"

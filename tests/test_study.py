@@ -111,3 +111,26 @@ def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: 
     design = data["control"]["design"]
     assert design["thesis_model_design"]["K"] == pytest.approx(7.4, rel=0.01)  # thesis section 4.2.3
     assert design["thesis_model_design"]["Ti_s"] == pytest.approx(1467.7, rel=0.01)
+
+
+def test_a_failed_study_leaves_the_output_folder_untouched(tmp_path: Path, fmu_dir: Path,
+                                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "report.md").write_text("previous report")
+
+    def failing_design_study(**_: object) -> None:
+        raise RuntimeError("DamLevelControl: simulation failed")
+
+    monkeypatch.setattr("kaplantools.study.run_design_study", failing_design_study)
+    with pytest.raises(RuntimeError, match="DamLevelControl"):
+        reproduce(out, fmu_dir)
+    assert [p.name for p in out.iterdir()] == ["report.md"]
+    assert (out / "report.md").read_text() == "previous report"
+    assert [p.name for p in tmp_path.iterdir()] == ["results"]  # no staging folder left behind
+
+
+def test_unknown_simulator_is_refused_before_anything_runs(tmp_path: Path, fmu_dir: Path) -> None:
+    with pytest.raises(ValueError, match="unknown simulator 'dymola'"):
+        reproduce(tmp_path / "results", fmu_dir, simulator="dymola")
+    assert not (tmp_path / "results").exists()
