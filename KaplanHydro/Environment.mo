@@ -23,8 +23,8 @@ equation
         Line(points={{0,70},{0,-40}}, color={0,0,0}, thickness=1),
         Polygon(points={{-15,-40},{15,-40},{0,-70},{-15,-40}}, lineColor={0,0,0},
           fillColor={0,0,0}, fillPattern=FillPattern.Solid),
-        Text(extent={{-100,-100},{100,-140}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{20,60},{100,0}}, textString="g", lineColor={0,0,0})}),
+        Text(extent={{-100,-100},{100,-140}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{20,60},{100,0}}, textString="g", textColor={0,0,0})}),
     Documentation(info="<html>
 <p>Holds the constants of thesis table 3.1 once for a whole plant. Drag one
 instance named <code>environment</code> into a plant model; every component reaches it

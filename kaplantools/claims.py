@@ -66,10 +66,15 @@ def evaluate_claims(results: ExperimentResults, plant: PlantParameters | None = 
 
     low, high = _pair(results, "inflow")
     min_low, min_high = float(np.min(low["dam.h"])), float(np.min(high["dam.h"]))
+    h_start = float(low["dam.h"][0])
+    capacity_start = steady_flow(h_start, DELTA_OPTIMAL, plant)
+    reason = ""
+    if max(abs(min_low - h_start), abs(min_high - h_start)) < 1e-6 and capacity_start < 300:
+        reason = (f": in both cases the inflow exceeds the outflow capacity at the start level "
+                  f"({capacity_start:.1f} m3/s), so the level never falls below its start value")
     claims.append(Claim(
         "inflow", "The lowest dam level is higher with the larger inflow (Fig. 3.13).",
-        f"Lowest level {min_low:.3f} m (300 m3/s) and {min_high:.3f} m (500 m3/s): in both cases the inflow "
-        f"exceeds the outflow capacity from the start, so the level never falls below its start value.",
+        f"Lowest level {min_low:.3f} m (300 m3/s) and {min_high:.3f} m (500 m3/s){reason}.",
         min_high > min_low + 1e-3))
     capacity_high = steady_flow(float(high["dam.h"][0]), DELTA_OPTIMAL, plant)
     claims.append(Claim(
@@ -105,8 +110,9 @@ def evaluate_claims(results: ExperimentResults, plant: PlantParameters | None = 
     ls, ll = level_response_time(short), level_response_time(long_)
     claims.append(Claim(
         "penstock_length", "The longer penstock slows the dam level's approach to stability (Fig. 3.17).",
-        f"Time to 63 % of the level change: {ls / 3600:.2f} h (10 km) and {ll / 3600:.2f} h (100 km): "
-        f"the level time constant A_dam/(dQ/dh) hardly depends on the penstock.",
+        f"Time to 63 % of the level change: {ls / 3600:.2f} h (10 km) and {ll / 3600:.2f} h (100 km), "
+        f"{100 * (ll / ls - 1):+.2f} %: the level time constant A_dam/(dQ/dh) hardly depends on the penstock "
+        f"(counted as agreeing only for a slow-down above 1 %, beyond the read-off resolution of t63).",
         ll > ls * 1.01))
 
     r2, r5 = _pair(results, "runner_radius")

@@ -82,6 +82,8 @@ class DesignStudy:
                 "thesis_model_design": {"K": self.thesis_design.pi.K, "Ti_s": self.thesis_design.pi.Ti},
                 "thesis": {"K": THESIS_NUMBERS["K"], "Ti_s": THESIS_NUMBERS["Ti"]},
             },
+            "closed_loop_setup": {"setpoint_m": SETPOINT, "limits_rad": list(LIMITS),
+                                  "h_start_m": float(self.runs[0].level[0]) if self.runs else None},
             "closed_loop": [
                 {
                     "label": run.label,
@@ -160,7 +162,7 @@ def write_figures(study: DesignStudy, out_dir: Path) -> list[Path]:
 
 def control_markdown(numbers: dict[str, Any], figures: list[Path]) -> str:
     """The control chapter of the main report: identification, design and closed loop next to the thesis."""
-    ident, design = numbers["identification"], numbers["design"]
+    ident, design, setup = numbers["identification"], numbers["design"], numbers["closed_loop_setup"]
     lines = [
         "# Dam-level PI control (thesis chapter 4)",
         "",
@@ -169,7 +171,7 @@ def control_markdown(numbers: dict[str, Any], figures: list[Path]) -> str:
         f"h = {ident['operating_point']['h_m']:g} m, delta = {ident['operating_point']['delta_rad']:.3f} rad, "
         f"Q_in = {ident['operating_point']['Q_m3_per_s']:.2f} m3/s), the PI is designed by loop shaping "
         "(eqs 4.3-4.6) and `KaplanHydro.Examples.DamLevelControl` closes the loop with the gate limits "
-        "[0.43, 1.4] rad.",
+        f"[{setup['limits_rad'][0]:g}, {setup['limits_rad'][1]:g}] rad.",
         "",
         "| quantity | model | thesis |",
         "|---|---|---|",
@@ -190,7 +192,8 @@ def control_markdown(numbers: dict[str, Any], figures: list[Path]) -> str:
         "Cf(2 - cos(delta - delta0))Q|Q| (eq 3.13) with the section 3.2.3 parameters gives the gain above; "
         "the thesis's Dymola model is not fully specified, so its k = 1.5 cannot be reproduced from its equations.",
         "",
-        "| closed loop (start at 5.5 m, setpoint 6 m) | settles within 1 cm after | overshoot [cm] | gate command range [rad] |",
+        f"| closed loop (start at {setup['h_start_m']:g} m, setpoint {setup['setpoint_m']:g} m) "
+        "| settles within 1 cm after | overshoot [cm] | gate command range [rad] |",
         "|---|---|---|---|",
     ]
     for run in numbers["closed_loop"]:

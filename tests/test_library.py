@@ -1,4 +1,4 @@
-"""The KaplanHydro library compiled and simulated natively with rumoca (issue: library core).
+"""The KaplanHydro library compiled and simulated natively with rumoca.
 
 Expected values come from the thesis (Quilisch 2008, tables 3.1-3.2, section 3.2.3)
 or from the closed-form steady state of the model's own equations, computed
@@ -35,21 +35,77 @@ def test_every_model_and_block_compiles_balanced(name: str) -> None:
     assert structure.is_balanced, f"{name}: {structure.n_equations} equations for {structure.n_unknowns} unknowns"
 
 
-@pytest.mark.parametrize("name", EXAMPLES)
-def test_every_example_simulates_to_its_stop_time(name: str) -> None:
+def _has_top_level_inputs(name: str) -> bool:
+    return len(compile_model(name).inputs.names) > 0
+
+
+CLOSED_EXAMPLES = [n for n in EXAMPLES if not _has_top_level_inputs(n)]
+DRIVEN_EXAMPLES = [n for n in EXAMPLES if n not in CLOSED_EXAMPLES]
+
+
+@pytest.mark.parametrize("name", CLOSED_EXAMPLES)
+def test_every_closed_example_simulates_to_its_stop_time(name: str) -> None:
     experiment = experiment_annotation(name)
     assert "StopTime" in experiment and "Tolerance" in experiment
-    model = compile_model(name)
-    if len(model.inputs.names) > 0:
-        # rumoca 0.10.2 cannot drive top-level inputs natively; such examples are
-        # exercised through their FMUs (tests/test_fmu_*.py). Here: they must declare inputs only.
-        assert all(n in ("delta", "theta", "Q_in") for n in model.inputs.names), model.inputs.names
-        return
     stop = experiment["StopTime"]
     result = simulate_native(name, stop, experiment.get("Interval", stop / 500))
     assert result.time[-1] == pytest.approx(stop)
     for values in result.values.values():
         assert np.all(np.isfinite(values))
+
+
+def test_examples_with_top_level_inputs_declare_exactly_the_plant_set_points() -> None:
+    # rumoca 0.10.2 cannot drive top-level inputs natively: these examples are simulated
+    # through their FMUs (tests/test_fmu_*.py), here only their interface is checked.
+    assert DRIVEN_EXAMPLES == ["KaplanHydro.Examples.OpenLoopPlantIO"]
+    assert sorted(compile_model(DRIVEN_EXAMPLES[0]).inputs.names) == ["Q_in", "delta", "theta"]
+
+
+TWO_PENSTOCKS = """
+model TwoPenstocks
+  inner KaplanHydro.Environment environment;
+  KaplanHydro.Components.WaterSource source;
+  KaplanHydro.Components.Dam dam;
+  KaplanHydro.Components.Penstock upper(L=400, Cf=0.4);
+  KaplanHydro.Components.Penstock lower(L=600, Cf=0.6, fix_Q_start=false);
+  KaplanHydro.Components.WicketGate gate;
+  KaplanHydro.Components.KaplanTurbine turbine;
+  KaplanHydro.Components.TurbineInertia inertia;
+  KaplanHydro.Components.GeneratorLoad generator;
+  KaplanHydro.Components.Tailwater tailwater;
+equation
+  connect(source.port, dam.port_a);
+  connect(dam.port_b, upper.port_a);
+  connect(upper.port_b, lower.port_a);
+  connect(lower.port_b, gate.port_a);
+  connect(gate.port_b, turbine.port_a);
+  connect(turbine.port_b, tailwater.port);
+  connect(turbine.flange, inertia.flange_a);
+  connect(inertia.flange_b, generator.flange);
+end TwoPenstocks;
+"""
+
+
+def test_two_penstocks_in_series_equal_one_of_their_total_length() -> None:
+    """Closed form: rigid pipes in series of equal area add their inertances rho*L/A and loss coefficients.
+
+    400 m + 600 m with Cf 0.4 + 0.6 is the OpenLoopPlant penstock (1000 m, Cf 1.0); only the
+    upper pipe fixes the start flow, the lower one carries the same flow.
+    """
+    import rumoca
+
+    from kaplantools.native import simulate_compiled
+    from kaplantools.paths import LIBRARY_DIR
+
+    compiled = rumoca.Session(roots=[str(LIBRARY_DIR)]).loads(TWO_PENSTOCKS, model="TwoPenstocks")
+    assert compiled.structure().is_balanced
+    names = ["dam.h", "turbine.M_in"]
+    split = simulate_compiled(compiled, "TwoPenstocks", 20000.0, 10.0, outputs=["dam.h", "turbine.M_in", "lower.Q"],
+                              rtol=1e-9)
+    single = simulate_native(PLANT, 20000.0, 10.0, outputs=names, rtol=1e-9)
+    for name in names:
+        np.testing.assert_allclose(split[name], single[name], rtol=1e-6)
+    assert split["lower.Q"][0] == pytest.approx(200.0)
 
 
 def closed_form_steady_state(q_in: float = 200.0) -> dict[str, float]:

@@ -8,7 +8,6 @@ experiment annotation on every example.
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
 
@@ -93,10 +92,13 @@ def test_library_declares_its_version() -> None:
 
 
 def test_no_physical_constant_is_repeated_outside_the_environment() -> None:
-    # g, rho and p_atm live in the inner Environment; components must not hard-code them.
+    # g, rho and p_atm live in the inner Environment: no other class declares them or
+    # writes their values (9.8 or 9.81, 1e5 or 100000) as literals.
     for cls in CLASSES:
         if cls.name == "KaplanHydro.Environment":
             continue
         code = re.sub(r'Documentation\(info=".*?"\)', "", _text(cls), flags=re.DOTALL)
         code = re.sub(r"nominal=[-+0-9.eE]+", "", code)  # scaling hints of the unit types are not constants
         assert not re.search(r"\b9\.81?\b|\b1e5\b|\b100000\b", code), cls.name
+        for declaration in _parameter_declarations(code):
+            assert not re.search(r"\b(g|rho|p_atm)\s*(=|\(|\")", declaration), f"{cls.name}: {declaration.strip()}"

@@ -1,4 +1,4 @@
-"""The thesis's section 3.3 claims as assertions on FMU results (issue: reproduce the study).
+"""The thesis's section 3.3 claims as assertions on FMU results.
 
 The expected directions come from the plant equations (kaplantools.plant_equations:
 outflow capacity at the start level, steady torque), or from the thesis's own
@@ -49,10 +49,15 @@ def test_open_loop_level_direction_follows_inflow_minus_outflow_capacity(results
 
 def test_inflow_lowest_level_and_rise(results: ExperimentResults) -> None:
     low, high = runs(results, "inflow")
-    # Thesis Fig. 3.13: the lowest level is (not lower) with 500 m3/s than with 300 m3/s.
-    assert np.min(high["dam.h"]) >= np.min(low["dam.h"]) - 1e-9
-    capacity = steady_flow(float(high["dam.h"][0]), DELTA_OPTIMAL)
-    assert capacity < 500.0
+    h_start = float(low["dam.h"][0])
+    capacity = steady_flow(h_start, DELTA_OPTIMAL)  # closed-form outflow capacity at the start level
+    # Thesis Fig. 3.13 says the lowest level is higher with 500 m3/s. With both inflows above the
+    # capacity from the start the equations say the level never falls: both minima are the start.
+    assert capacity < 300.0
+    assert np.min(low["dam.h"]) == pytest.approx(h_start, abs=1e-6)
+    assert np.min(high["dam.h"]) == pytest.approx(h_start, abs=1e-6)
+    (claim,) = [c for c in evaluate_claims(results) if c.experiment == "inflow" and "lowest" in c.thesis]
+    assert not claim.agrees and "never falls below its start value" in claim.model
     # Inflow above the outflow capacity at the start level: the level must end above its start.
     assert high["dam.h"][-1] > high["dam.h"][0]
 
@@ -66,7 +71,7 @@ def test_torque_increases_with_inflow(results: ExperimentResults) -> None:
 def test_larger_dam_changes_level_more_slowly_same_final_torque(results: ExperimentResults) -> None:
     small, large = runs(results, "dam_area")
     assert level_response_time(large) > level_response_time(small)
-    # Thesis §3.3.2: the torque is not influenced by the dam area (1 % allowed by the issue).
+    # Thesis §3.3.2: the torque is not influenced by the dam area (taken as equal within 1 %).
     assert large["turbine.M_in"][-1] == pytest.approx(small["turbine.M_in"][-1], rel=0.01)
 
 

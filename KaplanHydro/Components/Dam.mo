@@ -45,7 +45,7 @@ equation
         Polygon(points={{-86,30},{-72,-90},{55,-90},{78,30},{-86,30}}, lineColor={0,127,255},
           fillColor={0,127,255}, fillPattern=FillPattern.Solid),
         Line(points={{-86,30},{78,30}}, color={0,0,127}, thickness=0.5),
-        Text(extent={{-150,140},{150,100}}, textString="%name", lineColor={0,0,255})}),
+        Text(extent={{-150,140},{150,100}}, textString="%name", textColor={0,0,255})}),
     Documentation(info="<html>
 <p>Open reservoir (thesis section 3.1.1, Fig. 3.1) with a vertical wall, so that
 the free surface has the constant area <code>A</code>. The state is the level

@@ -7,6 +7,8 @@ model GeneratorLoad "Generator load torque on the shaft: thesis law M_gen = 1/2*
   parameter KaplanHydro.Units.Inertia J = 12385
     "Inertia of turbine and rotor whose kinetic-energy expression eq 3.27 uses as load law (thesis section 3.2.3)"
     annotation (Dialog(group="Load", enable=characteristic == GeneratorLoadCharacteristic.KineticEnergy));
+  // Eq 3.27 takes the torque coefficient from J numerically: the units differ (kg.m2 against
+  // N.m.s2/rad2), which is the thesis's slip documented below, not a conversion.
   parameter KaplanHydro.Units.QuadraticTorqueCoefficient k_load = 0.5*J
     "Load torque coefficient: M_gen = k_load*w*|w| (eq 3.27: k_load = J/2)"
     annotation (Dialog(group="Load", enable=characteristic == GeneratorLoadCharacteristic.KineticEnergy));
@@ -48,8 +50,8 @@ equation
           fillPattern=FillPattern.Solid),
         Line(points={{-40,0},{-30,20},{-20,30},{-10,20},{0,0},{10,-20},{20,-30},{30,-20},{40,0}},
           color={0,0,255}, smooth=Smooth.Bezier, thickness=0.5),
-        Text(extent={{-150,110},{150,70}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{-150,-70},{150,-110}}, textString="%characteristic", lineColor={0,0,0})}),
+        Text(extent={{-150,110},{150,70}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{-150,-70},{150,-110}}, textString="%characteristic", textColor={0,0,0})}),
     Documentation(info="<html>
 <p>Load torque that the generator puts on the shaft.</p>
 <h4>Load laws</h4>

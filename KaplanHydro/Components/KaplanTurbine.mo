@@ -95,7 +95,7 @@ equation
           fillColor={215,215,215}, fillPattern=FillPattern.Solid),
         Polygon(points={{-8,-10},{-40,-50},{-22,-56},{4,-12},{-8,-10}}, lineColor={0,0,0},
           fillColor={215,215,215}, fillPattern=FillPattern.Solid),
-        Text(extent={{-150,110},{150,70}}, textString="%name", lineColor={0,0,255})}),
+        Text(extent={{-150,110},{150,70}}, textString="%name", textColor={0,0,255})}),
     Documentation(info="<html>
 <p>Kaplan runner (thesis section 3.1.4, Fig. 3.4) with adjustable blade angle
 &theta;. Hydraulic side: ports <code>port_a</code> (from the wicket gate) and

@@ -1,6 +1,6 @@
 within KaplanHydro.Components;
 model Penstock "Rigid penstock with water inertia and turbulent friction (thesis eqs 3.4-3.9)"
-  extends KaplanHydro.Interfaces.PartialTwoPort(Q(start=Q_start, fixed=true));
+  extends KaplanHydro.Interfaces.PartialTwoPort(Q(start=Q_start, fixed=fix_Q_start));
 
   parameter KaplanHydro.Units.Length L = 1000 "Length of the penstock (thesis table 3.2)"
     annotation (Dialog(group="Geometry"));
@@ -11,6 +11,9 @@ model Penstock "Rigid penstock with water inertia and turbulent friction (thesis
     annotation (Dialog(group="Losses"));
   parameter KaplanHydro.Units.VolumeFlowRate Q_start = 200 "Initial volume flow rate (thesis table 3.2)"
     annotation (Dialog(tab="Initialization"));
+  parameter Boolean fix_Q_start = true
+    "Start at Q_start; set false when another component already fixes this flow (e.g. a second penstock in series)"
+    annotation (Evaluate=true, Dialog(tab="Initialization"), choices(checkBox=true));
 
   KaplanHydro.Units.PressureDifference dp_friction "Pressure drop due to turbulent friction (eq 3.7)";
   KaplanHydro.Units.PressureDifference dp_inertia "Pressure difference accelerating the water column (eq 3.9)";
@@ -39,8 +42,8 @@ equation
         Polygon(points={{40,10},{70,0},{40,-10},{40,10}}, lineColor={255,255,255},
           fillColor={255,255,255}, fillPattern=FillPattern.Solid),
         Line(points={{-60,0},{40,0}}, color={255,255,255}, thickness=0.5),
-        Text(extent={{-150,80},{150,40}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{-150,-40},{150,-80}}, textString="L=%L", lineColor={0,0,0})}),
+        Text(extent={{-150,80},{150,40}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{-150,-40},{150,-80}}, textString="L=%L", textColor={0,0,0})}),
     Documentation(info="<html>
 <p>Penstock (thesis section 3.1.2, Fig. 3.2): a rigid pipe of length
 <code>L</code> and area <code>A</code> filled with incompressible water. The state
@@ -62,6 +65,8 @@ used so that friction opposes the flow for a reversed flow too.</li>
 36 209 Pa / (200 m<sup>3</sup>/s)<sup>2</sup> = 0.905 (section 3.2.3); the rounded
 value is used because the thesis's simulations use it.</li>
 <li>Elasticity of water and pipe walls (water hammer waves) is neglected, as in the thesis.</li>
+<li>The flow starts at <code>Q_start</code>. Two rigid penstocks in series carry the same flow, so
+only one of them may fix it: set <code>fix_Q_start = false</code> on the others.</li>
 </ul>
 </html>"));
 end Penstock;

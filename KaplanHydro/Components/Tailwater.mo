@@ -24,7 +24,7 @@ equation
         Rectangle(extent={{-100,0},{100,-100}}, lineColor={0,127,255}, fillColor={0,127,255},
           fillPattern=FillPattern.Solid),
         Line(points={{-100,0},{-60,10},{-20,0},{20,10},{60,0},{100,10}}, color={0,0,127}, smooth=Smooth.Bezier),
-        Text(extent={{-150,60},{150,20}}, textString="%name", lineColor={0,0,255})}),
+        Text(extent={{-150,60},{150,20}}, textString="%name", textColor={0,0,255})}),
     Documentation(info="<html>
 <p>Outlet boundary: the turbine discharges into the tailwater, where the
 pressure is p<sub>atm</sub> (thesis section 3.2.3, &quot;we assume that the pressure at the

@@ -7,14 +7,20 @@ model TurbineInertia "Rotating mass of turbine and generator rotor with mechanic
     annotation (Dialog(group="Mechanics"));
   parameter KaplanHydro.Units.Angle phi_start = 0 "Initial rotor angle"
     annotation (Dialog(tab="Initialization"));
+  parameter Boolean fix_phi_start = true
+    "Start at phi_start; set false when another rigidly coupled inertia already fixes the angle"
+    annotation (Evaluate=true, Dialog(tab="Initialization"), choices(checkBox=true));
+  parameter KaplanHydro.Units.AngularVelocity w_start = 0
+    "Start value (guess) of the speed; with a turbine on the shaft eq 3.24 determines the speed"
+    annotation (Dialog(tab="Initialization"));
 
   KaplanHydro.Interfaces.Flange_a flange_a "Flange towards the turbine"
     annotation (Placement(transformation(extent={{-110,-10},{-90,10}})));
   KaplanHydro.Interfaces.Flange_b flange_b "Flange towards the generator"
     annotation (Placement(transformation(extent={{90,-10},{110,10}})));
 
-  KaplanHydro.Units.Angle phi(start=phi_start, fixed=true) "Rotor angle";
-  KaplanHydro.Units.AngularVelocity w "Rotor angular velocity";
+  KaplanHydro.Units.Angle phi(start=phi_start, fixed=fix_phi_start) "Rotor angle";
+  KaplanHydro.Units.AngularVelocity w(start=w_start) "Rotor angular velocity";
   KaplanHydro.Units.AngularAcceleration a "Rotor angular acceleration";
   KaplanHydro.Units.Torque M_j "Inertia torque J*dw/dt (eq 3.26)";
   KaplanHydro.Units.Torque M_f "Mechanical friction torque (eq 3.25)";
@@ -43,8 +49,8 @@ equation
           fillPattern=FillPattern.HorizontalCylinder, radius=10),
         Line(points={{-30,40},{30,40}}, color={0,0,0}),
         Line(points={{-30,-40},{30,-40}}, color={0,0,0}),
-        Text(extent={{-150,120},{150,80}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{-150,-80},{150,-120}}, textString="J=%J", lineColor={0,0,0})}),
+        Text(extent={{-150,120},{150,80}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{-150,-80},{150,-120}}, textString="J=%J", textColor={0,0,0})}),
     Documentation(info="<html>
 <p>Rotating mass of the Kaplan runner and the generator rotor, which are on
 one shaft (thesis section 3.1.4 and the turbine inertia component of section 3.2.2).</p>
@@ -63,9 +69,13 @@ J = 2&middot;M<sub>gen</sub>/w<sup>2</sup> with M<sub>gen</sub> = 1 527 900 N&mi
 <li>The thesis's Dymola equations (section 3.2.2) write J&middot;a = M<sub>in</sub> + M<sub>gen</sub> &minus; M<sub>f</sub>;
 with the cut-torque sign convention of the flanges this is the balance above, the load
 torque opposing the motion.</li>
-<li>The rotor angle <code>phi</code> is fixed at start (<code>phi_start</code>); the speed
+<li>The rotor angle <code>phi</code> is fixed at start (<code>phi_start</code>; set
+<code>fix_phi_start = false</code> on all but one of several rigidly coupled inertias); the speed
 <code>w</code> is not, because with a turbine on the shaft eq 3.24 already
-determines it from the penstock flow. Fixing it too would over-determine the start.</li>
+determines it from the penstock flow. Fixing it too would over-determine the start;
+<code>w_start</code> is only a start value for the solver.</li>
+<li>The thesis's J = 12 385 kg&middot;m<sup>2</sup> is used as printed; recomputing
+2&middot;M<sub>gen</sub>/w<sup>2</sup> from its rounded M<sub>gen</sub> and w gives 12 397 kg&middot;m<sup>2</sup>.</li>
 </ul>
 </html>"));
 end TurbineInertia;

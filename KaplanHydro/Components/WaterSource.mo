@@ -35,7 +35,7 @@ equation
           fillPattern=FillPattern.Solid),
         Polygon(points={{-40,25},{40,0},{-40,-25},{-40,25}}, lineColor={255,255,255},
           fillColor={255,255,255}, fillPattern=FillPattern.Solid),
-        Text(extent={{-150,90},{150,50}}, textString="%name", lineColor={0,0,255})}),
+        Text(extent={{-150,90},{150,50}}, textString="%name", textColor={0,0,255})}),
     Documentation(info="<html>
 <p>Water source of the thesis's plant diagram (Fig. 3.10): the river delivers the
 volume flow rate Q [m<sup>3</sup>/s] into the dam whatever the pressure at the port.

@@ -60,7 +60,7 @@ equation
           fillColor={95,95,95}, fillPattern=FillPattern.Solid),
         Polygon(points={{-62,-8},{-62,8},{-20,22},{-20,6},{-62,-8}}, lineColor={0,0,0},
           fillColor={95,95,95}, fillPattern=FillPattern.Solid),
-        Text(extent={{-150,-80},{150,-120}}, textString="%name", lineColor={0,0,255})}),
+        Text(extent={{-150,-80},{150,-120}}, textString="%name", textColor={0,0,255})}),
     Documentation(info="<html>
 <p>Wicket gate (thesis section 3.1.3, Fig. 3.3) between the penstock and the
 turbine. The guide vanes are set to the angle &delta; relative to the stay vanes;

@@ -14,8 +14,8 @@ equation
         Line(points={{-80,68},{-80,-80}}, color={192,192,192}),
         Line(points={{-90,-70},{82,-70}}, color={192,192,192}),
         Line(points={{-80,0},{80,0}}, color={0,0,127}),
-        Text(extent={{-150,150},{150,110}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{-150,-110},{150,-150}}, textString="k=%k", lineColor={0,0,0})}),
+        Text(extent={{-150,150},{150,110}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{-150,-110},{150,-150}}, textString="k=%k", textColor={0,0,0})}),
     Documentation(info="<html><p>Outputs the constant <code>k</code>, e.g. the dam-level
 setpoint of the thesis's controller (6 m, section 4.2.3).</p></html>"));
 end Constant;

@@ -12,7 +12,7 @@ block LimitedPI "PI controller F = K(1 + 1/(s*Ti)) with output limits and anti-w
     annotation (Dialog(group="Limits"));
   parameter KaplanHydro.Types.AntiWindup antiWindup = KaplanHydro.Types.AntiWindup.BackCalculation
     "Anti-windup scheme applied while the output is limited"
-    annotation (Dialog(group="Anti-windup"));
+    annotation (Evaluate=true, Dialog(group="Anti-windup"));
   parameter KaplanHydro.Units.Time Tt = Ti
     "Tracking time constant of back-calculation (default Ti: the integral part then settles at the active limit)"
     annotation (Dialog(group="Anti-windup", enable=antiWindup == KaplanHydro.Types.AntiWindup.BackCalculation));
@@ -74,9 +74,9 @@ equation
         Line(points={{-90,-80},{82,-80}}, color={192,192,192}),
         Line(points={{-80,-80},{-80,-20},{30,60},{80,60}}, color={0,0,127}),
         Line(points={{-80,60},{80,60}}, color={255,0,0}, pattern=LinePattern.Dash),
-        Text(extent={{-20,-20},{80,-60}}, textString="PI", lineColor={192,192,192}),
-        Text(extent={{-150,150},{150,110}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{-150,-110},{150,-150}}, textString="K=%K, Ti=%Ti", lineColor={0,0,0})}),
+        Text(extent={{-20,-20},{80,-60}}, textString="PI", textColor={192,192,192}),
+        Text(extent={{-150,150},{150,110}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{-150,-110},{150,-150}}, textString="K=%K, Ti=%Ti", textColor={0,0,0})}),
     Documentation(info="<html>
 <p>PI controller in the form of thesis eq. 4.2,</p>
 <p>&nbsp;&nbsp;F(s) = K&middot;(1 + 1/(s&middot;Ti)),</p>

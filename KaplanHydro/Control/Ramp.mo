@@ -19,8 +19,8 @@ equation
         Line(points={{-80,68},{-80,-80}}, color={192,192,192}),
         Line(points={{-90,-70},{82,-70}}, color={192,192,192}),
         Line(points={{-80,-70},{-20,-70},{40,50},{80,50}}, color={0,0,127}),
-        Text(extent={{-150,150},{150,110}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{-150,-110},{150,-150}}, textString="duration=%duration", lineColor={0,0,0})}),
+        Text(extent={{-150,150},{150,110}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{-150,-110},{150,-150}}, textString="duration=%duration", textColor={0,0,0})}),
     Documentation(info="<html>
 <p>y = offset before startTime, rising linearly by <code>height</code> over
 <code>duration</code> and constant afterwards. Unlike

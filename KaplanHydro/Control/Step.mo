@@ -16,8 +16,8 @@ equation
         Line(points={{-80,68},{-80,-80}}, color={192,192,192}),
         Line(points={{-90,-70},{82,-70}}, color={192,192,192}),
         Line(points={{-80,-70},{0,-70},{0,50},{80,50}}, color={0,0,127}),
-        Text(extent={{-150,150},{150,110}}, textString="%name", lineColor={0,0,255}),
-        Text(extent={{-150,-110},{150,-150}}, textString="startTime=%startTime", lineColor={0,0,0})}),
+        Text(extent={{-150,150},{150,110}}, textString="%name", textColor={0,0,255}),
+        Text(extent={{-150,-110},{150,-150}}, textString="startTime=%startTime", textColor={0,0,0})}),
     Documentation(info="<html>
 <p>y = offset for time &lt; startTime and y = offset + height afterwards, e.g. the
 wicket-gate step 1.247 &rarr; 1.347 rad of thesis figs. 4.3&ndash;4.4.</p>

@@ -12,10 +12,10 @@ anti-windup scheme (<a href=\"modelica://KaplanHydro.Types.AntiWindup\">Types.An
 <a href=\"modelica://KaplanHydro.Control.Step\">Step</a> and
 <a href=\"modelica://KaplanHydro.Control.Ramp\">Ramp</a>: setpoint and test-signal sources.</li>
 </ul>
-<p>All blocks are written without <code>when</code> clauses, <code>reinit</code>,
-initial equations or event-generating constructs beyond plain <code>if</code>/<code>min</code>/<code>max</code>
-expressions, so that they also run in simulation back ends that do not handle events.
-Saturations and switches are therefore formulated so that the values they produce are
-continuous in time.</p>
+<p>All blocks are written without <code>when</code> clauses, <code>reinit</code> or
+initial equations, with plain <code>if</code>/<code>min</code>/<code>max</code> expressions only, so
+that simple simulation back ends run them too. The saturation and the anti-windup of
+<code>LimitedPI</code> are formulated so that its output is continuous in time; the test signal
+<code>Step</code> jumps by design.</p>
 </html>"));
 end Control;

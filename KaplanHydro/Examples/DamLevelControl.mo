@@ -1,28 +1,11 @@
 within KaplanHydro.Examples;
 model DamLevelControl "Dam-level control with a limited PI acting on the wicket gate (thesis section 4.2.3, Figs 4.2, 4.6-4.9)"
-  extends KaplanHydro.Examples.OpenLoopPlant(
-    source(Q_fixed=Q_op),
-    dam(h_start=h_start),
-    penstock(Q_start=Q_op),
-    gate(use_delta_in=true));
+  extends KaplanHydro.Examples.BaseClasses.PartialOperatingPoint(h_op=h_set, dam(h_start=h_start));
 
   parameter KaplanHydro.Units.Height h_set = 6 "Dam-level setpoint (thesis section 4.2.3)"
     annotation (Dialog(group="Operating point"));
-  parameter KaplanHydro.Units.Angle delta_op = 1.247
-    "Gate angle at which h_set is the steady level; sets the inflow and the controller's start output"
-    annotation (Dialog(group="Operating point"));
   parameter KaplanHydro.Units.Height h_start = 5.5 "Initial dam level, below h_set so that the gate saturates"
     annotation (Dialog(group="Initialization"));
-  final parameter KaplanHydro.Units.Area k_op = 0.5*turbine.r*sin(2*turbine.theta_fixed)*turbine.A
-    "Runner factor Q = k*w at the fixed blade angle (eq 3.24)";
-  final parameter Real C_op(unit="Pa.s2/m6") = penstock.Cf + gate.Cf*(2 - cos(delta_op - gate.delta0))
-     + turbine.Cf + generator.k_load/k_op^3
-    "Coefficient of Q^2 in the steady pressure balance at delta_op";
-  final parameter Real b_op(unit="Pa.s/m3") = inertia.Km/k_op^2
-    "Coefficient of Q in the steady pressure balance (mechanical friction)";
-  final parameter KaplanHydro.Units.VolumeFlowRate Q_op = 2*environment.rho*environment.g*h_set
-    /(b_op + sqrt(b_op^2 + 4*C_op*environment.rho*environment.g*h_set))
-    "Inflow for which h_set is the steady level at delta_op";
 
   KaplanHydro.Control.Constant setpoint(k=h_set) "Dam-level setpoint"
     annotation (Placement(transformation(extent={{-100,60},{-80,80}})));

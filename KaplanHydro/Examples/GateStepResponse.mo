@@ -1,29 +1,11 @@
 within KaplanHydro.Examples;
 model GateStepResponse "Open-loop step of the wicket-gate angle at the 6 m operating point (thesis Figs 4.3-4.4)"
-  extends KaplanHydro.Examples.OpenLoopPlant(
-    source(Q_fixed=Q_op),
-    dam(h_start=h_op),
-    penstock(Q_start=Q_op),
-    gate(use_delta_in=true));
+  extends KaplanHydro.Examples.BaseClasses.PartialOperatingPoint(dam(h_start=h_op));
 
-  parameter KaplanHydro.Units.Height h_op = 6 "Dam level of the operating point (thesis section 4.2.3)"
-    annotation (Dialog(group="Operating point"));
-  parameter KaplanHydro.Units.Angle delta_op = 1.247 "Gate angle of the operating point (thesis Fig. 4.3)"
-    annotation (Dialog(group="Operating point"));
   parameter KaplanHydro.Units.Angle delta_step = 0.1 "Height of the gate-angle step (thesis Fig. 4.3: 1.247 to 1.347 rad)"
     annotation (Dialog(group="Step"));
   parameter KaplanHydro.Units.Time t_step = 50000 "Time of the gate-angle step (thesis Fig. 4.4)"
     annotation (Dialog(group="Step"));
-  final parameter KaplanHydro.Units.Area k_op = 0.5*turbine.r*sin(2*turbine.theta_fixed)*turbine.A
-    "Runner factor Q = k*w at the fixed blade angle (eq 3.24)";
-  final parameter Real C_op(unit="Pa.s2/m6") = penstock.Cf + gate.Cf*(2 - cos(delta_op - gate.delta0))
-     + turbine.Cf + generator.k_load/k_op^3
-    "Coefficient of Q^2 in the steady pressure balance at delta_op";
-  final parameter Real b_op(unit="Pa.s/m3") = inertia.Km/k_op^2
-    "Coefficient of Q in the steady pressure balance (mechanical friction)";
-  final parameter KaplanHydro.Units.VolumeFlowRate Q_op = 2*environment.rho*environment.g*h_op
-    /(b_op + sqrt(b_op^2 + 4*C_op*environment.rho*environment.g*h_op))
-    "Inflow (and flow) for which h_op is the steady level at delta_op";
 
   KaplanHydro.Control.Step gateAngle(offset=delta_op, height=delta_step, startTime=t_step)
     "Gate-angle command: delta_op, then delta_op + delta_step"

@@ -44,8 +44,10 @@ equation
 river inflow Q<sub>in</sub> = 200 m<sup>3</sup>/s, wicket gate at its optimal angle
 &delta; = 25&deg;, runner blades at &theta; = 45&deg;. The reservoir starts at
 h = 18 m and the penstock at Q = 200 m<sup>3</sup>/s (the design point of thesis
-table 3.2). Nothing else is fixed at the start: the rotor speed follows from
-the flow through eq 3.24.</p>
+table 3.2). Nothing that these two already determine is fixed at the start: the rotor
+speed follows from the flow through eq 3.24. The other start values fix genuine states of
+their own: the rotor angle (<code>inertia.phi_start</code>) and the blade angle of the runner's
+servomotor (<code>turbine.theta_fixed</code>).</p>
 <h4>Steady state</h4>
 <p>With dh/dt = dQ/dt = 0 the equations give Q = Q<sub>in</sub>,
 w = Q/k with k = &frac12;&middot;r&middot;sin(2&theta;)&middot;A = 12.6 m<sup>2</sup>,
