@@ -26,9 +26,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from kaplantools.library import short_name
 from kaplantools.sweep import default_workers, run_cases
 from kaplantools.sweep_runners import FmuRunner, FmuRunnerFactory
-from kaplantools.sweep_spec import random_cases, short_model_name
+from kaplantools.sweep_spec import random_cases
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
 DAM_LEVEL_CONTROL = "KaplanHydro.Examples.DamLevelControl"
@@ -42,7 +43,7 @@ SWEEP_RANGES: dict[str, list[float]] = {
     "gate.delta_fixed": [0.0, 1.3962634015954636],  # 0 to 80 deg
 }
 
-#: Goals of the FMU route (issue 6), checked in the report, not enforced.
+#: Project targets of the FMU route, checked in the report, not enforced.
 TARGETS = {
     "fmu_speedup_open_loop": 5.0,  # FMU run at least 5x faster than native
     "dam_level_control_day_s": 0.050,  # one simulated day under 50 ms
@@ -97,7 +98,7 @@ def machine_info() -> dict[str, Any]:
 
 
 def _fmu_path(fmu_dir: Path, model: str) -> Path:
-    return fmu_dir / f"{short_model_name(model)}.fmu"
+    return fmu_dir / f"{short_name(model)}.fmu"
 
 
 def bench_build_all(fmu_dir: Path, repeats: int) -> dict[str, Any]:

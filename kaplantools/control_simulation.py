@@ -17,6 +17,7 @@ from pathlib import Path
 
 import rumoca
 
+from kaplantools.library import short_name
 from kaplantools.native import NativeSimulationError, simulate_compiled
 from kaplantools.paths import DEFAULT_FMU_DIR, LIBRARY_DIR
 from kaplantools.trajectories import Trajectories
@@ -84,7 +85,7 @@ def variant_fmu(
 
     mods = dict(modifiers or {})
     source = variant_source(model, mods).encode()
-    variant = f"{model.rsplit('.', 1)[-1]}_{_digest(source)}"
+    variant = f"{short_name(model)}_{_digest(source)}"
     sources = _digest(source, (LIBRARY_DIR, *roots)) + _digest(b"", (Path(fmu_build.__file__).parent,), ("*.py", "*.c"))
     fmu = Path(fmu_dir) / f"{variant}_{_digest(sources.encode())}.fmu"
     if not fmu.is_file():

@@ -82,6 +82,22 @@ def short_name(model: str) -> str:
     return model.rsplit(".", 1)[-1]
 
 
+def qualified_name(name: str, package_dir: Path = LIBRARY_DIR) -> str:
+    """The full name of ``name``: an example's short name (``OpenLoopPlant``) or any class's full name.
+
+    Raises KeyError naming ``name`` and listing the examples when the library has no such class.
+    """
+    examples = example_models(package_dir)
+    if "." in name:
+        if any(cls.name == name for cls in library_classes(package_dir)):
+            return name
+    else:
+        for example in examples:
+            if short_name(example) == name:
+                return example
+    raise KeyError(f"unknown model {name!r}; examples: {', '.join(map(short_name, examples))}")
+
+
 def find_class(name: str, package_dir: Path = LIBRARY_DIR) -> ModelicaClass:
     """The class called ``name``; a clear error naming it when the library has none."""
     for cls in library_classes(package_dir):

@@ -18,6 +18,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from kaplantools.library import short_name
 from kaplantools.paths import DEFAULT_FMU_DIR
 from kaplantools.sweep_runners import (
     CaseFailure,
@@ -27,7 +28,7 @@ from kaplantools.sweep_runners import (
     RunnerFactory,
     summarise,
 )
-from kaplantools.sweep_spec import Case, SweepSpec, short_model_name
+from kaplantools.sweep_spec import Case, SweepSpec
 
 OK = "ok"
 FAILED = "failed"
@@ -180,15 +181,33 @@ def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_F
                 driver: str = "lean") -> RunnerFactory:
     """The runner factory of a spec: ``"fmu"`` (``<fmu_dir>/<Model>.fmu``, run by ``driver``) or ``"native"``."""
     if backend == "fmu":
-        path = fmu_dir / f"{short_model_name(spec.qualified_model)}.fmu"
+        path = fmu_dir / f"{short_name(spec.qualified_model)}.fmu"
         if not path.is_file():
             raise FileNotFoundError(f"no FMU for {spec.qualified_model} at {path}; build it first")
+        _check_variables(spec, path)
         return FmuRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs, spec.relative_tolerance,
                                 driver)
     if backend == "native":
         return NativeRunnerFactory(spec.qualified_model, spec.stop_time, spec.output_interval, spec.outputs,
                                    spec.relative_tolerance)
     raise ValueError(f"unknown backend {backend!r}; use 'fmu' or 'native'")
+
+
+def _check_variables(spec: SweepSpec, fmu: Path) -> None:
+    """SweepSetupError naming the spec's parameters and outputs that the FMU lacks.
+
+    Checked once here, before any worker starts: a misspelt name would otherwise fail
+    every case with the same message and leave a table of nothing but failures.
+    """
+    from fmpy import read_model_description
+
+    try:
+        known = {v.name for v in read_model_description(str(fmu)).modelVariables}
+    except Exception as error:  # a damaged zip, bad XML, or fmpy's plain Exception for an invalid one
+        raise SweepSetupError(f"{fmu}: cannot read the model description: {error}") from error
+    unknown = [n for n in dict.fromkeys([*spec.parameter_names, *spec.outputs]) if n not in known]
+    if unknown:
+        raise SweepSetupError(f"{spec.qualified_model} ({fmu.name}) has no variable(s) {unknown}")
 
 
 def run_sweep(spec: SweepSpec, workers: int = 1, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR,

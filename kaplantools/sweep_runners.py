@@ -15,6 +15,8 @@ from typing import Protocol
 
 import numpy as np
 
+from kaplantools.trajectories import Trajectories
+
 #: FMU simulation loops: this package's lean loop (see sweep_fmu_driver) or fmpy.simulate_fmu.
 DRIVERS: tuple[str, ...] = ("lean", "fmpy")
 
@@ -28,14 +30,6 @@ _FMI2_ERROR = 3
 
 class CaseFailure(Exception):
     """A case did not produce a usable result; the message is the reason shown in the CSV."""
-
-
-@dataclass(frozen=True)
-class Trajectories:
-    """Output grid and the trajectories of the requested outputs."""
-
-    time: np.ndarray
-    values: Mapping[str, np.ndarray]
 
 
 class CaseRunner(Protocol):
@@ -274,7 +268,7 @@ class NativeRunner:
             text = str(error.args[0]) if isinstance(error, KeyError) and error.args else str(error)
             # simulate_native prefixes the model name; the row already says which model ran.
             raise CaseFailure(text.removeprefix(f"{self._model}: ")) from error
-        return Trajectories(result.time, dict(result.values))
+        return result
 
 
 @dataclass(frozen=True)

@@ -21,23 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-#: Package of the example models; a bare name such as "OpenLoopPlant" is taken from it.
-EXAMPLES_PACKAGE = "KaplanHydro.Examples"
+from kaplantools.library import qualified_name
 
 #: Results summarised when a spec names none: the states and the shaft torque of the plant.
 DEFAULT_OUTPUTS: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.M_in")
 
 Case = dict[str, float]
-
-
-def qualified_model_name(model: str) -> str:
-    """``"OpenLoopPlant"`` -> ``"KaplanHydro.Examples.OpenLoopPlant"``; qualified names pass unchanged."""
-    return model if "." in model else f"{EXAMPLES_PACKAGE}.{model}"
-
-
-def short_model_name(model: str) -> str:
-    """Last component of a class name, which is also the FMU's file stem."""
-    return model.rsplit(".", 1)[-1]
 
 
 @dataclass(frozen=True)
@@ -64,7 +53,8 @@ class SweepSpec:
 
     @property
     def qualified_model(self) -> str:
-        return qualified_model_name(self.model)
+        """The model's full name; KeyError when the library has no such model."""
+        return qualified_name(self.model)
 
     @property
     def parameter_names(self) -> list[str]:
@@ -139,15 +129,39 @@ def spec_from_dict(data: Mapping[str, object]) -> SweepSpec:
     )
 
 
-def load_spec(path: Path) -> SweepSpec:
-    """Read a JSON sweep spec file."""
+def with_overrides(data: Mapping[str, object], overrides: Mapping[str, object]) -> dict[str, object]:
+    """``data`` with the keys of ``overrides`` replaced, as the command line changes a spec file.
+
+    A ``random`` or ``grid`` override replaces the file's cases of either kind; ``fixed``
+    values are added to the file's (and win over them).
+    """
+    merged = dict(data)
+    if "random" in overrides or "grid" in overrides:
+        merged.pop("random", None)
+        merged.pop("grid", None)
+    for key, value in overrides.items():
+        if key == "fixed":
+            value = {**dict(merged.get("fixed", {})), **dict(value)}  # type: ignore[arg-type]
+        merged[key] = value
+    return merged
+
+
+def load_spec(path: Path, overrides: Mapping[str, object] | None = None) -> SweepSpec:
+    """Read a JSON sweep spec file, changed by ``overrides`` (see :func:`with_overrides`).
+
+    Every error of the file's content is a ValueError that names the file.
+    """
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as error:
+    except ValueError as error:  # bad JSON or not UTF-8; OSError already names the file
         raise ValueError(f"{path}: not valid JSON: {error}") from error
     if not isinstance(data, dict):
         raise ValueError(f"{path}: the spec must be a JSON object")
-    return spec_from_dict(data)
+    try:
+        return spec_from_dict(with_overrides(data, overrides or {}))
+    except (ValueError, TypeError, AttributeError) as error:
+        # TypeError and AttributeError: a value of the wrong JSON type, e.g. a number as "grid".
+        raise ValueError(f"{path}: {error}") from error
 
 
 def parse_range_option(text: str) -> tuple[str, list[float]]:

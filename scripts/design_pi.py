@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 from kaplantools.control_report import THESIS_NUMBERS, run_design_study, write_figures  # noqa: E402
-from kaplantools.control_simulation import Backend  # noqa: E402
+from kaplantools.control_simulation import Backend, ControlSimulationError  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,6 +38,10 @@ def main(argv: list[str] | None = None) -> int:
                                  Backend(args.backend))
     except ValueError as error:
         parser.error(str(error))
+    except ControlSimulationError as error:
+        # A failed run is a result of the design, not a bug of the script: say why, no traceback.
+        print(f"design_pi: {' '.join(str(error).split())}", file=sys.stderr)
+        return 1
     numbers = study.to_dict()
     if args.out is not None:
         numbers["figures"] = [str(p) for p in write_figures(study, args.out)]

@@ -9,14 +9,17 @@ Examples::
         --grid source.Q_fixed=100,200,300 --grid turbine.r=1.5,2,3
 
 The FMU ``build/fmus/<Model>.fmu`` must exist (``--backend native`` runs rumoca instead).
+Exit status: 0 when any run succeeded, 1 when every run failed (the CSV is still
+written), 2 for a bad spec or set-up, e.g. a variable the model does not have
+(nothing is written then).
 """
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
+from kaplantools.library import short_name
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
 from kaplantools.sweep import SweepSetupError, default_workers, run_sweep
 from kaplantools.sweep_output import StderrProgress, failure_counts, write_csv
@@ -24,8 +27,8 @@ from kaplantools.sweep_runners import DRIVERS
 from kaplantools.sweep_spec import (
     DEFAULT_OUTPUTS,
     parse_range_option,
+    load_spec,
     parse_values_option,
-    short_model_name,
     spec_from_dict,
 )
 
@@ -54,22 +57,19 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _spec_dict(args: argparse.Namespace) -> dict[str, object]:
+def _overrides(args: argparse.Namespace) -> dict[str, object]:
+    """The spec keys given on the command line; they replace those of a spec file."""
     data: dict[str, object] = {}
-    if args.spec is not None:
-        data = json.loads(args.spec.read_text(encoding="utf-8"))
     for key, value in (("model", args.model), ("stop_time", args.stop_time), ("output_interval", args.interval),
                        ("outputs", args.output), ("relative_tolerance", args.rtol)):
         if value is not None:
             data[key] = value
     if args.random is not None:
-        data.pop("grid", None)
         data["random"] = {"n": args.random, "seed": args.seed, "ranges": dict(map(parse_range_option, args.range))}
     elif args.grid:
-        data.pop("random", None)
         data["grid"] = dict(map(parse_values_option, args.grid))
     if args.set:
-        fixed = dict(data.get("fixed", {}))  # type: ignore[arg-type]
+        fixed = {}
         for item in args.set:
             name, _, value = item.partition("=")
             fixed[name.strip()] = float(value)
@@ -80,11 +80,16 @@ def _spec_dict(args: argparse.Namespace) -> dict[str, object]:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        spec = spec_from_dict(_spec_dict(args))
+        overrides = _overrides(args)
+        spec = spec_from_dict(overrides) if args.spec is None else load_spec(args.spec, overrides)
+        model = spec.qualified_model
     except (ValueError, OSError) as error:
         print(f"sweep: {error}", file=sys.stderr)
         return 2
-    out = args.out or DEFAULT_RESULTS_DIR / f"sweep_{short_model_name(spec.qualified_model)}.csv"
+    except KeyError as error:
+        print(f"sweep: {error.args[0]}", file=sys.stderr)
+        return 2
+    out = args.out or DEFAULT_RESULTS_DIR / f"sweep_{short_name(model)}.csv"
     try:
         rows = run_sweep(spec, workers=args.workers, backend=args.backend, fmu_dir=args.fmu_dir,
                          progress=None if args.quiet else StderrProgress(), driver=args.driver)
@@ -96,7 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{len(rows)} runs, {len(rows) - failed} ok, {failed} failed -> {out}")
     for reason, count in sorted(failure_counts(rows).items(), key=lambda item: -item[1]):
         print(f"  {count:5d} x {reason}")
-    return 0
+    # A table of failures is still written for its reasons, but no script should take it for results.
+    return 1 if rows and failed == len(rows) else 0
 
 
 if __name__ == "__main__":

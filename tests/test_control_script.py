@@ -47,3 +47,22 @@ def test_bad_specification_is_a_usage_error() -> None:
     proc = subprocess.run([sys.executable, str(SCRIPT), "--phase-margin", "95"], capture_output=True, text=True)
     assert proc.returncode == 2
     assert "phase margin must lie in (0, 90)" in proc.stderr
+
+
+def test_failed_simulation_is_a_one_line_error(monkeypatch, capsys) -> None:
+    import importlib.util
+
+    from kaplantools.control_simulation import ControlSimulationError
+
+    spec = importlib.util.spec_from_file_location("design_pi_script", SCRIPT)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+
+    def fail(*args, **kwargs):
+        raise ControlSimulationError("DamLevelControl variant: simulation failed at t = 12 s:\n  solver error")
+
+    monkeypatch.setattr(script, "run_design_study", fail)
+    assert script.main([]) == 1
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err == "design_pi: DamLevelControl variant: simulation failed at t = 12 s: solver error\n"

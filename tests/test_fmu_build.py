@@ -16,7 +16,7 @@ from fmpy.validation import validate_fmu
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus, experiment_stop_time
 from kaplantools.fmu import omc
 from kaplantools.fmu.build import resolve_tool
-from kaplantools.library import example_models
+from kaplantools.library import example_models, qualified_name, short_name
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.paths import LIBRARY_PACKAGE, REPO_ROOT
 
@@ -161,12 +161,13 @@ def test_committed_mos_script_is_up_to_date() -> None:
     assert committed == omc.mos_script(EXAMPLES)
     assert 'loadFile("KaplanHydro/package.mo")' in committed
     for model in EXAMPLES:
-        short = model.rsplit(".", 1)[-1]
-        line = f'buildModelFMU({model}, version="2.0", fmuType="me_cs", fileNamePrefix="{short}")'
+        line = f'buildModelFMU({model}, version="2.0", fmuType="me_cs", fileNamePrefix="{short_name(model)}")'
         assert line in committed
 
 
 def test_build_script_builds_a_named_example(tmp_path: Path) -> None:
+    mos = REPO_ROOT / "scripts" / "build_fmus.mos"
+    before = (mos.read_bytes(), mos.stat().st_mtime_ns)
     proc = subprocess.run(
         [sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--tool", "rumoca", "--out", str(tmp_path), "GateStepResponse"],
         capture_output=True, text=True, cwd=REPO_ROOT,
@@ -174,6 +175,40 @@ def test_build_script_builds_a_named_example(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "GateStepResponse.fmu").is_file()
     assert validate_fmu(str(tmp_path / "GateStepResponse.fmu")) == []
+    # A build leaves the committed OpenModelica script alone; only --write-mos writes it.
+    assert (mos.read_bytes(), mos.stat().st_mtime_ns) == before
+
+
+def test_build_script_writes_the_mos_script_only_on_request(tmp_path: Path) -> None:
+    target = tmp_path / "export.mos"
+    proc = subprocess.run(
+        [sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--write-mos", str(target), "--out",
+         str(tmp_path / "fmus")],
+        capture_output=True, text=True, cwd=REPO_ROOT,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert target.read_text() == omc.mos_script(EXAMPLES) == (REPO_ROOT / "scripts" / "build_fmus.mos").read_text()
+    assert not (tmp_path / "fmus").exists()  # --write-mos builds nothing
+
+
+def test_build_script_rejects_an_unknown_model(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--out", str(tmp_path), "NoSuchPlant"],
+        capture_output=True, text=True, cwd=REPO_ROOT,
+    )
+    assert proc.returncode == 1
+    assert "'NoSuchPlant'" in proc.stderr and "OpenLoopPlant" in proc.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_qualified_name_accepts_short_and_full_names_of_library_classes() -> None:
+    assert qualified_name("OpenLoopPlant") == "KaplanHydro.Examples.OpenLoopPlant"
+    assert qualified_name("KaplanHydro.Examples.OpenLoopPlant") == "KaplanHydro.Examples.OpenLoopPlant"
+    # A full name need not be an example; a short one must, it is looked up among them.
+    assert qualified_name("KaplanHydro.Components.Dam") == "KaplanHydro.Components.Dam"
+    for unknown in ("Dam", "KaplanHydro.Examples.NoSuchPlant", "NoSuchPlant"):
+        with pytest.raises(KeyError, match=f"{unknown!r}.*examples: .*OpenLoopPlant"):
+            qualified_name(unknown)
 
 
 def test_omc_route_runs_the_script_and_collects_the_fmus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -196,7 +231,7 @@ def test_omc_route_runs_the_script_and_collects_the_fmus(tmp_path: Path, monkeyp
     monkeypatch.setenv("PATH", f"{bin_dir}:{Path(sys.executable).parent}:/usr/bin:/bin")
     out = tmp_path / "out"
     paths = build_all(out, tool="auto", models=EXAMPLES[:2])
-    assert [p.name for p in paths] == [f"{m.rsplit('.', 1)[-1]}.fmu" for m in EXAMPLES[:2]]
+    assert [p.name for p in paths] == [f"{short_name(m)}.fmu" for m in EXAMPLES[:2]]
     seen = (out / "seen.mos").read_text()
     assert f'loadFile("{LIBRARY_PACKAGE.resolve().as_posix()}")' in seen
     assert seen.count("buildModelFMU(") == 2 and 'fmuType="me_cs"' in seen

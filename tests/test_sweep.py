@@ -19,15 +19,16 @@ import pytest
 
 from kaplantools.fmu.build import build_fmu
 from kaplantools.paths import REPO_ROOT
-from kaplantools.sweep import FAILED, OK, run_cases, run_sweep
+from kaplantools.sweep import FAILED, OK, SweepSetupError, run_cases, run_sweep
 from kaplantools.sweep_output import read_csv, write_csv
-from kaplantools.sweep_runners import DRIVERS, CaseFailure, FmuRunner, Trajectories, simpson
-from kaplantools.sweep_spec import SweepSpec, grid_cases, random_cases, spec_from_dict
+from kaplantools.sweep_runners import DRIVERS, CaseFailure, FmuRunner, simpson
+from kaplantools.sweep_spec import SweepSpec, grid_cases, load_spec, random_cases, spec_from_dict
+from kaplantools.trajectories import Trajectories
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
 OUTPUTS = ("dam.h", "penstock.Q", "turbine.M_in")
 
-#: The ranges of issue 6; gate.delta_fixed 0..80 deg in rad.
+#: The parameter ranges of the project's robustness target; gate.delta_fixed 0..80 deg in rad.
 ROBUSTNESS_RANGES = {
     "source.Q_fixed": [50.0, 600.0],
     "dam.A": [1e4, 1e6],
@@ -48,7 +49,7 @@ ROBUSTNESS_CASES = 200
 ROBUSTNESS_HORIZON = 20000.0
 ROBUSTNESS_INTERVAL = 5.0
 ROBUSTNESS_RTOL = 1e-9
-BALANCE_TOLERANCE = 1e-6  # issue 6: relative to the volume moved
+BALANCE_TOLERANCE = 1e-6  # project target, relative to the volume moved
 
 #: Failure reasons the plant may legitimately give in the robustness ranges: the reservoir
 #: can run dry while a long penstock keeps drawing water (assert in KaplanHydro/Components/Dam.mo).
@@ -70,7 +71,7 @@ def _spec(cases: list[dict[str, float]], stop_time: float = 2000.0, interval: fl
     return SweepSpec(OPEN_LOOP, stop_time, interval, tuple(cases), OUTPUTS, rtol)
 
 
-# --- the FMU sweeps of issue 6 ----------------------------------------------------------------
+# --- the FMU sweeps of the project targets ---------------------------------------------------
 
 
 def test_robustness_sweep_every_run_is_finite_or_explained_and_closes_the_volume_balance(open_loop_fmu):
@@ -196,6 +197,60 @@ def test_cli_writes_one_row_per_case(open_loop_fmu, tmp_path):
     assert lines[2]["dam.h:final"] == ""
 
 
+def _cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "sweep.py"), *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_cli_rejects_an_unknown_variable_before_any_run(open_loop_fmu, tmp_path):
+    out = tmp_path / "sweep.csv"
+    done = _cli("--model", "OpenLoopPlant", "--stop-time", "2000", "--interval", "100",
+                "--grid", "dam.AA=1,2", "--fmu-dir", str(open_loop_fmu.parent), "--workers", "2",
+                "--quiet", "--out", str(out))
+    assert done.returncode == 2, done.stderr
+    assert "'dam.AA'" in done.stderr and OPEN_LOOP in done.stderr
+    assert not out.exists()
+    # An output the FMU lacks is refused the same way.
+    done = _cli("--model", "OpenLoopPlant", "--stop-time", "2000", "--interval", "100",
+                "--grid", "dam.A=1e5", "--output", "dam.hh", "--fmu-dir", str(open_loop_fmu.parent),
+                "--quiet", "--out", str(out))
+    assert done.returncode == 2 and "'dam.hh'" in done.stderr, done.stderr
+    assert not out.exists()
+
+
+def test_unknown_variable_is_a_setup_error_of_run_sweep(open_loop_fmu):
+    with pytest.raises(SweepSetupError, match=r"KaplanHydro\.Examples\.OpenLoopPlant .*\['dam\.AA'\]"):
+        run_sweep(_spec([{"dam.AA": 1.0}]), fmu_dir=open_loop_fmu.parent)
+
+
+def test_cli_exits_non_zero_when_every_run_failed(open_loop_fmu, tmp_path):
+    out = tmp_path / "sweep.csv"
+    done = _cli("--model", "OpenLoopPlant", "--stop-time", "2000", "--interval", "100",
+                "--grid", "dam.A=-1,-2", "--fmu-dir", str(open_loop_fmu.parent), "--workers", "1",
+                "--quiet", "--out", str(out))
+    assert done.returncode == 1, done.stderr
+    # The failures are still reported, with their reasons.
+    lines = read_csv(out)
+    assert [line["status"] for line in lines] == [FAILED, FAILED]
+    assert "Dam: surface area A = -1 m2 must be positive" in lines[0]["error"]
+
+
+def test_cli_error_of_a_bad_spec_file_names_the_file(tmp_path):
+    spec = tmp_path / "broken_spec.json"
+    spec.write_text("{not json", encoding="utf-8")
+    done = _cli(str(spec), "--quiet", "--out", str(tmp_path / "sweep.csv"), timeout=60)
+    assert done.returncode == 2
+    assert str(spec) in done.stderr and "not valid JSON" in done.stderr
+    assert not (tmp_path / "sweep.csv").exists()
+
+
+def test_cli_rejects_an_unknown_model(tmp_path):
+    done = _cli("--model", "NoSuchPlant", "--stop-time", "10", "--interval", "1", "--grid", "dam.A=1",
+                "--quiet", "--out", str(tmp_path / "sweep.csv"), timeout=60)
+    assert done.returncode == 2
+    assert "'NoSuchPlant'" in done.stderr and "OpenLoopPlant" in done.stderr
+
+
 # --- machinery, with a fake back end --------------------------------------------------------
 
 
@@ -304,6 +359,33 @@ def test_spec_from_json_layout():
     assert spec.cases == ({"source.Q_fixed": 300.0, "dam.A": 1e5}, {"source.Q_fixed": 300.0, "dam.A": 2e5})
     with pytest.raises(ValueError, match="exactly one of"):
         spec_from_dict({"model": "OpenLoopPlant", "stop_time": 100, "output_interval": 10})
+
+
+def test_load_spec_applies_overrides_and_names_the_file_in_errors(tmp_path):
+    path = tmp_path / "spec.json"
+    path.write_text('{"model": "OpenLoopPlant", "stop_time": 100, "output_interval": 10,'
+                    ' "grid": {"dam.A": [1e5, 2e5]}, "fixed": {"source.Q_fixed": 300, "penstock.L": 500}}',
+                    encoding="utf-8")
+    assert load_spec(path).cases == ({"source.Q_fixed": 300.0, "penstock.L": 500.0, "dam.A": 1e5},
+                                     {"source.Q_fixed": 300.0, "penstock.L": 500.0, "dam.A": 2e5})
+    # As on the command line: new cases replace the file's, fixed values are added to its own.
+    spec = load_spec(path, {"stop_time": 50.0, "random": {"n": 3, "ranges": {"turbine.r": [1, 2]}},
+                            "fixed": {"source.Q_fixed": 100.0}})
+    assert spec.stop_time == 50.0 and len(spec.cases) == 3
+    assert all(c.keys() == {"source.Q_fixed", "penstock.L", "turbine.r"} for c in spec.cases)
+    assert all(c["source.Q_fixed"] == 100.0 and c["penstock.L"] == 500.0 for c in spec.cases)
+    for text, reason in (("[1, 2]", "must be a JSON object"), ('{"model": "OpenLoopPlant"}', "missing 'stop_time'"),
+                         ("{oops", "not valid JSON"),
+                         ('{"model": "OpenLoopPlant", "stop_time": 1, "output_interval": 1, "grid": 3}', "")):
+        path.write_text(text, encoding="utf-8")
+        with pytest.raises(ValueError, match=f"^{re.escape(str(path))}: .*{re.escape(reason)}"):
+            load_spec(path)
+
+
+def test_spec_names_an_unknown_model_and_the_examples():
+    spec = spec_from_dict({"model": "NoSuchPlant", "stop_time": 100, "output_interval": 10, "grid": {"dam.A": [1]}})
+    with pytest.raises(KeyError, match="'NoSuchPlant'.*OpenLoopPlant"):
+        spec.qualified_model
 
 
 def test_missing_fmu_is_a_setup_error_not_rows(tmp_path):

@@ -67,7 +67,7 @@ def build_all(out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto", models: Seque
 def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = None,
                        experiment: dict[str, float] | None = None) -> Path:
     """Build ``<out_dir>/<identifier>.fmu`` from a flattened model (``experiment``: DefaultExperiment)."""
-    identifier = identifier or short_name(dae.model).replace(".", "_")
+    identifier = identifier or short_name(dae.model)
     system = build_system(dae)
     reduced = reduce_index(system)
     guess = _unknown_guess(reduced)
