@@ -13,10 +13,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 
 import numpy as np
 
-from kaplantools.control_simulation import Backend, simulate
+from kaplantools.control_simulation import CONTROL_FMU_DIR, Backend, simulate
 from kaplantools.identification import FirstOrderModel, Linearisation, identify_first_order, linearise_level_response
 
 GATE_STEP_MODEL = "KaplanHydro.Examples.GateStepResponse"
@@ -66,6 +67,7 @@ def identify_gate_step(
     h_op: float = 6.0,
     delta_op: float = 1.247,
     backend: Backend = Backend.FMU,
+    fmu_dir: Path = CONTROL_FMU_DIR,
 ) -> StepIdentification:
     """Run GateStepResponse and identify k, tau of Delta h / Delta delta (thesis Figs 4.3-4.4)."""
     if stop_time - t_step < 5.0 * 20000.0:
@@ -78,6 +80,7 @@ def identify_gate_step(
         params={"delta_step": delta_step, "t_step": t_step, "h_op": h_op, "delta_op": delta_op},
         outputs=["gate.delta", "dam.level"],
         backend=backend,
+        fmu_dir=fmu_dir,
     )
     identified = identify_first_order(result.time, result["gate.delta"], result["dam.level"], t_step)
     return StepIdentification(
@@ -190,6 +193,7 @@ def run_dam_level_control(
     limits: tuple[float, float] = (0.43, 1.4),
     band: float = 0.01,
     backend: Backend = Backend.FMU,
+    fmu_dir: Path = CONTROL_FMU_DIR,
 ) -> ClosedLoopRun:
     """Run DamLevelControl with the PI (K, Ti) and the given anti-windup scheme."""
     if Ti <= 0:
@@ -203,6 +207,7 @@ def run_dam_level_control(
         outputs=["dam.level", "pi.y", "gate.delta"],
         modifiers={"pi": f"antiWindup=KaplanHydro.Types.AntiWindup.{anti_windup.value}"},
         backend=backend,
+        fmu_dir=fmu_dir,
     )
     metrics = loop_metrics(result.time, result["dam.level"], result["pi.y"], h_set, limits, band)
     return ClosedLoopRun(

@@ -22,7 +22,7 @@ from kaplantools.control_design import (
     plot_sensitivities,
     save_figure,
 )
-from kaplantools.control_simulation import Backend
+from kaplantools.control_simulation import CONTROL_FMU_DIR, Backend
 from kaplantools.control_experiments import (
     AntiWindup,
     ClosedLoopRun,
@@ -118,9 +118,13 @@ def run_design_study(
     delta_step: float = 0.1,
     stop_time: float = 400000.0,
     backend: Backend = Backend.FMU,
+    fmu_dir: Path = CONTROL_FMU_DIR,
 ) -> DesignStudy:
-    """Identify, design and run the closed loop with the designed and the thesis's tunings."""
-    step = identify_gate_step(delta_step=delta_step, backend=backend)
+    """Identify, design and run the closed loop with the designed and the thesis's tunings.
+
+    With the FMU back end the test-bench FMUs are built into (and reused from) ``fmu_dir``.
+    """
+    step = identify_gate_step(delta_step=delta_step, backend=backend, fmu_dir=fmu_dir)
     design = design_pi_loop_shaping(step.identified.transfer_function(), omega_c, phase_margin_deg)
     analysis = analyse_loop(step.identified.transfer_function(), design.pi)
     thesis_G = control.tf([THESIS_NUMBERS["k"]], [THESIS_NUMBERS["tau"], 1.0])
@@ -138,7 +142,7 @@ def run_design_study(
     )
     runs = tuple(
         run_dam_level_control(p.K, p.Ti, scheme, label=label, stop_time=stop_time, h_set=SETPOINT, limits=LIMITS,
-                              backend=backend)
+                              backend=backend, fmu_dir=fmu_dir)
         for p, scheme, label in cases
     )
     return DesignStudy(step=step, design=design, analysis=analysis, thesis_design=thesis_design, runs=runs)

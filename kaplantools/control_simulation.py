@@ -112,8 +112,11 @@ def simulate(
     backend: Backend = Backend.NATIVE,
     rtol: float = 1e-8,
     roots: Sequence[Path] = (),
+    fmu_dir: Path = CONTROL_FMU_DIR,
 ) -> Trajectories:
     """Simulate ``model`` (a library class, or a class found under ``roots``) from 0 to ``stop_time``.
+
+    With the FMU back end the variant's FMU is built into (and reused from) ``fmu_dir``.
 
     ``params`` override tunable parameters at run time; ``modifiers`` set structural ones
     (see the module documentation). ``rtol`` is the solver's relative tolerance; the
@@ -127,7 +130,7 @@ def simulate(
     mods = dict(modifiers or {})
     label = variant_source(model, mods).splitlines()[1].strip().removeprefix("extends ").rstrip(";")
     if backend is Backend.FMU:
-        return _simulate_fmu(variant_fmu(model, mods, roots), label, stop_time, interval, params or {}, outputs, rtol)
+        return _simulate_fmu(variant_fmu(model, mods, roots, fmu_dir), label, stop_time, interval, params or {}, outputs, rtol)
     try:
         return simulate_compiled(_compile(model, mods, roots), label, stop_time, interval, params, outputs, rtol)
     except NativeSimulationError as error:

@@ -4,6 +4,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from kaplantools.library import short_name
 from kaplantools.native import simulate_native
 from kaplantools.trajectories import Simulator, Trajectories
 
@@ -21,7 +22,7 @@ def fmu_simulator(fmu_dir: Path, build_missing: bool = True) -> Simulator:
 
     def run(model: str, stop_time: float, interval: float,
             start_values: Mapping[str, float], outputs: Sequence[str]) -> Trajectories:
-        fmu = fmu_dir / f"{model.rsplit('.', 1)[-1]}.fmu"
+        fmu = fmu_dir / f"{short_name(model)}.fmu"
         if not fmu.is_file():
             if not build_missing:
                 raise FileNotFoundError(f"{model}: no FMU at {fmu}")

@@ -37,7 +37,7 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
     claims = evaluate_claims(results)
     if progress is not None:
         progress("[4.2] identifying the level loop, designing the PI, running the closed loop")
-    control_study = run_design_study(backend=Backend(simulator))
+    control_study = run_design_study(backend=Backend(simulator), fmu_dir=fmu_dir / "control")
     control_numbers = control_study.to_dict()
     elapsed = time.perf_counter() - started
 
