@@ -1,4 +1,4 @@
-"""FMI 2.0 Model Exchange FMUs of the KaplanHydro examples, without OpenModelica.
+"""FMI 2.0 FMUs (Model Exchange and Co-Simulation) of the KaplanHydro examples, without OpenModelica.
 
 Route (``tool="rumoca"``): rumoca 0.10.2 flattens the model (``to_dict("dae")``);
 :mod:`.dae` and :mod:`.system` translate it to CasADi; :mod:`.index_reduction`
@@ -8,6 +8,12 @@ Newton for non-linear blocks); :mod:`.initialization` computes initial states
 from ``start``/``fixed``; :mod:`.codegen` generates C with CasADi;
 :mod:`.layout` and :mod:`.model_description` describe the FMI interface;
 ``wrapper.c`` is the FMI 2.0 C layer; :mod:`.build` compiles and zips.
+One binary serves both interfaces: for Co-Simulation, ``fmi2DoStep``
+integrates the same equations with an adaptive Dormand-Prince 5(4) method
+(relative tolerance from ``fmi2SetupExperiment``, else the model's
+``experiment(Tolerance=...)``), lands exactly on time events, locates state
+events by bisection and checks the asserts after every accepted step; inputs
+hold their values over a communication step.
 With ``tool="omc"`` (or ``"auto"`` when ``omc`` is on PATH) :mod:`.omc` runs
 OpenModelica on a generated ``.mos`` script instead.
 

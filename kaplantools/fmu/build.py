@@ -1,9 +1,10 @@
-"""Build FMI 2.0 Model Exchange FMUs from the Modelica library.
+"""Build FMI 2.0 FMUs (Model Exchange and Co-Simulation in one binary) from the Modelica library.
 
 Route "rumoca": rumoca 0.10.2 flattens the model, this package translates
 the DAE to CasADi, reduces the index (Pantelides + dummy derivatives),
 causalises it, generates C with CasADi, compiles it with an FMI wrapper and
-zips the FMU.  Route "omc" delegates to OpenModelica when it is installed.
+zips the FMU.  Co-Simulation integrates the same equations inside the FMU with
+an adaptive Dormand-Prince 5(4) method (wrapper.c).  Route "omc" delegates to OpenModelica when it is installed.
 """
 from __future__ import annotations
 
@@ -81,7 +82,8 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
         # The GUID only has to change when the interface changes; derive it from the layout.
         digest = hashlib.sha256(repr([(v.name, v.vr, v.causality, v.start) for v in layout.variables]).encode()).hexdigest()
         guid = "{" + str(uuid.UUID(digest[:32])) + "}"
-        sources = write_sources(causal, layout, identifier, guid, work / "sources")
+        tolerance = float((experiment or {}).get("Tolerance", 1e-6))
+        sources = write_sources(causal, layout, identifier, guid, work / "sources", tolerance=tolerance)
         binary = work / "binaries" / "linux64" / f"{identifier}.so"
         binary.parent.mkdir(parents=True)
         compiler = shutil.which("cc") or shutil.which("gcc")

@@ -78,7 +78,9 @@ def _c_array(ctype: str, name: str, values: list[str]) -> str:
     return f"static const {ctype} {name}[{len(items)}] = {{{', '.join(items)}}};\n"
 
 
-def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: str, out_dir: Path) -> GeneratedSources:
+def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: str, out_dir: Path,
+                  tolerance: float = 1e-6) -> GeneratedSources:
+    """Sources of the FMU; ``tolerance`` is the Co-Simulation integrator's default relative tolerance."""
     out_dir.mkdir(parents=True, exist_ok=True)
     functions = model_functions(model, layout, identifier)
     casadi_name = f"{identifier}_casadi.c"
@@ -122,6 +124,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f'#include "{identifier}_casadi.h"',
         f"#define MODEL_GUID {_c_string(guid)}",
         f"#define MODEL_IDENTIFIER_STRING {_c_string(identifier)}",
+        f"#define DEFAULT_TOLERANCE {float(tolerance)!r}",
         f"#define N_STATES {layout.n_states}",
         f"#define N_INPUTS {layout.n_inputs}",
         f"#define N_PARAMETERS {layout.n_parameters}",

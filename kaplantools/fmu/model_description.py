@@ -1,4 +1,4 @@
-"""modelDescription.xml (FMI 2.0, Model Exchange) for a layout."""
+"""modelDescription.xml (FMI 2.0, Model Exchange and Co-Simulation) for a layout."""
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
@@ -43,6 +43,25 @@ def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, d
             "modelIdentifier": model_identifier,
             "needsExecutionTool": "false",
             "completedIntegratorStepNotNeeded": "false",
+            "canBeInstantiatedOnlyOncePerProcess": "false",
+            "canNotUseMemoryManagementFunctions": "true",
+            "canGetAndSetFMUstate": "false",
+            "canSerializeFMUstate": "false",
+            "providesDirectionalDerivative": "false",
+        },
+    )
+    # Co-Simulation: the same binary integrates the model itself (adaptive
+    # Dormand-Prince 5(4), wrapper.c), so any communication step size works.
+    ET.SubElement(
+        root,
+        "CoSimulation",
+        {
+            "modelIdentifier": model_identifier,
+            "needsExecutionTool": "false",
+            "canHandleVariableCommunicationStepSize": "true",
+            "canInterpolateInputs": "false",
+            "maxOutputDerivativeOrder": "0",
+            "canRunAsynchronuously": "false",
             "canBeInstantiatedOnlyOncePerProcess": "false",
             "canNotUseMemoryManagementFunctions": "true",
             "canGetAndSetFMUstate": "false",
