@@ -5,6 +5,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from kaplantools.fmu.build import build_fmu
@@ -47,3 +48,11 @@ def experiment_stop_time(model: str) -> float:
     experiment = experiment_annotation(model)
     assert "StopTime" in experiment, f"{model} has no experiment(StopTime=...) annotation"
     return experiment["StopTime"]
+
+
+def delta_step_inputs(stop_time: float, t_step: float, before: float, after: float) -> np.ndarray:
+    """fmpy input array for a step of the gate angle ``delta`` at ``t_step`` (a repeated time point is a step)."""
+    arr = np.zeros(4, dtype=[("time", np.float64), ("delta", np.float64)])
+    arr["time"] = [0.0, t_step, t_step, stop_time]
+    arr["delta"] = [before, before, after, after]
+    return arr

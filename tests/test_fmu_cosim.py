@@ -13,7 +13,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from fmu_support import EXAMPLES, BuiltFmus, built_fmus, experiment_stop_time
+from fmu_support import BuiltFmus, EXAMPLES, built_fmus, delta_step_inputs, experiment_stop_time
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.native import simulate_native
 
@@ -152,14 +152,6 @@ def test_run_time_assert_stops_at_the_located_state_event(fmus: BuiltFmus) -> No
     assert -1e-6 < float(match.group(1)) <= 0.0
 
 
-def _delta_step_inputs(stop_time: float, t_step: float, before: float, after: float) -> np.ndarray:
-    # fmpy's input format: a repeated time point is a step.
-    arr = np.zeros(4, dtype=[("time", np.float64), ("delta", np.float64)])
-    arr["time"] = [0.0, t_step, t_step, stop_time]
-    arr["delta"] = [before, before, after, after]
-    return arr
-
-
 def test_gate_step_input_raises_the_level_in_cosimulation(fmus: BuiltFmus) -> None:
     # WicketGate.mo: loss Cf*(2 - cos(delta - 25 deg))*Q*|Q| is smallest at 25 deg, so
     # opening the gate to 35 deg throttles the outflow and the reservoir fills higher.
@@ -167,15 +159,15 @@ def test_gate_step_input_raises_the_level_in_cosimulation(fmus: BuiltFmus) -> No
     path = fmus.path(OPEN_LOOP_IO)
     names = ["dam.h", "delta"]
     const = _cosimulate(path, stop_time, 1000.0, output=names,
-                        input=_delta_step_inputs(stop_time, t_step, 25 * DEG, 25 * DEG))
+                        input=delta_step_inputs(stop_time, t_step, 25 * DEG, 25 * DEG))
     step = _cosimulate(path, stop_time, 1000.0, output=names,
-                       input=_delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG))
+                       input=delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG))
     assert step["delta"][0] == pytest.approx(25 * DEG)
     assert step["delta"][-1] == pytest.approx(35 * DEG)
     assert const["delta"][-1] == pytest.approx(25 * DEG)
     assert step["dam.h"][-1] > const["dam.h"][-1] + 0.01
     # The input holds over each communication step: the same step in Model Exchange agrees.
     me = simulate_fmu(path, stop_time, output_interval=1000.0, outputs=["dam.h"],
-                      inputs=_delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG))
+                      inputs=delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG))
     keep = _regular_points(step["time"], me.time, stop_time)
     _assert_close(OPEN_LOOP_IO, "dam.h vs Model Exchange", step["dam.h"][keep], np.interp(step["time"][keep], me.time, me["dam.h"]))

@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from fmu_support import BuiltFmus, built_fmus
+from fmu_support import BuiltFmus, built_fmus, delta_step_inputs
 from kaplantools.fmu.errors import FmuSimulationError, ModelAssertionError, UnknownVariableError
 from kaplantools.fmu.simulate import simulate_fmu
 
@@ -21,23 +21,15 @@ def fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
     return built_fmus(tmp_path_factory)
 
 
-def _delta_step_inputs(stop_time: float, t_step: float, before: float, after: float) -> np.ndarray:
-    # fmpy's input format: a repeated time point is a step.
-    arr = np.zeros(4, dtype=[("time", np.float64), ("delta", np.float64)])
-    arr["time"] = [0.0, t_step, t_step, stop_time]
-    arr["delta"] = [before, before, after, after]
-    return arr
-
-
 def test_gate_step_away_from_the_optimum_raises_the_level(fmus: BuiltFmus) -> None:
     # WicketGate: loss Cf*(2 - cos(delta - 25 deg))*Q*|Q| is smallest at 25 deg, so
     # opening the gate to 35 deg throttles the outflow and the reservoir fills higher.
     stop_time, t_step = 200000.0, 20000.0
     path = fmus.path(OPEN_LOOP_IO)
     const = simulate_fmu(path, stop_time, output_interval=1000.0,
-                         inputs=_delta_step_inputs(stop_time, t_step, 25 * DEG, 25 * DEG), outputs=["dam.h", "delta"])
+                         inputs=delta_step_inputs(stop_time, t_step, 25 * DEG, 25 * DEG), outputs=["dam.h", "delta"])
     step = simulate_fmu(path, stop_time, output_interval=1000.0,
-                        inputs=_delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG), outputs=["dam.h", "delta"])
+                        inputs=delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG), outputs=["dam.h", "delta"])
     assert step["delta"][-1] == pytest.approx(35 * DEG)
     assert step["delta"][0] == pytest.approx(25 * DEG)
     before = step.time < t_step
@@ -51,7 +43,7 @@ def test_input_mapping_and_structured_array_agree(fmus: BuiltFmus) -> None:
     stop_time, t_step = 100000.0, 20000.0
     path = fmus.path(OPEN_LOOP_IO)
     arr = simulate_fmu(path, stop_time, output_interval=1000.0,
-                       inputs=_delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG), outputs=["dam.h"])
+                       inputs=delta_step_inputs(stop_time, t_step, 25 * DEG, 35 * DEG), outputs=["dam.h"])
     mapping = simulate_fmu(
         path, stop_time, output_interval=1000.0,
         inputs={"delta": ([0.0, t_step, t_step, stop_time], [25 * DEG, 25 * DEG, 35 * DEG, 35 * DEG]), "Q_in": 200.0},
