@@ -21,12 +21,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from kaplantools.plant_equations import PlantParameters, steady_flow
+from kaplantools.trajectories import TAU_FRACTION
 
 if TYPE_CHECKING:
     import control
 
-#: Fraction of the final change that defines the time constant of a first-order step response.
-TAU_FRACTION: float = 1.0 - math.exp(-1.0)
 
 
 @dataclass(frozen=True)

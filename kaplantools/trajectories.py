@@ -1,10 +1,14 @@
 """Simulation results as plain arrays, whatever simulator produced them."""
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+#: Fraction of the final change that defines the time constant of a first-order response (1 - 1/e).
+TAU_FRACTION: float = 1.0 - math.exp(-1.0)
 
 
 @dataclass(frozen=True)
@@ -34,7 +38,7 @@ class Trajectories:
 Simulator = Callable[[str, float, float, Mapping[str, float], Sequence[str]], Trajectories]
 
 
-def time_to_fraction(time: np.ndarray, values: np.ndarray, fraction: float = 0.63) -> float:
+def time_to_fraction(time: np.ndarray, values: np.ndarray, fraction: float = TAU_FRACTION) -> float:
     """First time at which ``values`` has completed ``fraction`` of its change from the first to the last sample."""
     change = values[-1] - values[0]
     if change == 0:
@@ -44,7 +48,7 @@ def time_to_fraction(time: np.ndarray, values: np.ndarray, fraction: float = 0.6
     return float(time[reached[0]])
 
 
-def time_to_extremum_fraction(time: np.ndarray, values: np.ndarray, fraction: float = 0.63) -> float:
+def time_to_extremum_fraction(time: np.ndarray, values: np.ndarray, fraction: float = TAU_FRACTION) -> float:
     """First time at which ``values`` has made ``fraction`` of its excursion to its farthest point from the start.
 
     Measures how fast the initial transient of a response develops, when the
