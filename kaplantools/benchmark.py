@@ -27,9 +27,9 @@ from pathlib import Path
 from typing import Any
 
 from kaplantools.library import short_name
-from kaplantools.sweep import default_workers, run_cases
-from kaplantools.sweep_runners import FmuRunner, FmuRunnerFactory
-from kaplantools.sweep_spec import random_cases
+from kaplantools.sweep.engine import default_workers, run_cases
+from kaplantools.sweep.runners import FmuRunner, FmuRunnerFactory
+from kaplantools.sweep.spec import random_cases
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
 DAM_LEVEL_CONTROL = "KaplanHydro.Examples.DamLevelControl"
@@ -54,7 +54,7 @@ TARGETS = {
 
 NOTES = {
     "fmu": "per run, FMU unzipped once beforehand: reset, start values, initialization, simulation, outputs",
-    "native": "per run: rumoca compile (a fresh session per run, as kaplantools.native requires) and simulation",
+    "native": "per run: rumoca compile (a fresh session per run, as kaplantools.simulation.native requires) and simulation",
     "sweep": "whole sweep: worker start-up (spawn), unzipping per worker, all runs, rows back in order",
     "build_all": "kaplantools.fmu.build.build_all of every example into the FMU directory",
 }
@@ -118,7 +118,7 @@ def bench_build_all(fmu_dir: Path, repeats: int) -> dict[str, Any]:
 def bench_single_run(model: str, stop_time: float, interval: float, fmu_dir: Path, repeats: int,
                      outputs: Sequence[str]) -> dict[str, Any]:
     """FMU (unzipped once, then ``simulate_fmu`` per run) vs native (compile + simulate per run)."""
-    from kaplantools.native import compile_model, simulate_native
+    from kaplantools.simulation.native import compile_model, simulate_native
 
     result: dict[str, Any] = {"model": model, "stop_time": stop_time, "output_interval": interval}
     try:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from kaplantools.benchmark import BenchmarkConfig, format_table, run_benchmarks
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
-from kaplantools.sweep import default_workers
+from kaplantools.sweep.engine import default_workers
 
 
 def main(argv: list[str] | None = None) -> int:

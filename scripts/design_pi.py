@@ -17,8 +17,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from kaplantools.control_report import THESIS_NUMBERS, run_design_study, write_figures  # noqa: E402
-from kaplantools.control_simulation import Backend, ControlSimulationError  # noqa: E402
+from kaplantools.control.report import THESIS_NUMBERS, run_design_study, write_figures  # noqa: E402
+from kaplantools.control.simulation import Backend, ControlSimulationError  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
-from kaplantools.study import reproduce
+from kaplantools.study.run import reproduce
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -21,10 +21,10 @@ from pathlib import Path
 
 from kaplantools.library import short_name
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
-from kaplantools.sweep import SweepSetupError, default_workers, run_sweep
-from kaplantools.sweep_output import StderrProgress, failure_counts, write_csv
-from kaplantools.sweep_runners import DRIVERS
-from kaplantools.sweep_spec import (
+from kaplantools.sweep.engine import SweepSetupError, default_workers, run_sweep
+from kaplantools.sweep.output import StderrProgress, failure_counts, write_csv
+from kaplantools.sweep.runners import DRIVERS
+from kaplantools.sweep.spec import (
     DEFAULT_OUTPUTS,
     parse_range_option,
     load_spec,

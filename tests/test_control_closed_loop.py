@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kaplantools.control_design import design_pi_loop_shaping
-from kaplantools.control_simulation import Backend
-from kaplantools.control_experiments import (
+from kaplantools.control.design import design_pi_loop_shaping
+from kaplantools.control.simulation import Backend
+from kaplantools.control.experiments import (
     AntiWindup,
     ClosedLoopRun,
     identify_gate_step,

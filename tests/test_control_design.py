@@ -1,4 +1,4 @@
-"""Loop-shaping PI design (kaplantools.control_design) against thesis section 4.2.
+"""Loop-shaping PI design (kaplantools.control.design) against thesis section 4.2.
 
 Pure python-control computations, no simulation.
 """
@@ -13,7 +13,7 @@ import pytest
 
 matplotlib.use("Agg")
 
-from kaplantools.control_design import (  # noqa: E402
+from kaplantools.control.design import (  # noqa: E402
     PIParameters,
     analyse_loop,
     design_pi_loop_shaping,

@@ -1,4 +1,4 @@
-"""First-order identification and analytic linearisation (kaplantools.identification).
+"""First-order identification and analytic linearisation (kaplantools.control.identification).
 
 The model-based tests simulate KaplanHydro.Examples.GateStepResponse twice: as an FMU
 (kaplantools.fmu, fmpy CVode) and with the native rumoca simulator.
@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from kaplantools.control_experiments import identify_gate_step
-from kaplantools.control_simulation import Backend
-from kaplantools.identification import (
+from kaplantools.control.experiments import identify_gate_step
+from kaplantools.control.simulation import Backend
+from kaplantools.control.identification import (
     PlantParameters,
     identify_first_order,
     linearise_level_response,

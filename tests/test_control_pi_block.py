@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kaplantools.control_simulation import Backend, simulate
+from kaplantools.control.simulation import Backend, simulate
 
 MODELS = Path(__file__).resolve().parent / "models"
 K, TI, Y_MIN, Y_MAX, X_START, T_STEP = 2.0, 5.0, -1.0, 3.0, 0.1, 10.0

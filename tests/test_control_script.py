@@ -52,7 +52,7 @@ def test_bad_specification_is_a_usage_error() -> None:
 def test_failed_simulation_is_a_one_line_error(monkeypatch, capsys) -> None:
     import importlib.util
 
-    from kaplantools.control_simulation import ControlSimulationError
+    from kaplantools.control.simulation import ControlSimulationError
 
     spec = importlib.util.spec_from_file_location("design_pi_script", SCRIPT)
     script = importlib.util.module_from_spec(spec)

@@ -1,9 +1,9 @@
-"""kaplantools.control_simulation: variant wrappers, FMU cache and error reporting (FMU and native back ends)."""
+"""kaplantools.control.simulation: variant wrappers, FMU cache and error reporting (FMU and native back ends)."""
 from __future__ import annotations
 
 import pytest
 
-from kaplantools.control_simulation import Backend, ControlSimulationError, simulate, variant_fmu, variant_source
+from kaplantools.control.simulation import Backend, ControlSimulationError, simulate, variant_fmu, variant_source
 
 DAM = "KaplanHydro.Examples.DamLevelControl"
 

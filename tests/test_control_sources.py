@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kaplantools.control_simulation import Backend, simulate
-from kaplantools.trajectories import Trajectories
+from kaplantools.control.simulation import Backend, simulate
+from kaplantools.simulation.trajectories import Trajectories
 
 MODELS = Path(__file__).resolve().parent / "models"
 

@@ -15,7 +15,7 @@ from fmpy.validation import validate_fmu
 
 from fmu_support import BuiltFmus, EXAMPLES, built_fmus, delta_step_inputs, experiment_stop_time
 from kaplantools.fmu.simulate import simulate_fmu
-from kaplantools.native import simulate_native
+from kaplantools.simulation.native import simulate_native
 
 COMPARED = ["dam.h", "penstock.Q", "turbine.M_in"]
 CS_EXAMPLES = [

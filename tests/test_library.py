@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from kaplantools.library import experiment_annotation, library_classes
-from kaplantools.native import NativeSimulationError, compile_model, simulate_native
+from kaplantools.simulation.native import NativeSimulationError, compile_model, simulate_native
 
 PLANT = "KaplanHydro.Examples.OpenLoopPlant"
 
@@ -94,7 +94,7 @@ def test_two_penstocks_in_series_equal_one_of_their_total_length() -> None:
     """
     import rumoca
 
-    from kaplantools.native import simulate_compiled
+    from kaplantools.simulation.native import simulate_compiled
     from kaplantools.paths import LIBRARY_DIR
 
     compiled = rumoca.Session(roots=[str(LIBRARY_DIR)]).loads(TWO_PENSTOCKS, model="TwoPenstocks")

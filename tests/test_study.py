@@ -1,6 +1,6 @@
 """The thesis's section 3.3 claims as assertions on FMU results.
 
-The expected directions come from the plant equations (kaplantools.plant_equations:
+The expected directions come from the plant equations (kaplantools.study.plant_equations:
 outflow capacity at the start level, steady torque), or from the thesis's own
 statements where the model agrees with them; the numbers are FMU trajectories.
 """
@@ -12,11 +12,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kaplantools.claims import evaluate_claims, level_response_time, torque_response_time
-from kaplantools.experiments import ExperimentResults, experiment, run_experiments
-from kaplantools.plant_equations import DELTA_OPTIMAL, PlantParameters, steady_flow, steady_torque
-from kaplantools.simulators import fmu_simulator
-from kaplantools.study import reproduce
+from kaplantools.study.claims import evaluate_claims, level_response_time, torque_response_time
+from kaplantools.study.experiments import ExperimentResults, experiment, run_experiments
+from kaplantools.study.plant_equations import DELTA_OPTIMAL, PlantParameters, steady_flow, steady_torque
+from kaplantools.simulation.simulators import fmu_simulator
+from kaplantools.study.run import reproduce
 from fmu_support import built_fmus
 
 PLANT = "KaplanHydro.Examples.OpenLoopPlant"
@@ -130,7 +130,7 @@ def test_a_failed_study_leaves_the_output_folder_untouched(tmp_path: Path, fmu_d
     def failing_design_study(**_: object) -> None:
         raise RuntimeError("DamLevelControl: simulation failed")
 
-    monkeypatch.setattr("kaplantools.study.run_design_study", failing_design_study)
+    monkeypatch.setattr("kaplantools.study.run.run_design_study", failing_design_study)
     with pytest.raises(RuntimeError, match="DamLevelControl"):
         reproduce(out, fmu_dir)
     assert [p.name for p in out.iterdir()] == ["report.md"]

@@ -19,11 +19,11 @@ import pytest
 
 from kaplantools.fmu.build import build_fmu
 from kaplantools.paths import REPO_ROOT
-from kaplantools.sweep import FAILED, OK, SweepSetupError, run_cases, run_sweep
-from kaplantools.sweep_output import read_csv, write_csv
-from kaplantools.sweep_runners import DRIVERS, CaseFailure, FmuRunner, simpson
-from kaplantools.sweep_spec import SweepSpec, grid_cases, load_spec, random_cases, spec_from_dict
-from kaplantools.trajectories import Trajectories
+from kaplantools.sweep.engine import FAILED, OK, SweepSetupError, run_cases, run_sweep
+from kaplantools.sweep.output import read_csv, write_csv
+from kaplantools.sweep.runners import DRIVERS, CaseFailure, FmuRunner, simpson
+from kaplantools.sweep.spec import SweepSpec, grid_cases, load_spec, random_cases, spec_from_dict
+from kaplantools.simulation.trajectories import Trajectories
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
 OUTPUTS = ("dam.h", "penstock.Q", "turbine.M_in")

@@ -9,7 +9,7 @@ import shutil
 
 import numpy as np
 
-from ..trajectories import Trajectories
+from ..simulation.trajectories import Trajectories
 from .errors import FmuSimulationError, ModelAssertionError, UnknownVariableError
 
 InputSignal = float | tuple[Sequence[float], Sequence[float]]

@@ -5,7 +5,7 @@ as a first-order model, the PI controller is designed on it, and
 :mod:`KaplanHydro.Examples.DamLevelControl` is run closed loop with the
 designed and the thesis's tunings, with and without anti-windup.
 
-Every run goes through :func:`kaplantools.control_simulation.simulate`; the
+Every run goes through :func:`kaplantools.control.simulation.simulate`; the
 ``backend`` argument chooses between the FMU and the native rumoca simulator.
 """
 from __future__ import annotations
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from kaplantools.control_simulation import CONTROL_FMU_DIR, Backend, simulate
-from kaplantools.identification import FirstOrderModel, Linearisation, identify_first_order, linearise_level_response
+from kaplantools.control.simulation import CONTROL_FMU_DIR, Backend, simulate
+from kaplantools.control.identification import FirstOrderModel, Linearisation, identify_first_order, linearise_level_response
 
 GATE_STEP_MODEL = "KaplanHydro.Examples.GateStepResponse"
 DAM_LEVEL_MODEL = "KaplanHydro.Examples.DamLevelControl"

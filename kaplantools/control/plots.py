@@ -10,7 +10,7 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from kaplantools.control_experiments import ClosedLoopRun, StepIdentification
+from kaplantools.control.experiments import ClosedLoopRun, StepIdentification
 
 _HOUR = 3600.0
 

@@ -10,9 +10,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from kaplantools.experiments import ExperimentResults, experiment
-from kaplantools.plant_equations import DELTA_OPTIMAL, PlantParameters, steady_flow
-from kaplantools.trajectories import Trajectories, time_to_extremum_fraction, time_to_fraction
+from kaplantools.study.experiments import ExperimentResults, experiment
+from kaplantools.study.plant_equations import DELTA_OPTIMAL, PlantParameters, steady_flow
+from kaplantools.simulation.trajectories import Trajectories, time_to_extremum_fraction, time_to_fraction
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,7 @@ def torque_response_time(run: Trajectories) -> float:
 
 
 def evaluate_claims(results: ExperimentResults, plant: PlantParameters | None = None) -> list[Claim]:
-    """Every claim of section 3.3 on the results of :func:`kaplantools.experiments.run_experiments`."""
+    """Every claim of section 3.3 on the results of :func:`kaplantools.study.experiments.run_experiments`."""
     plant = plant or PlantParameters()
     claims: list[Claim] = []
 

@@ -1,12 +1,12 @@
-"""Simulator back ends with one signature (see :data:`kaplantools.trajectories.Simulator`)."""
+"""Simulator back ends with one signature (see :data:`kaplantools.simulation.trajectories.Simulator`)."""
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from kaplantools.library import short_name
-from kaplantools.native import simulate_native
-from kaplantools.trajectories import Simulator, Trajectories
+from kaplantools.simulation.native import simulate_native
+from kaplantools.simulation.trajectories import Simulator, Trajectories
 
 
 def native_simulator(model: str, stop_time: float, interval: float,

@@ -9,8 +9,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TextIO
 
-from kaplantools.sweep import CaseRow
-from kaplantools.sweep_runners import STATISTICS
+from kaplantools.sweep.engine import CaseRow
+from kaplantools.sweep.runners import STATISTICS
 
 
 def csv_columns(parameter_names: Sequence[str], outputs: Sequence[str]) -> list[str]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
-from kaplantools.trajectories import Simulator, Trajectories
+from kaplantools.simulation.trajectories import Simulator, Trajectories
 
 PLANT_MODEL = "KaplanHydro.Examples.OpenLoopPlant"
 OUTPUTS: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.M_in", "turbine.w", "source.Q")

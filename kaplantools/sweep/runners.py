@@ -15,7 +15,7 @@ from typing import Protocol
 
 import numpy as np
 
-from kaplantools.trajectories import Trajectories
+from kaplantools.simulation.trajectories import Trajectories
 
 #: FMU simulation loops: this package's lean loop (see sweep_fmu_driver) or fmpy.simulate_fmu.
 DRIVERS: tuple[str, ...] = ("lean", "fmpy")
@@ -178,7 +178,7 @@ class FmuRunner:
     def run(self, parameters: Mapping[str, float]) -> Trajectories:
         from fmpy import simulate_fmu
 
-        from kaplantools.sweep_fmu_driver import simulate_me
+        from kaplantools.sweep.fmu_driver import simulate_me
 
         unknown = [n for n in parameters if n not in self._known]
         if unknown:
@@ -225,7 +225,7 @@ def _failure_message(messages: Sequence[tuple[int, str]], error: BaseException) 
         logged = [text.strip() for status, text in messages if status >= level and text.strip()]
         if logged:
             return " | ".join(dict.fromkeys(logged))
-    from kaplantools.sweep_fmu_driver import DriverFailure
+    from kaplantools.sweep.fmu_driver import DriverFailure
 
     return str(error) if isinstance(error, DriverFailure) else f"{type(error).__name__}: {error}"
 
@@ -259,7 +259,7 @@ class NativeRunner:
         self._rtol = relative_tolerance
 
     def run(self, parameters: Mapping[str, float]) -> Trajectories:
-        from kaplantools.native import NativeSimulationError, simulate_native
+        from kaplantools.simulation.native import NativeSimulationError, simulate_native
 
         try:
             result = simulate_native(self._model, self._stop_time, self._output_interval,

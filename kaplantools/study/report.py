@@ -11,9 +11,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
-from kaplantools.claims import Claim, level_response_time, torque_response_time  # noqa: E402
-from kaplantools.experiments import EXPERIMENTS, Experiment, ExperimentResults  # noqa: E402
-from kaplantools.trajectories import Trajectories  # noqa: E402
+from kaplantools.study.claims import Claim, level_response_time, torque_response_time  # noqa: E402
+from kaplantools.study.experiments import EXPERIMENTS, Experiment, ExperimentResults  # noqa: E402
+from kaplantools.simulation.trajectories import Trajectories  # noqa: E402
 
 HOUR = 3600.0
 

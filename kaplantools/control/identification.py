@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kaplantools.plant_equations import PlantParameters, steady_flow
-from kaplantools.trajectories import TAU_FRACTION
+from kaplantools.study.plant_equations import PlantParameters, steady_flow
+from kaplantools.simulation.trajectories import TAU_FRACTION
 
 if TYPE_CHECKING:
     import control

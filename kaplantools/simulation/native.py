@@ -11,7 +11,7 @@ import numpy as np
 import rumoca
 
 from kaplantools.paths import LIBRARY_PACKAGE
-from kaplantools.trajectories import Trajectories
+from kaplantools.simulation.trajectories import Trajectories
 
 
 class NativeSimulationError(RuntimeError):

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from kaplantools.library import short_name
 from kaplantools.paths import DEFAULT_FMU_DIR
-from kaplantools.sweep_runners import (
+from kaplantools.sweep.runners import (
     CaseFailure,
     CaseRunner,
     FmuRunnerFactory,
@@ -28,7 +28,7 @@ from kaplantools.sweep_runners import (
     RunnerFactory,
     summarise,
 )
-from kaplantools.sweep_spec import Case, SweepSpec
+from kaplantools.sweep.spec import Case, SweepSpec
 
 OK = "ok"
 FAILED = "failed"

@@ -6,12 +6,12 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from kaplantools.claims import evaluate_claims
-from kaplantools.control_report import control_markdown, run_design_study, write_figures
-from kaplantools.control_simulation import Backend
-from kaplantools.experiments import EXPERIMENTS, run_experiments
-from kaplantools.report import plot_experiment, write_report, write_results_json
-from kaplantools.simulators import fmu_simulator, native_simulator
+from kaplantools.study.claims import evaluate_claims
+from kaplantools.control.report import control_markdown, run_design_study, write_figures
+from kaplantools.control.simulation import Backend
+from kaplantools.study.experiments import EXPERIMENTS, run_experiments
+from kaplantools.study.report import plot_experiment, write_report, write_results_json
+from kaplantools.simulation.simulators import fmu_simulator, native_simulator
 
 PREAMBLE = (
     "Every experiment is a parameter variant of `KaplanHydro.Examples.OpenLoopPlant` "

@@ -18,9 +18,9 @@ from pathlib import Path
 import rumoca
 
 from kaplantools.library import short_name
-from kaplantools.native import NativeSimulationError, simulate_compiled
+from kaplantools.simulation.native import NativeSimulationError, simulate_compiled
 from kaplantools.paths import DEFAULT_FMU_DIR, LIBRARY_DIR
-from kaplantools.trajectories import Trajectories
+from kaplantools.simulation.trajectories import Trajectories
 
 #: Where FMUs of controller variants are cached (keyed by a digest of model, modifiers and library sources).
 CONTROL_FMU_DIR: Path = DEFAULT_FMU_DIR / "control"

@@ -12,7 +12,7 @@ from typing import Any
 
 import control
 
-from kaplantools.control_design import (
+from kaplantools.control.design import (
     LoopAnalysis,
     PIDesign,
     PIParameters,
@@ -22,15 +22,15 @@ from kaplantools.control_design import (
     plot_sensitivities,
     save_figure,
 )
-from kaplantools.control_simulation import CONTROL_FMU_DIR, Backend
-from kaplantools.control_experiments import (
+from kaplantools.control.simulation import CONTROL_FMU_DIR, Backend
+from kaplantools.control.experiments import (
     AntiWindup,
     ClosedLoopRun,
     StepIdentification,
     identify_gate_step,
     run_dam_level_control,
 )
-from kaplantools.control_plots import plot_closed_loop, plot_step_identification
+from kaplantools.control.plots import plot_closed_loop, plot_step_identification
 
 #: Thesis section 4.2.3: identified model, PI from loop shaping, hand-tuned PI.
 THESIS_NUMBERS: dict[str, float] = {

@@ -1,0 +1,40 @@
+"""The dam-level control study of thesis chapter 4.
+
+Pipeline: :mod:`.simulation` (test-bench variants on FMUs or natively) → :mod:`.identification`
+(first-order model from a gate step, analytic linearisation) → :mod:`.experiments` (identification
+and closed-loop runs) → :mod:`.design` (PI loop shaping, eqs 4.2–4.8) → :mod:`.plots` →
+:mod:`.report` (``run_design_study``, figures and the report chapter).
+
+The names below are imported from their modules on first use, so that importing one
+module of this package does not load the others."""
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_EXPORTS: dict[str, str] = {
+    "Backend": ".simulation",
+    "ControlSimulationError": ".simulation",
+    "simulate": ".simulation",
+    "FirstOrderModel": ".identification",
+    "Linearisation": ".identification",
+    "identify_first_order": ".identification",
+    "linearise_level_response": ".identification",
+    "AntiWindup": ".experiments",
+    "identify_gate_step": ".experiments",
+    "run_dam_level_control": ".experiments",
+    "PIParameters": ".design",
+    "design_pi_loop_shaping": ".design",
+    "analyse_loop": ".design",
+    "run_design_study": ".report",
+    "write_figures": ".report",
+    "control_markdown": ".report",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(_EXPORTS[name], __name__), name)

@@ -1,0 +1,43 @@
+"""Parameter sweeps: one model over many cases, one row per case.
+
+Pipeline: :mod:`.spec` (cases from a grid, random ranges or a JSON spec) → :mod:`.runners`
+(a back end per worker: FMU or native; summaries) with :mod:`.fmu_driver` (the lean FMI 2.0 ME loop)
+→ :mod:`.engine` (process pool, failures as rows) → :mod:`.output` (CSV, progress, failure counts).
+
+The names below are imported from their modules on first use, so that importing one
+module of this package does not load the others."""
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_EXPORTS: dict[str, str] = {
+    "SweepSpec": ".spec",
+    "grid_cases": ".spec",
+    "random_cases": ".spec",
+    "load_spec": ".spec",
+    "spec_from_dict": ".spec",
+    "CaseFailure": ".runners",
+    "DRIVERS": ".runners",
+    "FmuRunner": ".runners",
+    "NativeRunner": ".runners",
+    "summarise": ".runners",
+    "OK": ".engine",
+    "FAILED": ".engine",
+    "CaseRow": ".engine",
+    "SweepSetupError": ".engine",
+    "default_workers": ".engine",
+    "run_cases": ".engine",
+    "run_sweep": ".engine",
+    "write_csv": ".output",
+    "read_csv": ".output",
+    "failure_counts": ".output",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(_EXPORTS[name], __name__), name)
