@@ -10,6 +10,7 @@ import json
 import sys
 from pathlib import Path
 
+from kaplantools.cli import output_file
 from kaplantools.benchmark import BenchmarkConfig, format_table, run_benchmarks
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
 from kaplantools.sweep.engine import default_workers
@@ -18,7 +19,8 @@ from kaplantools.sweep.engine import default_workers
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
-    p.add_argument("--out", type=Path, default=DEFAULT_RESULTS_DIR / "benchmark.json")
+    p.add_argument("--out", type=output_file(".json"), default=DEFAULT_RESULTS_DIR / "benchmark.json",
+                   help="JSON file of the figures (default: results/benchmark.json)")
     p.add_argument("--repeats", type=int, default=5, help="repeats per measurement (median reported)")
     p.add_argument("--sweep-cases", type=int, default=200)
     p.add_argument("--large-sweep-cases", type=int, default=1000)

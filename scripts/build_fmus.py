@@ -17,6 +17,7 @@ import sys
 import time
 from pathlib import Path
 
+from kaplantools.cli import output_folder
 from kaplantools.fmu.build import TOOLS, build_all, resolve_tool
 from kaplantools.fmu.errors import FmuBuildError
 from kaplantools.fmu.omc import write_mos
@@ -29,7 +30,7 @@ MOS_PATH = REPO_ROOT / "scripts" / "build_fmus.mos"
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--tool", choices=TOOLS, default="auto")
-    parser.add_argument("--out", type=Path, default=DEFAULT_FMU_DIR, help="output directory (default: build/fmus)")
+    parser.add_argument("--out", type=output_folder, default=DEFAULT_FMU_DIR, help="output directory (default: build/fmus)")
     parser.add_argument("--write-mos", nargs="?", type=Path, const=MOS_PATH, default=None, metavar="PATH",
                         help="write the OpenModelica script of every example to PATH "
                              "(default: scripts/build_fmus.mos) and build nothing")

@@ -17,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+from kaplantools.cli import output_folder
 from kaplantools.control.report import THESIS_NUMBERS, run_design_study, write_figures  # noqa: E402
 from kaplantools.control.simulation import Backend, ControlSimulationError  # noqa: E402
 
@@ -30,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--backend", choices=[b.value for b in Backend], default=Backend.FMU.value,
                         help="simulator: FMU (built on first use, cached in build/fmus/control) or native rumoca")
     parser.add_argument("--json", action="store_true", help="print the numbers as JSON")
-    parser.add_argument("--out", type=Path, default=None, help="directory for the figures (PNG)")
+    parser.add_argument("--out", type=output_folder, default=None, help="directory for the figures (PNG)")
     args = parser.parse_args(argv)
 
     try:

@@ -5,13 +5,14 @@ import argparse
 import sys
 from pathlib import Path
 
+from kaplantools.cli import output_folder
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
 from kaplantools.study.run import reproduce
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--out", type=Path, default=DEFAULT_RESULTS_DIR, help="output folder (default: results/)")
+    parser.add_argument("--out", type=output_folder, default=DEFAULT_RESULTS_DIR, help="output folder (default: results/)")
     parser.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR,
                         help="where the example FMUs are (built there if missing)")
     parser.add_argument("--simulator", choices=("fmu", "native"), default="fmu",

@@ -19,10 +19,11 @@ import argparse
 import sys
 from pathlib import Path
 
+from kaplantools.cli import output_file
 from kaplantools.library import short_name
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
 from kaplantools.sweep.engine import SweepSetupError, default_workers, run_sweep
-from kaplantools.sweep.output import StderrProgress, failure_counts, write_csv
+from kaplantools.sweep.output import ProgressBar, failure_counts, write_csv
 from kaplantools.sweep.runners import DRIVERS
 from kaplantools.sweep.spec import (
     DEFAULT_OUTPUTS,
@@ -52,7 +53,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--driver", choices=DRIVERS, default="lean",
                    help="FMU simulation loop: the package's lean loop or fmpy.simulate_fmu (same results)")
     p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
-    p.add_argument("--out", type=Path, help="CSV file (default results/sweep_<Model>.csv)")
+    p.add_argument("--out", type=output_file(".csv"), help="CSV file (default results/sweep_<Model>.csv)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -92,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     out = args.out or DEFAULT_RESULTS_DIR / f"sweep_{short_name(model)}.csv"
     try:
         rows = run_sweep(spec, workers=args.workers, backend=args.backend, fmu_dir=args.fmu_dir,
-                         progress=None if args.quiet else StderrProgress(), driver=args.driver)
+                         progress=None if args.quiet else ProgressBar(), driver=args.driver)
     except (FileNotFoundError, SweepSetupError) as error:
         print(f"sweep: {error}", file=sys.stderr)
         return 2

@@ -4,10 +4,11 @@ from __future__ import annotations
 import csv
 import re
 import sys
-import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TextIO
+
+from tqdm import tqdm
 
 from kaplantools.sweep.engine import CaseRow
 from kaplantools.sweep.runners import STATISTICS
@@ -39,22 +40,21 @@ def read_csv(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(handle))
 
 
-class StderrProgress:
-    """A one-line progress bar redrawn in place on a terminal stream."""
+class ProgressBar:
+    """Progress of a sweep on a tqdm bar (runs/s, ETA, failures); silent when the stream is not a terminal."""
 
-    def __init__(self, stream: TextIO = sys.stderr, width: int = 30) -> None:
+    def __init__(self, stream: TextIO = sys.stderr) -> None:
         self._stream = stream
-        self._width = width
-        self._start = time.perf_counter()
+        self._bar: tqdm | None = None
 
     def __call__(self, done: int, total: int, failed: int) -> None:
-        elapsed = time.perf_counter() - self._start
-        filled = int(self._width * done / total) if total else self._width
-        rate = done / elapsed if elapsed > 0 else 0.0
-        bar = "#" * filled + "." * (self._width - filled)
-        end = "\n" if done >= total else ""
-        self._stream.write(f"\r[{bar}] {done}/{total} failed {failed} {rate:6.1f} runs/s {elapsed:6.1f} s{end}")
-        self._stream.flush()
+        if self._bar is None:
+            # disable=None is tqdm's "only on a terminal": logs and pipes get no control characters.
+            self._bar = tqdm(total=total, file=self._stream, unit="run", disable=None, dynamic_ncols=True)
+        self._bar.set_postfix(failed=failed, refresh=False)
+        self._bar.update(done - self._bar.n)
+        if done >= total:
+            self._bar.close()
 
 
 def failure_counts(rows: Sequence[CaseRow]) -> Mapping[str, int]:
