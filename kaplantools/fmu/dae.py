@@ -7,13 +7,17 @@ order, so each such node's operand slice is found by a running offset.
 """
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Iterator, Mapping, Sequence
 
 import casadi as ca
+import numpy as np
 
+from . import arrays
 from .errors import FmuBuildError, UnsupportedModelError
+from .functions import FunctionInliner, SourceMap, explain_compile_error, library_sources
 
 Symbolic = Any  # casadi.SX or casadi.MX
 
@@ -97,6 +101,9 @@ class Variable:
     is_tunable: bool
     evaluable: bool
     declared_causality: str
+    # 1-based position within its array variable (``()`` for a scalar); ``start``
+    # and ``binding`` are then expressions of the whole array.
+    element: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -141,44 +148,73 @@ class FlatDae:
     roots: list[int] = field(default_factory=list)
     # Instants at which a relation of time alone switches (e.g. time < startTime).
     time_events: list[float] = field(default_factory=list)
+    # Arrays (:mod:`.arrays`): rumoca's variable index -> scalar index, or an
+    # object array of the scalar indices of its elements.
+    coordinates: list[Any] = field(default_factory=list)
+    subscripts: list[Any] = field(default_factory=list)
+    subscript_offsets: list[int] = field(default_factory=list)
+    domains: list[Any] = field(default_factory=list)
+    # ``for`` loops and array equations: (domain, scalar view, body nodes, provenance).
+    structured: list[tuple[int, str, list[int], Any]] = field(default_factory=list)
+    functions: list[Any] = field(default_factory=list)
+    sources: SourceMap = field(default_factory=SourceMap)
 
     @classmethod
     def from_dict(cls, export: Mapping[str, Any], model: str) -> "FlatDae":
         storage = export["storage"]
         _refuse_unsupported(storage, model)
         value_types = storage["value_types"]
-        variables = []
-        for index, raw in enumerate(storage["variables"]):
+        variables: list[Variable] = []
+        coordinates: list[Any] = []
+        for raw in storage["variables"]:
             vtype = value_types[raw["value_type"]]
-            if vtype.get("dimensions"):
-                raise UnsupportedModelError(f"{model}: array variable {raw['name']} is not supported")
+            if vtype.get("record_name") or vtype.get("record_fields"):
+                raise UnsupportedModelError(f"{model}: record variable {raw['name']} is not supported")
             attrs = raw["attributes"]
-            fixed = attrs.get("fixed")
-            if isinstance(fixed, list):
-                fixed = bool(fixed[0]) if fixed else None
-            variables.append(
-                Variable(
-                    index=index,
-                    name=raw["name"],
-                    role=raw["role"],
-                    value_type=vtype["scalar"],
-                    unit=attrs.get("unit"),
-                    description=attrs.get("description"),
-                    start=attrs.get("start"),
-                    binding=attrs.get("binding"),
-                    fixed=fixed,
-                    state_select=str(attrs.get("state_select") or "Default"),
-                    is_tunable=bool(attrs.get("is_tunable")),
-                    evaluable=bool(attrs.get("evaluable")),
-                    declared_causality=str(attrs.get("declared_causality") or "none"),
+            elements = arrays.element_names(raw["name"], vtype.get("dimensions") or [])
+            fixed_all = attrs.get("fixed")
+            scalar_indices = []
+            for flat, (name, element) in enumerate(elements):
+                fixed = fixed_all
+                if isinstance(fixed, list):
+                    # One entry per element, or one for all (``each fixed``).
+                    fixed = bool(fixed[flat if len(fixed) == len(elements) else 0]) if fixed else None
+                scalar_indices.append(len(variables))
+                variables.append(
+                    Variable(
+                        index=len(variables),
+                        name=name,
+                        role=raw["role"],
+                        value_type=vtype["scalar"],
+                        unit=attrs.get("unit"),
+                        description=attrs.get("description"),
+                        start=attrs.get("start"),
+                        binding=attrs.get("binding"),
+                        fixed=fixed,
+                        state_select=str(attrs.get("state_select") or "Default"),
+                        is_tunable=bool(attrs.get("is_tunable")),
+                        evaluable=bool(attrs.get("evaluable")),
+                        declared_causality=str(attrs.get("declared_causality") or "none"),
+                        element=element,
+                    )
                 )
-            )
+            if vtype.get("dimensions"):
+                positions = np.empty(tuple(int(d) for d in vtype["dimensions"]), dtype=object)
+                positions.reshape(-1)[:] = scalar_indices
+                coordinates.append(positions)
+            else:
+                coordinates.append(scalar_indices[0])
         expressions = storage["expressions"]
         residuals = []
+        structured = []
         for op in storage["continuous_equation_operations"]:
-            if "residual" not in op:
+            if "residual" in op:
+                residuals.append(op["residual"]["residual"])
+            elif "structured" in op:
+                body = op["structured"]
+                structured.append((body["domain"], body["scalar_view"], list(body["bodies"]), body.get("provenance")))
+            else:
                 raise UnsupportedModelError(f"{model}: equation operation {sorted(op)} is not supported")
-            residuals.append(op["residual"]["residual"])
         asserts = []
         for action in storage.get("event_actions", []):
             kind = action["kind"]
@@ -200,8 +236,15 @@ class FlatDae:
             conditions=[c["node"] for c in storage.get("conditions", [])],
             relations=[r["relation"]["expression"] for r in storage.get("relations", [])],
             asserts=asserts,
+            coordinates=coordinates,
+            subscripts=list(expressions.get("subscripts", [])),
+            domains=list(storage.get("domains", [])),
+            structured=structured,
+            functions=list(storage.get("functions", [])),
+            sources=SourceMap.from_export(export),
         )
         dae.operand_offsets = _operand_offsets(dae.nodes)
+        dae.subscript_offsets = _subscript_offsets(dae.nodes)
         dae.roots = [r["root"]["relation"] for r in storage.get("roots", []) if "root" in r]
         for event in storage.get("time_events", []):
             if "instant" not in event:
@@ -216,6 +259,20 @@ class FlatDae:
         start = self.operand_offsets[node]
         return self.operands[start : start + int(body["operand_count"])]
 
+    def subscripts_of(self, node: int) -> list[Any]:
+        body = next(iter(self.nodes[node].values()))
+        start = self.subscript_offsets[node]
+        return self.subscripts[start : start + int(body["subscript_count"])]
+
+    def scalar_variable(self, raw_index: int) -> Variable:
+        """The (first) scalar variable of rumoca's variable ``raw_index``."""
+        coordinate = self.coordinates[raw_index] if self.coordinates else raw_index
+        if isinstance(coordinate, np.ndarray):
+            coordinate = coordinate.reshape(-1)[0] if coordinate.size else None
+        if coordinate is None:
+            raise UnsupportedModelError(f"{self.model}: reference to an empty array variable")
+        return self.variables[coordinate]
+
 
 def load_dae(library: Path, model: str) -> FlatDae:
     """Flatten ``model`` from the package file ``library`` with rumoca."""
@@ -225,6 +282,9 @@ def load_dae(library: Path, model: str) -> FlatDae:
         compiled = rumoca.Session().load(str(library), model=model)
         export = compiled.to_dict("dae")
     except rumoca.RumocaError as error:
+        explained = explain_compile_error(str(error), model, library_sources(Path(library)))
+        if explained:
+            raise UnsupportedModelError(explained) from error
         raise FmuBuildError(f"rumoca could not flatten {model} from {library}: {error}") from error
     return FlatDae.from_dict(export, model)
 
@@ -233,7 +293,13 @@ def load_dae_source(source: str, model: str) -> FlatDae:
     """Flatten ``model`` from Modelica source text (used for small self-contained models)."""
     import rumoca
 
-    compiled = rumoca.Session().loads(source, model=model)
+    try:
+        compiled = rumoca.Session().loads(source, model=model)
+    except rumoca.RumocaError as error:
+        explained = explain_compile_error(str(error), model, {"input.mo": source})
+        if explained:
+            raise UnsupportedModelError(explained) from error
+        raise
     return FlatDae.from_dict(compiled.to_dict("dae"), model)
 
 
@@ -249,10 +315,21 @@ def _refuse_unsupported(storage: Mapping[str, Any], model: str) -> None:
         ("previous_values", "pre()"),
         ("clocks", "clocked equations"),
         ("delays", "delay()"),
-        ("functions", "user-defined functions"),
     ]:
         if storage.get(key):
             raise UnsupportedModelError(f"{model}: {what} are not supported by the FMU route")
+
+
+def _subscript_offsets(nodes: Sequence[Any]) -> list[int]:
+    """Index and array-update nodes take their subscripts consecutively, in node order."""
+    offsets, running = [], 0
+    for node in nodes:
+        offsets.append(running)
+        if isinstance(node, dict):
+            body = next(iter(node.values()))
+            if isinstance(body, dict) and "subscript_count" in body:
+                running += int(body["subscript_count"])
+    return offsets
 
 
 def _operand_offsets(nodes: Sequence[Any]) -> list[int]:
@@ -278,12 +355,75 @@ class ExpressionTranslator:
         self.dae = dae
         self.lookup = lookup
         self.time = time
-        self._memo: dict[int, Symbolic] = {}
+        self._memo: dict[Any, Symbolic] = {}
+        # Values of the loop binders in scope: (domain, ordinal) -> integer.
+        self._binders: dict[tuple[int, int], int] = {}
+        self.functions = FunctionInliner(self, dae.functions, dae.sources)
 
     def expr(self, node: int) -> Symbolic:
+        """The value of ``node``: a CasADi scalar or float, or an object array of them (:mod:`.arrays`)."""
         if node not in self._memo:
             self._memo[node] = self._translate(node)
         return self._memo[node]
+
+    def scalar(self, node: int) -> Symbolic:
+        value = self.expr(node)
+        if arrays.is_array(value):
+            raise UnsupportedModelError(f"{self.dae.model}: an array of shape {value.shape} where a scalar is expected")
+        return value
+
+    def element(self, node: int, element: tuple[int, ...]) -> Symbolic:
+        """Element ``element`` (1-based) of the value of ``node``; a scalar applies to every element (``each``)."""
+        value = self.expr(node)
+        if not arrays.is_array(value):
+            return value
+        if element and value.ndim == len(element):
+            return arrays.subscript(value, [("index", float(e)) for e in element])
+        raise UnsupportedModelError(f"{self.dae.model}: an array of shape {value.shape} for element {list(element)}")
+
+    def equations(self) -> list[Symbolic]:
+        """Every scalar residual: plain equations, then each ``for`` iteration and array-equation element."""
+        out = [r for node in self.dae.residuals for r in arrays.flatten(self.expr(node))]
+        for domain, view, bodies, provenance in self.dae.structured:
+            points = arrays.domain_points(self.dae.domains, domain)
+            if view == "BinderSubstitution":
+                for point in points:
+                    with self.binders(point), self.fresh_scope():
+                        out += [r for node in bodies for r in arrays.flatten(self.expr(node))]
+            elif view == "RowMajorProjection":
+                for node in bodies:
+                    values = arrays.flatten(self.expr(node))
+                    if len(values) != len(points):
+                        raise UnsupportedModelError(
+                            f"{self.dae.model}: array equation ({self.dae.sources.where(provenance)}) has "
+                            f"{len(values)} elements for an index range of {len(points)}"
+                        )
+                    out += values
+            else:
+                raise UnsupportedModelError(
+                    f"{self.dae.model}: structured equation view {view!r} ({self.dae.sources.where(provenance)}) is not supported"
+                )
+        return out
+
+    @contextmanager
+    def binders(self, values: Mapping[tuple[int, int], int]) -> Iterator[None]:
+        saved = dict(self._binders)
+        self._binders.update(values)
+        try:
+            with self.fresh_scope():
+                yield
+        finally:
+            self._binders = saved
+
+    @contextmanager
+    def fresh_scope(self) -> Iterator[None]:
+        """Translate anew inside a loop iteration or function statement, whose values differ from the outside."""
+        saved = self._memo
+        self._memo = {}
+        try:
+            yield
+        finally:
+            self._memo = saved
 
     def zero_crossing(self, relation: int) -> Symbolic | None:
         """lhs - rhs of an ordering relation (an event indicator), or None for other relations."""
@@ -327,33 +467,115 @@ class ExpressionTranslator:
             if body == "time":
                 return self.time
             (role, index), = body.items()
-            return self.lookup(role, index)
+            if role == "binder":
+                key = (body["binder"]["domain"], body["binder"]["ordinal"])
+                if key not in self._binders:
+                    raise UnsupportedModelError(f"{self.dae.model}: a loop index used outside its loop")
+                return float(self._binders[key])
+            if role == "function_parameter":
+                return self.functions.argument(index["function"], index["ordinal"])
+            coordinate = self.dae.coordinates[index] if self.dae.coordinates else index
+            if isinstance(coordinate, np.ndarray):
+                return np.frompyfunc(lambda i: self.lookup(role, i), 1, 1)(coordinate) if coordinate.size else coordinate
+            return self.lookup(role, coordinate)
         if kind == "binary":
             op = body["operator"]
+            lhs, rhs = self.expr(body["lhs"]), self.expr(body["rhs"])
+            if op == "multiply":
+                return arrays.multiply(lhs, rhs)
+            if op.startswith("elementwise_") and op[len("elementwise_"):] in _BINARY_OPERATORS:
+                op = op[len("elementwise_"):]
             if op not in _BINARY_OPERATORS:
                 raise UnsupportedModelError(f"{self.dae.model}: operator {op!r} is not supported")
-            return _BINARY_OPERATORS[op](self.expr(body["lhs"]), self.expr(body["rhs"]))
+            if body["operator"] == "power" and (arrays.is_array(lhs) or arrays.is_array(rhs)):
+                raise UnsupportedModelError(f"{self.dae.model}: matrix power '^' (use '.^' element-wise)")
+            if body["operator"] == "divide" and arrays.is_array(rhs):
+                raise UnsupportedModelError(f"{self.dae.model}: division by an array (use './')")
+            return arrays.elementwise(_BINARY_OPERATORS[op], lhs, rhs)
         if kind == "unary":
             op = body["operator"]
             if op not in _UNARY_OPERATORS:
                 raise UnsupportedModelError(f"{self.dae.model}: operator {op!r} is not supported")
-            return _UNARY_OPERATORS[op](self.expr(body["operand"]))
+            return arrays.elementwise(_UNARY_OPERATORS[op], self.expr(body["operand"]))
         if kind == "builtin":
             name = body["builtin"]
             args = [self.expr(i) for i in self.dae.operands_of(node)]
-            if name in _UNARY_BUILTINS and len(args) == 1:
-                return _UNARY_BUILTINS[name](args[0])
+            if name in _UNARY_BUILTINS and len(args) == 1 and not (name in ("min", "max")):
+                return arrays.elementwise(_UNARY_BUILTINS[name], args[0])
             if name in _BINARY_BUILTINS and len(args) == 2:
-                return _BINARY_BUILTINS[name](args[0], args[1])
+                return arrays.elementwise(_BINARY_BUILTINS[name], args[0], args[1])
+            value = arrays.array_builtin(name, args)
+            if value is not None:
+                return value
             raise UnsupportedModelError(f"{self.dae.model}: built-in {name}() with {len(args)} arguments is not supported")
         if kind == "conditional":
             ops = self.dae.operands_of(node)
-            # if c1 then e1 elseif c2 then e2 ... else en, laid out as c1, e1, c2, e2, ..., en
-            out = self.expr(ops[-1])
-            for k in range(len(ops) - 3, -1, -2):
-                out = ca.if_else(self.expr(ops[k]), self.expr(ops[k + 1]), out)
+            # if c1 then e1 elseif c2 then e2 ... else en, laid out as c1, e1, c2, e2, ..., en.
+            # A condition that is constant (a loop index, a structural parameter) selects its branch
+            # without translating the others, which may index out of range (if i > 1 then x[i-1] ...).
+            pending = []
+            for k in range(0, len(ops) - 1, 2):
+                cond = self.expr(ops[k])
+                number = arrays.constant(cond)
+                if number is None:
+                    pending.append((cond, ops[k + 1]))
+                elif number:
+                    out = self.expr(ops[k + 1])
+                    break
+            else:
+                out = self.expr(ops[-1])
+            for cond, branch in reversed(pending):
+                out = arrays.elementwise(ca.if_else, cond, self.expr(branch), out)
             return out
+        if kind == "array":
+            return arrays.from_list([self.expr(i) for i in self.dae.operands_of(node)])
+        if kind == "range":
+            start = arrays.constant(self.expr(body["start_expression"]))
+            stop = arrays.constant(self.expr(body["stop_expression"]))
+            step_node = body.get("explicit_step_expression")
+            step = arrays.constant(self.expr(step_node)) if step_node is not None else 1.0
+            if start is None or stop is None or step is None:
+                raise UnsupportedModelError(f"{self.dae.model}: a range whose bounds are not structural constants")
+            values = arrays.binder_values({"lower": start, "upper": stop, "step": step})
+            return arrays.from_list([float(v) for v in values]) if values else np.empty((0,), dtype=object)
+        if kind == "index":
+            return arrays.subscript(self.expr(body["base"]), self._subscripts(node))
+        if kind == "array_update":
+            return arrays.update(self.expr(body["base"]), self._subscripts(node), self.expr(body["value"]))
+        if kind == "comprehension":
+            points = arrays.domain_points(self.dae.domains, body["domain"])
+            items = []
+            for point in points:
+                with self.binders(point):
+                    items.append(self.expr(body["body"]))
+            return arrays.from_list(items) if items else np.empty((0,), dtype=object)
+        if kind == "call":
+            owner = body["owner"]
+            key = ("call", owner)
+            if key not in self._memo:
+                call = self.dae.nodes[owner]["call"]
+                arguments = [self.expr(i) for i in self.dae.operands_of(owner)]
+                self._memo[key] = self.functions.call(call["function"], arguments)
+            return self._memo[key][body["output"]]
+        if kind == "function_value":
+            return self.functions.value(body["function"], body["value"])
         raise UnsupportedModelError(f"{self.dae.model}: expression kind {kind!r} is not supported")
+
+    def _subscripts(self, node: int) -> list[tuple[str, Symbolic]]:
+        out: list[tuple[str, Symbolic]] = []
+        for sub in self.dae.subscripts_of(node):
+            kind = sub["kind"]
+            if kind == "whole":
+                out.append(("whole", None))
+            elif "index" in kind:
+                out.append(("index", self.expr(kind["index"])))
+            elif "slice" in kind:
+                out.append(("slice", self.expr(kind["slice"])))
+            else:
+                raise UnsupportedModelError(
+                    f"{self.dae.model}: subscript {kind!r} ({self.dae.sources.where(sub.get('provenance'))}) is not supported"
+                )
+        return out
 
     # -- assert messages -------------------------------------------------------------
 
@@ -398,7 +620,7 @@ class ExpressionTranslator:
             return {"integer": "integer", "enumeration": "integer", "boolean": "boolean"}.get(ltype, "real")
         if kind == "coordinate" and body != "time":
             (_, index), = body.items()
-            vtype = self.dae.variables[index].value_type
+            vtype = self.dae.scalar_variable(index).value_type
             return {"integer": "integer", "enumeration": "integer", "boolean": "boolean"}.get(vtype, "real")
         if kind == "binary" and body["operator"] in _BOOLEAN_OPERATORS:
             return "boolean"

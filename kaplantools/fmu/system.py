@@ -119,7 +119,7 @@ def build_system(dae: FlatDae) -> EquationSystem:
 
     tr = ExpressionTranslator(dae, lookup, time)
     parameters = _parameters(dae, tr, p_sym)
-    equations = [ca.SX(tr.expr(r)) for r in dae.residuals]
+    equations = [ca.SX(e) for e in tr.equations()]
     asserts = []
     for spec in dae.asserts:
         parts = tr.message_parts(spec.message)
@@ -132,7 +132,7 @@ def build_system(dae: FlatDae) -> EquationSystem:
     start = {}
     for index in [i for (i, order) in node_sym if order == 0] + list(u_sym):
         var = dae.variables[index]
-        start[index] = ca.SX(tr.expr(var.start)) if var.start is not None else ca.SX(0.0)
+        start[index] = ca.SX(tr.element(var.start, var.element)) if var.start is not None else ca.SX(0.0)
     indicators = [z for z in (tr.zero_crossing(r) for r in dict.fromkeys(dae.roots)) if z is not None]
     system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start,
                             event_indicators=[ca.SX(z) for z in indicators])
@@ -145,7 +145,7 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
     for index in p_sym:
         var = dae.variables[index]
         node = var.binding if var.binding is not None else var.start
-        raw[index] = ca.SX(tr.expr(node)) if node is not None else ca.SX(0.0)
+        raw[index] = ca.SX(tr.element(node, var.element)) if node is not None else ca.SX(0.0)
     all_syms = list(p_sym.values())
     independent = {
         i for i, e in raw.items() if not any(ca.depends_on(e, s) for s in all_syms)
