@@ -208,13 +208,18 @@ def promote(value: Value) -> np.ndarray:
     return array
 
 
-def domain_points(domains: Sequence[Mapping[str, Any]], index: int) -> list[dict[tuple[int, int], int]]:
-    """Every binder assignment of a (possibly nested) iteration domain, outer loops first, in loop order."""
+def domain_points(domains: Sequence[Mapping[str, Any]], index: int,
+                  with_parents: bool = True) -> list[dict[tuple[int, int], int]]:
+    """Every binder assignment of an iteration domain, outer loops first, in loop order.
+
+    ``with_parents``: also iterate the enclosing domains (for an equation); a loop
+    statement nested in another one (``with_parents=False``) iterates its own binders only.
+    """
     chain = []
     current: int | None = index
     while current is not None:
         chain.append(current)
-        current = domains[current].get("parent")
+        current = domains[current].get("parent") if with_parents else None
     axes: list[list[tuple[tuple[int, int], int]]] = []
     for d in reversed(chain):
         for ordinal, binder in enumerate(domains[d]["domain"]["binders"]):

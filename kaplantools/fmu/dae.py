@@ -543,7 +543,8 @@ class ExpressionTranslator:
         if kind == "array_update":
             return arrays.update(self.expr(body["base"]), self._subscripts(node), self.expr(body["value"]))
         if kind == "comprehension":
-            points = arrays.domain_points(self.dae.domains, body["domain"])
+            # Nested inside another loop or comprehension, whose binders are already set.
+            points = arrays.domain_points(self.dae.domains, body["domain"], with_parents=False)
             items = []
             for point in points:
                 with self.binders(point):

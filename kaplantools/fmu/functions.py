@@ -124,7 +124,7 @@ class FunctionInliner:
                 for target, value in results:
                     frame.values[target] = value
             elif kind == "for":
-                for point in arrays.domain_points(self.tr.dae.domains, body["domain"]):
+                for point in arrays.domain_points(self.tr.dae.domains, body["domain"], with_parents=False):
                     with self.tr.binders(point):
                         self._run(fn, body["statements"], frame)
             else:
