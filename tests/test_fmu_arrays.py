@@ -236,30 +236,39 @@ model ArrayIO
   equation
     T*der(y) = u - y;
   end Lag;
+  record Gain
+    Real k;
+  end Gain;
   input Real u[2];
   output Real y[2];
+  output Real w[2];
   Lag lag[2](T = {0.5, 2});
+  parameter Gain gains[2](k = {2, 0.5});
 equation
   lag.u = u;
   y = {lag[1].y, lag[2].y};
+  // gains[i].k with a loop index i makes rumoca 0.10.2 panic ("no entry found for key").
+  w = {gains[1].k*lag[1].y, gains[2].k*lag[2].y};
 end ArrayIO;
 """
 
 
-def test_array_inputs_outputs_and_component_arrays_have_fmi_names(tmp_path: Path) -> None:
+def test_array_inputs_outputs_and_component_and_record_arrays_have_fmi_names(tmp_path: Path) -> None:
     fmu = build_fmu_from_dae(load_dae_source(ARRAY_IO, "ArrayIO"), tmp_path)
     assert validate_fmu(str(fmu)) == []
     md = read_model_description(str(fmu))
     by_name = {v.name: v for v in md.modelVariables}
     assert by_name["u[1]"].causality == "input" and by_name["u[2]"].causality == "input"
     assert by_name["y[2]"].causality == "output"
-    assert by_name["lag[2].T"].causality == "parameter"
+    assert by_name["lag[2].T"].causality == "parameter" and by_name["gains[1].k"].causality == "parameter"
     res = simulate_fmu(fmu, 5.0, output_interval=0.05, inputs={"u[1]": 1.0, "u[2]": 3.0},
-                       outputs=["y[1]", "y[2]", "lag[2].y"], rtol=RTOL)
+                       outputs=["y[1]", "y[2]", "lag[2].y", "w[1]", "w[2]"], rtol=RTOL)
     # Closed form: y_i = u_i (1 - exp(-t/T_i)).
     assert _deviation(res["y[1]"], 1.0 - np.exp(-res.time / 0.5)) < LIMIT
     assert _deviation(res["y[2]"], 3.0 * (1.0 - np.exp(-res.time / 2.0))) < LIMIT
     assert _deviation(res["lag[2].y"], 3.0 * (1.0 - np.exp(-res.time / 2.0))) < LIMIT
+    assert _deviation(res["w[1]"], 2.0 * (1.0 - np.exp(-res.time / 0.5))) < LIMIT
+    assert _deviation(res["w[2]"], 0.5 * 3.0 * (1.0 - np.exp(-res.time / 2.0))) < LIMIT
 
 
 def _function_model(body: str, head: str = "  algorithm\n") -> str:
@@ -294,3 +303,24 @@ def test_external_functions_are_refused_with_their_line() -> None:
     source = _function_model("", head='  external "C" y = sin(x);\n')
     with pytest.raises(UnsupportedModelError, match=re.escape("external function f (input.mo:2)")):
         build_system(load_dae_source(source, "R"))
+
+
+def test_a_rumoca_panic_becomes_a_build_error_naming_the_model() -> None:
+    from kaplantools.fmu.errors import FmuBuildError
+
+    # A record array indexed by a loop index makes rumoca 0.10.2 panic ("no entry found for key").
+    source = """
+model P
+  record Gain
+    Real k;
+  end Gain;
+  parameter Gain gains[2](k = {2, 0.5});
+  Real w[2];
+equation
+  for i in 1:2 loop
+    w[i] = gains[i].k*time;
+  end for;
+end P;
+"""
+    with pytest.raises(FmuBuildError, match="rumoca 0.10.2 failed internally while flattening P"):
+        load_dae_source(source, "P")

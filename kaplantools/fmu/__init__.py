@@ -17,9 +17,19 @@ hold their values over a communication step.
 With ``tool="omc"`` (or ``"auto"`` when ``omc`` is on PATH) :mod:`.omc` runs
 OpenModelica on a generated ``.mos`` script instead.
 
+:mod:`.arrays` scalarises arrays (one FMU variable per element, named
+``x[1]``, ``m[2,3]``; every ``for`` iteration and array-equation element is an
+equation; slices, ``end`` and the array built-ins are evaluated at build time,
+where the dimensions are structural); :mod:`.functions` inlines Modelica
+functions with ``algorithm`` sections as CasADi expressions (loops unrolled,
+``if`` as ``if_else``), so that automatic differentiation gives their
+derivatives.
+
 Limits of the rumoca route, each refused with a clear error where it applies:
 no initial equations (use ``start`` + ``fixed=true``), no ``when``/``reinit``,
-``pre`` or clocks, no arrays or user functions.  State selection is static.
+``pre`` or clocks; in functions no ``while``, ``break``, ``assert``, external
+functions or early ``return`` that rumoca cannot lower (named with their source
+line).  State selection is static.
 Relations are evaluated literally; they are reported as event indicators and
 time events so that the integrator restarts at each switch.  Error-level
 asserts are checked at initialisation and after every accepted step; a failure

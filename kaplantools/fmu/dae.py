@@ -281,7 +281,10 @@ def load_dae(library: Path, model: str) -> FlatDae:
     try:
         compiled = rumoca.Session().load(str(library), model=model)
         export = compiled.to_dict("dae")
-    except rumoca.RumocaError as error:
+    except BaseException as error:  # rumoca's internal panics derive from BaseException
+        _raise_on_panic(error, model)
+        if not isinstance(error, rumoca.RumocaError):
+            raise
         explained = explain_compile_error(str(error), model, library_sources(Path(library)))
         if explained:
             raise UnsupportedModelError(explained) from error
@@ -295,12 +298,20 @@ def load_dae_source(source: str, model: str) -> FlatDae:
 
     try:
         compiled = rumoca.Session().loads(source, model=model)
-    except rumoca.RumocaError as error:
+    except BaseException as error:  # rumoca's internal panics derive from BaseException
+        _raise_on_panic(error, model)
+        if not isinstance(error, rumoca.RumocaError):
+            raise
         explained = explain_compile_error(str(error), model, {"input.mo": source})
         if explained:
             raise UnsupportedModelError(explained) from error
         raise
     return FlatDae.from_dict(compiled.to_dict("dae"), model)
+
+
+def _raise_on_panic(error: BaseException, model: str) -> None:
+    if type(error).__name__ == "PanicException":
+        raise FmuBuildError(f"rumoca 0.10.2 failed internally while flattening {model}: {error}") from error
 
 
 def _refuse_unsupported(storage: Mapping[str, Any], model: str) -> None:
