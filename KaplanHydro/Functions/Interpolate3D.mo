@@ -13,13 +13,16 @@ protected
   Real w1[size(grid1, 1)] = KaplanHydro.Functions.LinearWeights(x1, grid1, extrapolate) "Weights along x1";
   Real w2[size(grid2, 1)] = KaplanHydro.Functions.LinearWeights(x2, grid2, extrapolate) "Weights along x2";
   Real w3[size(grid3, 1)] = KaplanHydro.Functions.LinearWeights(x3, grid3, extrapolate) "Weights along x3";
+  Real s "Sum over the third axis at one (i, j)";
 algorithm
   y := 0;
   for i in 1:size(grid1, 1) loop
     for j in 1:size(grid2, 1) loop
+      s := 0;
       for k in 1:size(grid3, 1) loop
-        y := y + w1[i]*w2[j]*w3[k]*table[i, j, k];
+        s := s + w3[k]*table[i, j, k];
       end for;
+      y := y + w1[i]*w2[j]*s;
     end for;
   end for;
   annotation (Documentation(info="<html>

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import casadi as ca
+import numpy as np
 
 from .dae import ExpressionTranslator, FlatDae, MessagePart, NumberPart, Variable
 from .errors import StructuralError, UnsupportedModelError
@@ -146,9 +147,11 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
         var = dae.variables[index]
         node = var.binding if var.binding is not None else var.start
         raw[index] = ca.SX(tr.element(node, var.element)) if node is not None else ca.SX(0.0)
-    all_syms = list(p_sym.values())
+    # By name (parameter names are unique): one symvar per binding instead of one
+    # depends_on per pair keeps large array parameters (tables) linear in their size.
+    parameter_names = {s.name() for s in p_sym.values()}
     independent = {
-        i for i, e in raw.items() if not any(ca.depends_on(e, s) for s in all_syms)
+        i for i, e in raw.items() if not any(v.name() in parameter_names for v in ca.symvar(e))
     }
     dep_idx = [i for i in p_sym if i not in independent]
     resolved = {i: raw[i] for i in p_sym}
@@ -168,9 +171,13 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
         raise StructuralError(f"{dae.model}: parameter bindings are cyclic")
     ind_syms = [p_sym[i] for i in p_sym if i in independent]
     ind_vals = [float(ca.evalf(raw[i])) for i in p_sym if i in independent]
+    order = list(p_sym)
+    everything = ca.vertcat(*[resolved[i] for i in order]) if order else ca.SX(0, 1)
+    if ind_syms:
+        everything = ca.substitute([everything], ind_syms, ind_vals)[0]
+    defaults = [float(v) for v in np.array(ca.evalf(everything)).ravel()] if order else []
     out = []
-    for index in p_sym:
+    for index, default in zip(order, defaults):
         expr = resolved[index] if index not in independent else p_sym[index]
-        default = float(ca.evalf(ca.substitute([resolved[index]], ind_syms, ind_vals)[0])) if ind_syms else float(ca.evalf(resolved[index]))
         out.append(ParameterInfo(dae.variables[index], index in independent, ca.SX(expr), default))
     return out
