@@ -199,6 +199,9 @@ def test_tables_along_a_path_match_scipy_and_native(tmp_path: Path) -> None:
 
 def test_tables_are_exact_at_the_nodes_and_linear_between_them(tmp_path: Path) -> None:
     fmu = _fmu(_compile("TableNodesTest"), tmp_path, "TableNodesTest")
+    assert validate_fmu(str(fmu)) == []
+    names = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    assert names["y2[4,3]"].causality == "parameter" and names["y3[4,3,2]"].causality == "parameter"
     outputs = ["v1", "v1e", "v2", "v2e", "v3", "v3e"]
 
     def at(p: tuple[float, float, float]) -> dict[str, float]:
@@ -214,6 +217,11 @@ def test_tables_are_exact_at_the_nodes_and_linear_between_them(tmp_path: Path) -
                 assert got["v2"] == pytest.approx(TABLE2[i, j], abs=1e-12)
                 assert got["v3"] == pytest.approx(TABLE3[i, j, k], abs=1e-12)
                 assert got["v3e"] == pytest.approx(TABLE3[i, j, k], abs=1e-12)
+    # Table values are FMU parameters, element by element.
+    res = simulate_fmu(fmu, 1e-3, output_interval=1e-3, outputs=["v1", "v2"],
+                       start_values={"p1": 1.0, "p2": 0.0, "y1[2]": 7.0, "y2[2,2]": -4.0})
+    assert float(res["v1"][0]) == pytest.approx(7.0, abs=1e-12)
+    assert float(res["v2"][0]) == pytest.approx(-4.0, abs=1e-12)
     rng = np.random.default_rng(7)
     inside = np.c_[rng.uniform(0, 4, 6), rng.uniform(-1, 2, 6), rng.uniform(10, 20, 6)]
     outside = np.array([[-1.0, -2.0, 5.0], [5.0, 3.0, 25.0], [2.0, -1.5, 22.0]])
