@@ -301,10 +301,34 @@ def test_refused_function_constructs_are_named_with_their_line(body: str, constr
     assert construct in message and f"input.mo:{line}" in message and "function f" in message, message
 
 
-def test_assert_in_a_function_is_refused_with_its_line() -> None:
-    source = _function_model('    assert(x > 0, "x must be positive");\n    y := x;\n')
-    with pytest.raises(UnsupportedModelError, match=re.escape("function f (input.mo:6): statement 'assertion'")):
-        build_system(load_dae_source(source, "R"))
+FUNCTION_ASSERT = """
+model FunctionAssert
+  function SafeLog
+    input Real x;
+    output Real y;
+  algorithm
+    assert(x > 0, "SafeLog: x must be positive, got " + String(x, significantDigits=3));
+    y := log(x);
+  end SafeLog;
+  Real x(start = 2, fixed = true);
+  Real z;
+equation
+  der(x) = -1;
+  z = SafeLog(x);
+end FunctionAssert;
+"""
+
+
+def test_an_assert_inside_a_function_stops_the_fmu_with_its_message(tmp_path: Path) -> None:
+    from kaplantools.fmu.errors import ModelAssertionError
+
+    fmu = build_fmu_from_dae(load_dae_source(FUNCTION_ASSERT, "FunctionAssert"), tmp_path)
+    res = simulate_fmu(fmu, 1.5, output_interval=0.01, outputs=["z"], rtol=RTOL)
+    # x = 2 - t, z = log(x) while the assert holds.
+    assert _deviation(res["z"], np.log(2.0 - res.time)) < LIMIT
+    # x reaches 0 at t = 2.
+    with pytest.raises(ModelAssertionError, match="SafeLog: x must be positive, got "):
+        simulate_fmu(fmu, 3.0, output_interval=0.01, outputs=["z"], rtol=RTOL)
 
 
 def test_external_functions_are_refused_with_their_line() -> None:

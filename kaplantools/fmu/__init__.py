@@ -27,9 +27,8 @@ derivatives.
 
 Limits of the rumoca route, each refused with a clear error where it applies:
 no initial equations (use ``start`` + ``fixed=true``), no ``when``/``reinit``,
-``pre`` or clocks; in functions no ``while``, ``break``, ``assert``, external
-functions or early ``return`` that rumoca cannot lower (named with their source
-line).  State selection is static.
+``pre`` or clocks; in functions no ``while``, ``break``, external functions or
+early ``return`` that rumoca cannot lower (named with their source line).  State selection is static.
 Relations are evaluated literally; they are reported as event indicators and
 time events so that the integrator restarts at each switch.  Error-level
 asserts are checked at initialisation and after every accepted step; a failure

@@ -631,7 +631,9 @@ class ExpressionTranslator:
             (ltype, _), = body.items()
             return {"integer": "integer", "enumeration": "integer", "boolean": "boolean"}.get(ltype, "real")
         if kind == "coordinate" and body != "time":
-            (_, index), = body.items()
+            (role, index), = body.items()
+            if role in ("binder", "function_parameter"):
+                return "integer" if role == "binder" else "real"
             vtype = self.dae.scalar_variable(index).value_type
             return {"integer": "integer", "enumeration": "integer", "boolean": "boolean"}.get(vtype, "real")
         if kind == "binary" and body["operator"] in _BOOLEAN_OPERATORS:

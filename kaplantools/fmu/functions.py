@@ -3,8 +3,9 @@
 rumoca 0.10.2 exports a function as a list of statements over numbered values
 (outputs first, then protected locals): assignments, assignment groups (an
 ``if`` statement, already lowered to conditional expressions), ``for`` loops
-over structural ranges, and ``array_update`` for ``y[i] := ...``; an early
-``return`` arrives lowered to guards.  Executing those statements on symbolic
+over structural ranges, ``array_update`` for ``y[i] := ...`` and ``assert``
+(collected and checked like the model's own asserts); an early ``return``
+arrives lowered to guards.  Executing those statements on symbolic
 arguments, with every ``for`` loop unrolled, gives the outputs as CasADi
 expressions of the arguments, so automatic differentiation supplies the
 derivatives that index reduction and the Jacobians need.  A
@@ -66,6 +67,12 @@ class FunctionInliner:
         self.functions = functions
         self.sources = sources
         self.frames: list[_Frame] = []
+        # assert(...) statements met while inlining: (condition that must hold, message parts,
+        # values of the message's String() conversions, level); keyed to drop repeats.
+        self._assertions: dict[str, tuple[Any, list[Any], list[Any], str]] = {}
+
+    def assertions(self) -> list[tuple[Any, list[Any], list[Any], str]]:
+        return list(self._assertions.values())
 
     def call(self, function: int, arguments: list[Any]) -> list[Any]:
         """All outputs of ``function`` applied to ``arguments``."""
@@ -123,6 +130,15 @@ class FunctionInliner:
                 results = [(a["target"], self._evaluate(a["rhs"])) for a in body["assignments"]]
                 for target, value in results:
                     frame.values[target] = value
+            elif kind == "assertion":
+                with self.tr.fresh_scope():
+                    holds = self.tr.scalar(body["condition"])
+                    parts = self.tr.message_parts(body["message"])
+                    values = [self.tr.scalar(p.node) for p in parts if not isinstance(p, str)]
+                level = str(body.get("level") or "error").lower()
+                key = repr((str(holds), [p if isinstance(p, str) else (p.kind, p.significant_digits) for p in parts],
+                            [str(v) for v in values], level))
+                self._assertions.setdefault(key, (holds, parts, values, level))
             elif kind == "for":
                 for point in arrays.domain_points(self.tr.dae.domains, body["domain"], with_parents=False):
                     with self.tr.binders(point):

@@ -134,6 +134,10 @@ def build_system(dae: FlatDae) -> EquationSystem:
     for index in [i for (i, order) in node_sym if order == 0] + list(u_sym):
         var = dae.variables[index]
         start[index] = ca.SX(tr.element(var.start, var.element)) if var.start is not None else ca.SX(0.0)
+    # Asserts inside inlined functions, one per call site (and loop iteration) where the body ran.
+    for holds, parts, values, level in tr.functions.assertions():
+        asserts.append(AssertInfo(failed=ca.logic_not(ca.SX(holds)), parts=parts,
+                                  values=[ca.SX(v) for v in values], level=level))
     indicators = [z for z in (tr.zero_crossing(r) for r in dict.fromkeys(dae.roots)) if z is not None]
     system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start,
                             event_indicators=[ca.SX(z) for z in indicators])
