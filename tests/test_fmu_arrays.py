@@ -356,3 +356,14 @@ end P;
 """
     with pytest.raises(FmuBuildError, match="rumoca 0.10.2 failed internally while flattening P"):
         load_dae_source(source, "P")
+
+
+def test_a_subscript_known_only_at_run_time_selects_the_element_or_gives_nan() -> None:
+    import casadi as ca
+
+    from kaplantools.fmu import arrays
+
+    i = ca.SX.sym("i")
+    f = ca.Function("f", [i], [arrays.select([10.0, 20.0, 30.0], i)])
+    assert [float(f(k)) for k in (1, 2, 3)] == [10.0, 20.0, 30.0]
+    assert all(math.isnan(float(f(k))) for k in (0, 4))

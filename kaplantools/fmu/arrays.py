@@ -127,9 +127,12 @@ def integer(value: Value, what: str) -> int:
 
 
 def select(items: Sequence[Value], position: Value) -> Value:
-    """``a[i]`` where ``i`` is only known at run time: a chain of if-expressions over the candidates."""
-    out = items[-1]
-    for k in range(len(items) - 2, -1, -1):
+    """``a[i]`` where ``i`` is only known at run time: a chain of if-expressions over the candidates.
+
+    A position outside the array gives NaN, which stops the integration, rather than a wrong value.
+    """
+    out: Value = elementwise(lambda a: a * np.nan, items[-1]) if items else np.nan
+    for k in range(len(items) - 1, -1, -1):
         out = elementwise(lambda p, a, b, k=k: ca.if_else(p == k + 1, a, b), position, items[k], out)
     return out
 
