@@ -38,6 +38,7 @@ model FunctionAlgorithmTest "Functions with for loops, if statements, early retu
         sq := sq + v[i]^2;
       end if;
     end for;
+    annotation (smoothOrder=1);
   end Moments;
   function Square "u^2, with its derivative declared"
     input Real u;
