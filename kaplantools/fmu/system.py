@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import casadi as ca
+import numpy as np
 
 from .dae import ExpressionTranslator, FlatDae, MessagePart, NumberPart, Variable
 from .errors import StructuralError, UnsupportedModelError
@@ -119,7 +120,7 @@ def build_system(dae: FlatDae) -> EquationSystem:
 
     tr = ExpressionTranslator(dae, lookup, time)
     parameters = _parameters(dae, tr, p_sym)
-    equations = [ca.SX(tr.expr(r)) for r in dae.residuals]
+    equations = [ca.SX(e) for e in tr.equations()]
     asserts = []
     for spec in dae.asserts:
         parts = tr.message_parts(spec.message)
@@ -132,7 +133,11 @@ def build_system(dae: FlatDae) -> EquationSystem:
     start = {}
     for index in [i for (i, order) in node_sym if order == 0] + list(u_sym):
         var = dae.variables[index]
-        start[index] = ca.SX(tr.expr(var.start)) if var.start is not None else ca.SX(0.0)
+        start[index] = ca.SX(tr.element(var.start, var.element)) if var.start is not None else ca.SX(0.0)
+    # Asserts inside inlined functions, one per call site (and loop iteration) where the body ran.
+    for holds, parts, values, level in tr.functions.assertions():
+        asserts.append(AssertInfo(failed=ca.logic_not(ca.SX(holds)), parts=parts,
+                                  values=[ca.SX(v) for v in values], level=level))
     indicators = [z for z in (tr.zero_crossing(r) for r in dict.fromkeys(dae.roots)) if z is not None]
     system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start,
                             event_indicators=[ca.SX(z) for z in indicators])
@@ -145,10 +150,12 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
     for index in p_sym:
         var = dae.variables[index]
         node = var.binding if var.binding is not None else var.start
-        raw[index] = ca.SX(tr.expr(node)) if node is not None else ca.SX(0.0)
-    all_syms = list(p_sym.values())
+        raw[index] = ca.SX(tr.element(node, var.element)) if node is not None else ca.SX(0.0)
+    # By name (parameter names are unique): one symvar per binding instead of one
+    # depends_on per pair keeps large array parameters (tables) linear in their size.
+    parameter_names = {s.name() for s in p_sym.values()}
     independent = {
-        i for i, e in raw.items() if not any(ca.depends_on(e, s) for s in all_syms)
+        i for i, e in raw.items() if not any(v.name() in parameter_names for v in ca.symvar(e))
     }
     dep_idx = [i for i in p_sym if i not in independent]
     resolved = {i: raw[i] for i in p_sym}
@@ -168,9 +175,13 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
         raise StructuralError(f"{dae.model}: parameter bindings are cyclic")
     ind_syms = [p_sym[i] for i in p_sym if i in independent]
     ind_vals = [float(ca.evalf(raw[i])) for i in p_sym if i in independent]
+    order = list(p_sym)
+    everything = ca.vertcat(*[resolved[i] for i in order]) if order else ca.SX(0, 1)
+    if ind_syms:
+        everything = ca.substitute([everything], ind_syms, ind_vals)[0]
+    defaults = [float(v) for v in np.array(ca.evalf(everything)).ravel()] if order else []
     out = []
-    for index in p_sym:
+    for index, default in zip(order, defaults):
         expr = resolved[index] if index not in independent else p_sym[index]
-        default = float(ca.evalf(ca.substitute([resolved[index]], ind_syms, ind_vals)[0])) if ind_syms else float(ca.evalf(resolved[index]))
         out.append(ParameterInfo(dae.variables[index], index in independent, ca.SX(expr), default))
     return out
