@@ -148,8 +148,8 @@ def test_fixed_algebraic_start_determines_the_state() -> None:
 
 
 def test_unbalanced_or_unsupported_models_are_refused() -> None:
-    with pytest.raises(UnsupportedModelError, match="initial equations"):
-        load_dae_source("model I Real x; initial equation x = 2; equation der(x) = -x; end I;", "I")
+    # Initial equations are translated (tests/test_fmu_initial.py), not refused.
+    assert load_dae_source("model I Real x; initial equation x = 2; equation der(x) = -x; end I;", "I").initial_residuals
     with pytest.raises(UnsupportedModelError, match="when"):
         load_dae_source(
             "model W Real x(start=1, fixed=true); equation der(x) = -x; when x < 0.5 then reinit(x, 1); end when; end W;",

@@ -28,7 +28,7 @@ from .dae import FlatDae, load_dae
 from .errors import FmuBuildError
 from ..library import example_models, experiment_annotation, short_name
 from .index_reduction import ReducedSystem, reduce_index
-from .initialization import initial_state_function
+from .initialization import CONVERGENCE_TOLERANCE, InitializationError, initial_problem
 from .layout import make_layout
 from .model_description import model_description_xml
 from .omc import build_with_omc, omc_available
@@ -115,10 +115,20 @@ def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[
     layout0 = make_layout(causal, system.dae.model)
     u0 = [float(v.start or 0.0) for v in layout0.variables if v.causality == "input"]
     p0 = [p.default for p in system.parameters]
-    f = initial_state_function(causal, "x0_default")
-    x0 = [float(v) for v in np.array(f(0.0, u0, p0)).ravel()]
+    problem = initial_problem(causal, "x0_default")
+    x0_dm, p_free, residual = problem.function(0.0, u0, p0)
+    x0 = [float(v) for v in np.array(x0_dm).ravel()]
+    r = np.abs(np.array(residual).ravel())
+    if r.size and not np.all(r <= CONVERGENCE_TOLERANCE):
+        worst = int(np.argmax(np.where(np.isnan(r), np.inf, r)))
+        raise InitializationError(
+            f"{system.dae.model}: the initialization does not converge at the default parameters: largest "
+            f"scaled residual {r[worst]:.3g} (tolerance {CONVERGENCE_TOLERANCE:g}) in {problem.equation_texts[worst]}"
+        )
     if not all(np.isfinite(x0)):
         raise FmuBuildError(f"{system.dae.model}: the initial states are not finite: {x0}")
+    for k, value in zip(problem.free_parameters, np.array(p_free).ravel()):
+        p0[k] = float(value)
     return x0, u0, p0
 
 

@@ -3,7 +3,8 @@
 Generated functions (prefixed with the model identifier):
 
 * ``<id>_param(p_independent) -> p_all`` -- dependent parameter bindings
-* ``<id>_start(t, u, p_all) -> x0`` -- initial states from start/fixed attributes
+* ``<id>_start(t, u, p_all) -> (x0, p_free, residual)`` -- the initialisation problem solved by
+  Newton (:mod:`.initialization`): initial states, fixed=false parameters, scaled residuals
 * ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
 * ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
@@ -17,7 +18,7 @@ from pathlib import Path
 import casadi as ca
 
 from .blt import CausalModel
-from .initialization import initial_state_function
+from .initialization import CONVERGENCE_TOLERANCE, initial_problem
 from .layout import FmuLayout
 
 WRAPPER_TEMPLATE = Path(__file__).with_name("wrapper.c")
@@ -36,7 +37,7 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     p_exprs = ca.vertcat(*[p.expression for p in system.parameters]) if system.parameters else ca.SX(0, 1)
     f_param = ca.Function(f"{prefix}_param", [p_ind], [p_exprs], ["p_ind"], ["p"])
 
-    f_start = initial_state_function(model, f"{prefix}_start")
+    f_start = initial_problem(model, f"{prefix}_start", warn=False).function
 
     others = ca.vertcat(*[model.values[n] for n in layout.other_nodes]) if layout.other_nodes else ca.MX(0, 1)
     ins = [model.t, model.x, model.u, model.p]
@@ -90,6 +91,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     gen.generate(str(out_dir) + "/")
 
     system = model.reduced.system
+    init = initial_problem(model, f"{identifier}_start", warn=False)
     defaults = [0.0] * layout.n_values
     for var in layout.variables:
         if var.start is not None:
@@ -154,6 +156,11 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"static const MessagePart MESSAGE_PARTS[{max(1, len(parts))}] = {{{', '.join(parts or [empty_part])}}};",
         _c_array("int", "ASSERT_PART_START", [str(s) for s in starts]),
         _c_array("int", "ASSERT_IS_WARNING", warnings),
+        f"#define N_FREE {len(init.free_parameters)}",
+        f"#define N_INIT_EQ {len(init.equation_texts)}",
+        f"#define INIT_TOL {CONVERGENCE_TOLERANCE!r}",
+        _c_array("int", "FREE_PARAM", [str(k) for k in init.free_parameters]),
+        _c_array("char *const", "INIT_EQ_TEXT", [_c_string(t) for t in init.equation_texts]),
         f"#define N_TIME_EVENTS {len(system.dae.time_events)}",
         _c_array("double", "TIME_EVENTS", [repr(float(t)) for t in system.dae.time_events]),
         "#endif",

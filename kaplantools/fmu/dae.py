@@ -141,6 +141,8 @@ class FlatDae:
     roots: list[int] = field(default_factory=list)
     # Instants at which a relation of time alone switches (e.g. time < startTime).
     time_events: list[float] = field(default_factory=list)
+    # Residual nodes of the ``initial equation`` sections (lhs - rhs).
+    initial_residuals: list[int] = field(default_factory=list)
 
     @classmethod
     def from_dict(cls, export: Mapping[str, Any], model: str) -> "FlatDae":
@@ -179,6 +181,11 @@ class FlatDae:
             if "residual" not in op:
                 raise UnsupportedModelError(f"{model}: equation operation {sorted(op)} is not supported")
             residuals.append(op["residual"]["residual"])
+        initial_residuals = []
+        for op in storage.get("initialization_equation_operations", []):
+            if "residual" not in op:
+                raise UnsupportedModelError(f"{model}: initial equation operation {sorted(op)} is not supported")
+            initial_residuals.append(op["residual"]["residual"])
         asserts = []
         for action in storage.get("event_actions", []):
             kind = action["kind"]
@@ -200,6 +207,7 @@ class FlatDae:
             conditions=[c["node"] for c in storage.get("conditions", [])],
             relations=[r["relation"]["expression"] for r in storage.get("relations", [])],
             asserts=asserts,
+            initial_residuals=initial_residuals,
         )
         dae.operand_offsets = _operand_offsets(dae.nodes)
         dae.roots = [r["root"]["relation"] for r in storage.get("roots", []) if "root" in r]
@@ -217,12 +225,13 @@ class FlatDae:
         return self.operands[start : start + int(body["operand_count"])]
 
 
-def load_dae(library: Path, model: str) -> FlatDae:
-    """Flatten ``model`` from the package file ``library`` with rumoca."""
+def load_dae(library: Path, model: str, roots: Sequence[Path] = ()) -> FlatDae:
+    """Flatten ``model`` from the file ``library`` with rumoca; ``roots``: folders holding other libraries."""
     import rumoca
 
     try:
-        compiled = rumoca.Session().load(str(library), model=model)
+        session = rumoca.Session(roots=[str(r) for r in roots]) if roots else rumoca.Session()
+        compiled = session.load(str(library), model=model)
         export = compiled.to_dict("dae")
     except rumoca.RumocaError as error:
         raise FmuBuildError(f"rumoca could not flatten {model} from {library}: {error}") from error
@@ -238,11 +247,6 @@ def load_dae_source(source: str, model: str) -> FlatDae:
 
 
 def _refuse_unsupported(storage: Mapping[str, Any], model: str) -> None:
-    if storage.get("initialization_equation_operations"):
-        raise UnsupportedModelError(
-            f"{model}: initial equations are not supported by the FMU route; "
-            "give the states start values with fixed=true instead"
-        )
     for key, what in [
         ("discrete_real_equations", "when-equations"),
         ("model_event_transactions", "when-equations/reinit"),

@@ -177,14 +177,23 @@ def _dummy_priority(system: EquationSystem, node: Node) -> tuple:
     """Lower sorts first = preferred as a dummy derivative.
 
     Making ``node`` a dummy means its integral ``(i, k-1)`` is not a state.
-    Keep as states, in this order: stateSelect prefer/always, variables whose
-    start value is fixed (their initial condition is then given directly),
-    variables the model itself differentiates, and low derivative orders.
+    Keep as states, in this order: stateSelect always, variables the model
+    differentiates itself whose start value is fixed, stateSelect prefer,
+    variables whose start value is fixed (their initial condition is then
+    given directly), variables the model itself differentiates, and low
+    derivative orders.
     """
     var = system.dae.variables[node[0]]
     rank = _STATE_SELECT_RANK.get(var.state_select.lower(), 2)
     integral_is_base = node[1] == 1
-    return (rank, integral_is_base and bool(var.fixed), integral_is_base and var.role == "state", -node[1], -node[0])
+    # A variable that the model differentiates itself and whose start is fixed (a
+    # servo's T*der(theta) = theta_cmd - theta) outranks a mere stateSelect.prefer:
+    # as a dummy its own ODE would be dropped and it would have to be recovered by
+    # inverting a constraint, which can be singular at the start (theta from
+    # Q = k(theta)*w at theta = 45 deg, where dk/dtheta = 0).
+    own_fixed = integral_is_base and bool(var.fixed) and var.role == "state"
+    return (rank >= 4, own_fixed, rank, integral_is_base and bool(var.fixed), integral_is_base and var.role == "state",
+            -node[1], -node[0])
 
 
 def _choose_columns(pan: _Pantelides, eqs: list[int], candidates: list[Node]) -> list[Node]:

@@ -1,95 +1,257 @@
-"""Initial states from ``start``/``fixed`` attributes (initial equations are not supported).
+"""The initialisation problem: consistent initial values of every variable at the start time.
 
-A state whose variable has ``fixed=true`` starts at its start value.  After
-index reduction some fixed variables are no longer states (e.g. a level ``h``
-when the reservoir mass ``m = rho*A*h`` is the state); each of them gives one
-condition ``var(t0, x0, u0, p) = start`` that determines one state without a
-fixed start.  Those states are solved for with Newton's method
-(``fast_newton``, code-generated); the remaining free states use their start
-values.
+As in the Modelica specification (section 8.6), the unknowns are all
+variables of the index-reduced system at ``t0`` -- states, their
+derivatives, algebraic variables, dummy derivatives -- plus the parameters
+with ``fixed=false``; the equations are the system's equations (the
+differentiated ones included: they hold at ``t0`` too) plus
+
+* ``v = start`` for every variable with ``fixed=true``,
+* the ``initial equation`` sections (e.g. ``der(x) = 0`` for a steady start),
+* the binding of a ``fixed=false`` parameter, which then is an initial equation.
+
+The counts are checked structurally at build time with a maximum matching:
+
+* an equation left over (over-determined, or consistent but redundant, start)
+  is a :class:`InitializationError` naming the surplus conditions and their
+  variables;
+* an unknown left over (under-determined start) is completed as the
+  specification says: states get ``fixed=true``, i.e. start at their
+  ``start`` values, in model order, as many as the matching needs; the
+  completion is reported as an :class:`UnderdeterminedStartWarning` naming them.
+
+The square system is solved with Newton's method on the exact sparse
+Jacobian (CasADi ``fast_newton``, code-generated, started from the start
+values, derivatives at 0).  The generated function also returns every
+equation's residual scaled by the size of its terms, so that the FMU can
+refuse a start that did not converge and name the equation with the largest
+residual.
 """
 from __future__ import annotations
 
+import warnings
+from dataclasses import dataclass
+
 import casadi as ca
-import numpy as np
 
 from .blt import CausalModel
 from .errors import StructuralError
 from .system import Node, node_name
 
-
-def _mx_of_parameters(model: CausalModel, expr: ca.SX) -> ca.MX:
-    """An SX expression of parameter symbols as MX in the model's ``p``; others are 0."""
-    system = model.reduced.system
-    p_syms = list(system.p_sym.values())
-    rest = [s for s in ca.symvar(expr) if not any(s.name() == q.name() for q in p_syms)]
-    if rest:
-        expr = ca.substitute([expr], rest, [0.0] * len(rest))[0]
-    if not p_syms:
-        return ca.MX(ca.evalf(expr))
-    f = ca.Function("start_expr", [ca.vertcat(*p_syms)], [expr])
-    return f(model.p)
+# A start counts as converged when every equation's residual is below this
+# fraction of the sum of its terms' magnitudes (1 + sum |dr/dz_j * z_j|).
+CONVERGENCE_TOLERANCE = 1e-8
+NEWTON_ITERATIONS = 100
 
 
-def initial_state_function(model: CausalModel, name: str) -> ca.Function:
-    """``name(t, u, p) -> x0``."""
+class InitializationError(StructuralError):
+    """The start is over-determined or inconsistent, or Newton did not converge."""
+
+
+class UnderdeterminedStartWarning(UserWarning):
+    """Free states were given fixed start values to complete the initialisation."""
+
+
+@dataclass(frozen=True)
+class InitialProblem:
+    # (t, u, p) -> (x0, p_free, residual): states, fixed=false parameters, scaled residuals.
+    function: ca.Function
+    equation_texts: list[str]
+    free_parameters: list[int]  # positions in system.parameters
+    completed: list[str]  # states that had to start at their start values
+
+
+def _match(incidence: list[list[int]], n_unknowns: int) -> dict[int, int]:
+    """Maximum matching equation -> unknown (augmenting paths)."""
+    owner: dict[int, int] = {}
+
+    def augment(e: int, seen: set[int]) -> bool:
+        for v in incidence[e]:
+            if v in seen:
+                continue
+            seen.add(v)
+            if v not in owner or augment(owner[v], seen):
+                owner[v] = e
+                return True
+        return False
+
+    for e in range(len(incidence)):
+        augment(e, set())
+    return {e: v for v, e in owner.items()}
+
+
+def initial_problem(model: CausalModel, name: str, warn: bool = True) -> InitialProblem:
     reduced = model.reduced
     system = reduced.system
     dae = system.dae
-    states = reduced.states
-    starts = [
-        _mx_of_parameters(model, system.start[s[0]]) if s[1] == 0 else ca.MX(0.0) for s in states
-    ]
-    fixed_state = [s[1] == 0 and bool(dae.variables[s[0]].fixed) for s in states]
-    conditions: list[Node] = [
-        n for n in reduced.unknowns if n[1] == 0 and bool(dae.variables[n[0]].fixed)
-    ]
-    free = [k for k, f in enumerate(fixed_state) if not f]
-    x0 = ca.vertcat(*starts) if starts else ca.MX(0, 1)
-    if not conditions:
-        return ca.Function(name, [model.t, model.u, model.p], [x0], ["t", "u", "p"], ["x0"])
-    if len(conditions) > len(free):
-        raise StructuralError(
-            f"{dae.model}: more fixed start values than states to satisfy them; over-determined: "
-            + ", ".join(node_name(dae, n) for n in conditions)
-        )
-    residual = ca.vertcat(*[model.values[n] for n in conditions]) - ca.vertcat(
-        *[_mx_of_parameters(model, system.start[n[0]]) for n in conditions]
-    )
-    solve_for = _choose_states(residual, model.x, free, len(conditions), dae.model)
-    n_x, n_u, n_p = model.x.numel(), model.u.numel(), model.p.numel()
-    others = [k for k in range(n_x) if k not in solve_for]
-    # Newton needs (unknowns, parameters) as two purely symbolic arguments:
-    # slice one parameter vector into time, inputs, parameters and the other states.
-    f_res = ca.Function(f"{name}_conditions", [model.t, model.x, model.u, model.p], [residual])
-    z = ca.MX.sym("z", len(solve_for))
-    prm = ca.MX.sym("prm", 1 + n_u + n_p + len(others))
-    x_full: list[ca.MX] = [ca.MX(0.0)] * n_x
-    for j, k in enumerate(solve_for):
-        x_full[k] = z[j]
-    for j, k in enumerate(others):
-        x_full[k] = prm[1 + n_u + n_p + j]
-    g_expr = f_res(prm[0], ca.vertcat(*x_full), prm[1 : 1 + n_u], prm[1 + n_u : 1 + n_u + n_p])
-    g = ca.Function(f"{name}_residual", [z, prm], [g_expr])
-    rf = ca.rootfinder(f"{name}_newton", "fast_newton", g, {"abstol": 1e-10, "max_iter": 50})
-    z_guess = ca.vertcat(*[starts[k] for k in solve_for])
-    z_sol = rf(z_guess, ca.vertcat(model.t, model.u, model.p, *[starts[k] for k in others]))
-    x_out = list(starts)
-    for j, k in enumerate(solve_for):
-        x_out[k] = z_sol[j]
-    return ca.Function(name, [model.t, model.u, model.p], [ca.vertcat(*x_out)], ["t", "u", "p"], ["x0"])
+    nodes: list[Node] = list(reduced.states) + list(reduced.unknowns)
+    free = [k for k, info in enumerate(system.parameters) if info.free]
+    free_syms = [system.p_sym[system.parameters[k].variable.index] for k in free]
+    unknown_syms = [system.node_sym[n] for n in nodes] + free_syms
+    position = {s.name(): j for j, s in enumerate(unknown_syms)}
+
+    equations: list[ca.SX] = list(reduced.equations)
+    texts = [_system_text(reduced, e) for e in range(len(equations))]
+    n_model = len(equations)
+    for n in nodes:
+        var = dae.variables[n[0]]
+        if n[1] == 0 and var.fixed:
+            equations.append(system.node_sym[n] - system.start[n[0]])
+            texts.append(f"{var.name} = {_start_text(system, n[0])} (fixed start value)")
+    equations += system.initial_equations
+    texts += [f"initial equation {t}" for t in system.initial_texts]
+
+    def incidence_of(eq: ca.SX) -> list[int]:
+        return sorted({position[s.name()] for s in ca.symvar(eq) if s.name() in position})
+
+    incidence = [incidence_of(e) for e in equations]
+    match = _match(incidence, len(unknown_syms))
+    surplus = [e for e in range(len(equations)) if e not in match]
+    if surplus:
+        raise InitializationError(_overdetermined_message(dae.model, surplus, incidence, match, texts, n_model,
+                                                          unknown_syms))
+    completed: list[str] = []
+    if len(match) < len(unknown_syms):
+        for k, s in enumerate(reduced.states):
+            if s[1] != 0 or dae.variables[s[0]].fixed:
+                continue
+            trial = incidence + [[position[system.node_sym[s].name()]]]
+            trial_match = _match(trial, len(unknown_syms))
+            if len(trial_match) > len(match):
+                incidence, match = trial, trial_match
+                equations.append(system.node_sym[s] - system.start[s[0]])
+                texts.append(f"{node_name(dae, s)} = {_start_text(system, s[0])} (start value, completing the start)")
+                completed.append(node_name(dae, s))
+            if len(match) == len(unknown_syms):
+                break
+        if len(match) < len(unknown_syms):
+            matched = set(match.values())
+            missing = [unknown_syms[j].name() for j in range(len(unknown_syms)) if j not in matched]
+            raise InitializationError(
+                f"{dae.model}: the start is under-determined and fixing states at their start values cannot "
+                f"complete it: nothing determines {', '.join(missing)}"
+            )
+        if warn:
+            warnings.warn(
+                f"{dae.model}: the initial equations and fixed start values leave {len(completed)} state(s) free; "
+                f"they start at their start values (Modelica 8.6): {', '.join(completed)}",
+                UnderdeterminedStartWarning,
+                stacklevel=3,
+            )
+    function = _newton_function(model, name, nodes, free, unknown_syms, equations)
+    return InitialProblem(function=function, equation_texts=texts, free_parameters=free, completed=completed)
 
 
-def _choose_states(residual: ca.MX, x: ca.MX, free: list[int], count: int, model: str) -> list[int]:
-    """Free states that the conditions determine: generic rank of d residual / d x."""
-    pattern = np.array(ca.DM(ca.jacobian(residual, x).sparsity(), 1)) != 0
-    rng = np.random.default_rng(54321)
-    num = np.where(pattern, rng.uniform(0.5, 2.0, pattern.shape), 0.0)
-    chosen: list[int] = []
-    for k in free:
-        trial = chosen + [k]
-        if np.linalg.matrix_rank(num[:, trial]) == len(trial):
-            chosen = trial
-        if len(chosen) == count:
-            return chosen
-    raise StructuralError(f"{model}: the fixed start values cannot be met by the free states")
+def initial_state_function(model: CausalModel, name: str) -> ca.Function:
+    """``name(t, u, p) -> x0``: the initial states of :func:`initial_problem`, without warnings."""
+    f = initial_problem(model, f"{name}_problem", warn=False).function
+    t, u, p = model.t, model.u, model.p
+    return ca.Function(name, [t, u, p], [f(t, u, p)[0]], ["t", "u", "p"], ["x0"])
+
+
+def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: list[int],
+                     unknown_syms: list[ca.SX], equations: list[ca.SX]) -> ca.Function:
+    system = model.reduced.system
+    inputs = system.input_symbols()
+    u_syms = [s for _, s, _, _ in inputs]
+    p_syms = list(system.p_sym.values())
+    nx = len(model.reduced.states)
+    n_nodes = len(nodes)
+    node_syms = unknown_syms[:n_nodes]
+    # Free parameters appear both as unknowns and in p; as unknowns they get their own symbols.
+    free_new = [ca.SX.sym(f"init_{unknown_syms[n_nodes + j].name()}") for j in range(len(free))]
+    g_sx = ca.vertcat(*equations)
+    if free:
+        g_sx = ca.substitute([g_sx], unknown_syms[n_nodes:], free_new)[0]
+    z_sx = ca.vertcat(*node_syms, *free_new)
+    t_sx = system.time
+    u_sx = ca.vertcat(*u_syms) if u_syms else ca.SX(0, 1)
+    p_sx = ca.vertcat(*p_syms) if p_syms else ca.SX(0, 1)
+    f_res = ca.Function(f"{name}_equations", [z_sx, t_sx, u_sx, p_sx], [g_sx])
+    start_sx = ca.vertcat(*[system.start[n[0]] if n[1] == 0 else ca.SX(0.0) for n in nodes]) if nodes else ca.SX(0, 1)
+    f_guess = ca.Function(f"{name}_guess", [p_sx], [start_sx])
+
+    # Parameters with the free ones replaced by unknowns, and the bindings that depend on them recomputed.
+    ind = [k for k, info in enumerate(system.parameters) if info.independent]
+    ind_syms = ca.vertcat(*[p_syms[k] for k in ind]) if ind else ca.SX(0, 1)
+    f_param = ca.Function(f"{name}_param", [ind_syms], [ca.vertcat(*[p.expression for p in system.parameters])
+                                                       if system.parameters else ca.SX(0, 1)])
+    n_u, n_p = model.u.numel(), model.p.numel()
+    z = ca.MX.sym("z", len(unknown_syms))
+    prm = ca.MX.sym("prm", 1 + n_u + n_p)
+    t_mx, u_mx, p_mx = prm[0], prm[1 : 1 + n_u], prm[1 + n_u :]
+
+    def effective_parameters(zz: ca.MX, pp: ca.MX) -> ca.MX:
+        if not free:
+            return pp
+        p_ind = [pp[k] for k in ind]
+        for j, k in enumerate(free):
+            p_ind[ind.index(k)] = zz[n_nodes + j]
+        return f_param(ca.vertcat(*p_ind))
+
+    g = ca.Function(f"{name}_residual", [z, prm], [f_res(z, t_mx, u_mx, effective_parameters(z, p_mx))])
+    rf = ca.rootfinder(f"{name}_newton", "fast_newton", g,
+                       {"abstol": 1e-13, "abstolStep": 1e-15, "max_iter": NEWTON_ITERATIONS, "error_on_fail": False})
+    t, u, p = model.t, model.u, model.p
+    # Newton starts from the start values of the states and, for every other
+    # variable, its value in the causal solution at those states (start values
+    # alone are often singular guesses: an algebraic factor k = 0 in Q = k*w),
+    # falling back on its start value where that is not finite.
+    starts = f_guess(p)
+    x_start = starts[:nx] if nx else ca.MX(0, 1)
+    causal = ca.Function(f"{name}_causal", [t, model.x, u, p],
+                         [ca.vertcat(*[model.values[n] for n in nodes[nx:]]) if n_nodes > nx else ca.MX(0, 1)])
+    others = causal(t, x_start, u, p)
+    others = ca.if_else(ca.fabs(others) < ca.inf, others, starts[nx:]) if n_nodes > nx else others
+    guess = ca.vertcat(x_start, others, *[p[k] for k in free])
+    params = ca.vertcat(t, u, p)
+    z_sol = rf(guess, params)
+    residual = g(z, params)
+    scale = 1.0 + ca.mtimes(ca.fabs(ca.jacobian(residual, z)), ca.fabs(z))
+    f_scaled = ca.Function(f"{name}_scaled", [z, t, u, p], [residual / scale])
+    scaled = f_scaled(z_sol, t, u, p)
+    x0 = z_sol[:nx] if nx else ca.MX(0, 1)
+    p_free = z_sol[n_nodes:] if free else ca.MX(0, 1)
+    return ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], ["x0", "p_free", "residual"])
+
+
+def _system_text(reduced, e: int) -> str:
+    system = reduced.system
+    dae = system.dae
+    if e < len(dae.residuals):
+        from .render import render_equation
+
+        return render_equation(dae, dae.residuals[e])
+    return f"{reduced.equations[e]} = 0 (differentiated for index reduction)"
+
+
+def _start_text(system, index: int) -> str:
+    from .render import render_node
+
+    var = system.dae.variables[index]
+    return render_node(system.dae, var.start) if var.start is not None else "0"
+
+
+def _overdetermined_message(model: str, surplus: list[int], incidence: list[list[int]], match: dict[int, int],
+                            texts: list[str], n_model: int, unknown_syms: list[ca.SX]) -> str:
+    """Name the conditions of the over-determined part (Dulmage-Mendelsohn: reachable by alternating paths)."""
+    eq_of = {v: e for e, v in match.items()}
+    seen_eq, seen_var = set(surplus), set()
+    queue = list(surplus)
+    while queue:
+        e = queue.pop()
+        for v in incidence[e]:
+            if v not in seen_var:
+                seen_var.add(v)
+                if v in eq_of and eq_of[v] not in seen_eq:
+                    seen_eq.add(eq_of[v])
+                    queue.append(eq_of[v])
+    conditions = [texts[e] for e in sorted(seen_eq) if e >= n_model]
+    model_eqs = [texts[e] for e in sorted(seen_eq) if e < n_model]
+    variables = sorted({unknown_syms[v].name() for e in seen_eq if e >= n_model for v in incidence[e]})
+    text = (f"{model}: the start is over-determined: {len(surplus)} condition(s) too many for the variables "
+            f"{', '.join(variables)}; the conflicting conditions are: " + "; ".join(conditions))
+    if model_eqs:
+        shown = model_eqs[:6]
+        text += "; with the model equations: " + "; ".join(shown) + (" ..." if len(model_eqs) > len(shown) else "")
+    return text

@@ -124,7 +124,12 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
         ftype = _FMI_TYPE.get(var.value_type)
         if ftype is None:
             raise UnsupportedModelError(f"{dae.model}: parameter {var.name} of type {var.value_type} is not supported")
-        if info.independent:
+        if info.free:
+            # fixed=false: the initialisation determines it (initialization.py).
+            independent.append(k)
+            variables.append(ScalarVariable(vr, var.name, ftype, "calculatedParameter", "fixed", "calculated", None,
+                                            var.unit, var.description))
+        elif info.independent:
             independent.append(k)
             if var.evaluable and not var.is_tunable:
                 # Already folded into the flattened equations: changing it could not act.

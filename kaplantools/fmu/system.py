@@ -36,6 +36,8 @@ class ParameterInfo:
     # Value as an expression of the independent parameter symbols.
     expression: ca.SX
     default: float
+    # fixed=false: an unknown of the initialisation (default = its start value, the Newton guess).
+    free: bool = False
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,10 @@ class EquationSystem:
     u_der_sym: dict[int, ca.SX] = field(default_factory=dict)
     # Event indicators: lhs - rhs of the relations that rumoca marks as roots.
     event_indicators: list[ca.SX] = field(default_factory=list)
+    # Residuals of the initial equations, with their Modelica text; a fixed=false
+    # parameter's binding is one of them.
+    initial_equations: list[ca.SX] = field(default_factory=list)
+    initial_texts: list[str] = field(default_factory=list)
 
     def input_symbols(self) -> list[tuple[str, ca.SX, Variable, int]]:
         """(FMI name, symbol, variable, derivative order) of every FMU input, in order."""
@@ -136,7 +142,23 @@ def build_system(dae: FlatDae) -> EquationSystem:
     indicators = [z for z in (tr.zero_crossing(r) for r in dict.fromkeys(dae.roots)) if z is not None]
     system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start,
                             event_indicators=[ca.SX(z) for z in indicators])
+    add_initial_equations(system, tr)
     return system
+
+
+def add_initial_equations(system: EquationSystem, tr: ExpressionTranslator) -> None:
+    """The ``initial equation`` sections and the bindings of fixed=false parameters."""
+    from .render import render_equation, render_node
+
+    dae = system.dae
+    for node in dae.initial_residuals:
+        system.initial_equations.append(ca.SX(tr.expr(node)))
+        system.initial_texts.append(render_equation(dae, node))
+    for info in system.parameters:
+        var = info.variable
+        if info.free and var.binding is not None:
+            system.initial_equations.append(system.p_sym[var.index] - ca.SX(tr.expr(var.binding)))
+            system.initial_texts.append(f"{var.name} = {render_node(dae, var.binding)}")
 
 
 def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX]) -> list[ParameterInfo]:
@@ -145,10 +167,14 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
     for index in p_sym:
         var = dae.variables[index]
         node = var.binding if var.binding is not None else var.start
+        if var.fixed is False:
+            # Determined at initialisation; the start value is the guess, a binding an initial equation.
+            node = var.start
         raw[index] = ca.SX(tr.expr(node)) if node is not None else ca.SX(0.0)
     all_syms = list(p_sym.values())
     independent = {
-        i for i, e in raw.items() if not any(ca.depends_on(e, s) for s in all_syms)
+        i for i, e in raw.items()
+        if dae.variables[i].fixed is False or not any(ca.depends_on(e, s) for s in all_syms)
     }
     dep_idx = [i for i in p_sym if i not in independent]
     resolved = {i: raw[i] for i in p_sym}
@@ -167,10 +193,29 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
     else:
         raise StructuralError(f"{dae.model}: parameter bindings are cyclic")
     ind_syms = [p_sym[i] for i in p_sym if i in independent]
-    ind_vals = [float(ca.evalf(raw[i])) for i in p_sym if i in independent]
+    ind_vals = _independent_values(raw, [i for i in p_sym if i in independent], p_sym)
     out = []
     for index in p_sym:
         expr = resolved[index] if index not in independent else p_sym[index]
-        default = float(ca.evalf(ca.substitute([resolved[index]], ind_syms, ind_vals)[0])) if ind_syms else float(ca.evalf(resolved[index]))
-        out.append(ParameterInfo(dae.variables[index], index in independent, ca.SX(expr), default))
+        if index in independent:
+            default = ind_vals[[i for i in p_sym if i in independent].index(index)]
+        else:
+            default = float(ca.evalf(ca.substitute([resolved[index]], ind_syms, ind_vals)[0])) if ind_syms else float(ca.evalf(resolved[index]))
+        out.append(ParameterInfo(dae.variables[index], index in independent, ca.SX(expr), default,
+                                 free=dae.variables[index].fixed is False))
     return out
+
+
+def _independent_values(raw: dict[int, ca.SX], independent: list[int], p_sym: dict[int, ca.SX]) -> list[float]:
+    """Values of the independent parameters; a fixed=false one's start (its guess) may name others."""
+    fixed = [i for i in independent if not ca.symvar(raw[i])]
+    values = {i: float(ca.evalf(raw[i])) for i in fixed}
+    syms, vals = [p_sym[i] for i in fixed], [values[i] for i in fixed]
+    for i in independent:
+        if i not in values:
+            e = ca.substitute([raw[i]], syms, vals)[0] if syms else raw[i]
+            rest = ca.symvar(e)
+            # A guess that still names dependent parameters: those count as 0 here.
+            e = ca.substitute([e], rest, [0.0] * len(rest))[0] if rest else e
+            values[i] = float(ca.evalf(e))
+    return [values[i] for i in independent]

@@ -113,20 +113,59 @@ static int call_fn(Instance *c, int (*fn)(const casadi_real **, casadi_real **, 
     return fn(c->arg, c->res, c->iw, c->w, 0);
 }
 
-static fmi2Status update_parameters(Instance *c) {
-    if (!c->params_dirty) return fmi2OK;
+static fmi2Status compute_parameters(Instance *c) {
     double p_ind[N_INDEPENDENT > 0 ? N_INDEPENDENT : 1];
     for (int k = 0; k < N_INDEPENDENT; k++) p_ind[k] = c->v[OFF_PARAM + INDEPENDENT[k]];
     const double *in[1] = {p_ind};
     double *out[1] = {&c->v[OFF_PARAM]};
-    if (call_fn(c, FN_PARAM, in, 1, out, 1)) return fmi2Error;
+    return call_fn(c, FN_PARAM, in, 1, out, 1) ? fmi2Error : fmi2OK;
+}
+
+/* The initialisation problem (initial equations, fixed start values; see
+ * initialization.py), solved by the generated Newton iteration.  It returns
+ * every equation's scaled residual: a start that did not converge is an error
+ * naming the equation with the largest one. */
+static fmi2Status solve_start(Instance *c) {
+    double x0[N_STATES > 0 ? N_STATES : 1], p_free[N_FREE > 0 ? N_FREE : 1], r[N_INIT_EQ > 0 ? N_INIT_EQ : 1];
+    const double *in[3] = {&c->time, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    double *out[3] = {x0, p_free, r};
+    if (call_fn(c, FN_START, in, 3, out, 3)) return fmi2Error;
+    int worst = -1;
+    double largest = 0.0;
+    for (int i = 0; i < N_INIT_EQ; i++) {
+        if (isnan(r[i])) {
+            worst = i;
+            largest = NAN;
+            break;
+        }
+        if (fabs(r[i]) > largest) {
+            largest = fabs(r[i]);
+            worst = i;
+        }
+    }
+    if (worst >= 0 && !(largest <= INIT_TOL)) {
+        char msg[2048];
+        snprintf(msg, sizeof msg,
+                 "the initialization did not converge: largest scaled residual %.3g (tolerance %.1g) in %s",
+                 largest, INIT_TOL, INIT_EQ_TEXT[worst]);
+        log_message(c, fmi2Error, "logStatusError", msg);
+        return fmi2Error;
+    }
+    for (int k = 0; k < N_STATES; k++)
+        if (!c->state_given[k]) c->v[k] = x0[k];
+    if (N_FREE > 0) {
+        /* fixed=false parameters, then the parameters bound to them. */
+        for (int k = 0; k < N_FREE; k++) c->v[OFF_PARAM + FREE_PARAM[k]] = p_free[k];
+        if (compute_parameters(c) != fmi2OK) return fmi2Error;
+    }
+    return fmi2OK;
+}
+
+static fmi2Status update_parameters(Instance *c) {
+    if (!c->params_dirty) return fmi2OK;
+    if (compute_parameters(c) != fmi2OK) return fmi2Error;
     if (c->mode == MODE_INSTANTIATED || c->mode == MODE_INIT) {
-        double x0[N_STATES > 0 ? N_STATES : 1];
-        const double *in2[3] = {&c->time, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
-        double *out2[1] = {x0};
-        if (call_fn(c, FN_START, in2, 3, out2, 1)) return fmi2Error;
-        for (int k = 0; k < N_STATES; k++)
-            if (!c->state_given[k]) c->v[k] = x0[k];
+        if (solve_start(c) != fmi2OK) return fmi2Error;
     }
     c->params_dirty = 0;
     c->values_dirty = 1;
