@@ -115,7 +115,12 @@ def experiment_annotation(name: str, package_dir: Path = LIBRARY_DIR) -> dict[st
 
     Empty when the class has none (annotations are not inherited).
     """
-    text = _strip_comments(find_class(name, package_dir).path.read_text(encoding="utf-8"))
+    return experiment_in_source(find_class(name, package_dir).path.read_text(encoding="utf-8"))
+
+
+def experiment_in_source(source: str) -> dict[str, float]:
+    """The first ``experiment(...)`` annotation in Modelica source text (comments ignored); empty if none."""
+    text = _strip_comments(source)
     match = _EXPERIMENT.search(text)
     if match is None:
         return {}

@@ -3,12 +3,16 @@
 
   scripts/build_fmus.py [--tool auto|omc|rumoca] [--out build/fmus] [MODEL ...]
   scripts/build_fmus.py --write-mos [PATH]
+  scripts/build_fmus.py --file path/to/MyPlant.mo [--path DIR ...] [--out DIR] MyPlant
 
 MODEL is a full name (KaplanHydro.Examples.OpenLoopPlant) or an example's short
 name (OpenLoopPlant).  --tool auto uses omc when it is on PATH, else the
 rumoca + CasADi route.  --write-mos only writes the OpenModelica script that
 exports every example (default scripts/build_fmus.mos, the committed copy; rerun
-it after adding an example) and builds nothing.
+it after adding an example) and builds nothing.  --file builds the named
+models (full names, at least one) of a file outside the library with the
+rumoca route; --path (repeatable) adds library roots, such as a Modelica
+Standard Library installation; the KaplanHydro root is always one.
 """
 from __future__ import annotations
 
@@ -20,6 +24,7 @@ from pathlib import Path
 from kaplantools.fmu.build import TOOLS, build_all, resolve_tool
 from kaplantools.fmu.errors import FmuBuildError
 from kaplantools.fmu.omc import write_mos
+from kaplantools.fmu.user_model import build_user_fmu
 from kaplantools.library import example_models, qualified_name
 from kaplantools.paths import DEFAULT_FMU_DIR, LIBRARY_DIR, REPO_ROOT
 
@@ -33,8 +38,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write-mos", nargs="?", type=Path, const=MOS_PATH, default=None, metavar="PATH",
                         help="write the OpenModelica script of every example to PATH "
                              "(default: scripts/build_fmus.mos) and build nothing")
+    parser.add_argument("--file", type=Path, default=None, metavar="FILE",
+                        help="build MODEL(s) defined in this Modelica file outside the library (rumoca route)")
+    parser.add_argument("--path", type=Path, action="append", default=[], metavar="DIR",
+                        help="with --file: a further library root, e.g. a Modelica Standard Library folder (repeatable)")
     parser.add_argument("models", nargs="*", metavar="MODEL")
     args = parser.parse_args(argv)
+    if args.path and args.file is None:
+        parser.error("--path needs --file")
+    if args.file is not None:
+        return _build_file(parser, args)
     examples = example_models(LIBRARY_DIR)
     if args.write_mos is not None:
         if args.models:
@@ -56,6 +69,23 @@ def main(argv: list[str] | None = None) -> int:
     for path in paths:
         print(path)
     print(f"built {len(paths)} FMU(s) with {tool} in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    return 0
+
+
+def _build_file(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    if not args.models:
+        parser.error("--file needs the name of the model(s) to build")
+    if args.write_mos is not None or args.tool == "omc":
+        parser.error("--file builds with the rumoca route only")
+    t0 = time.perf_counter()
+    try:
+        paths = [build_user_fmu(args.file, model, args.out, args.path) for model in args.models]
+    except FmuBuildError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 1
+    for path in paths:
+        print(path)
+    print(f"built {len(paths)} FMU(s) from {args.file} with rumoca in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 from .dae import FlatDae
 
 _INFIX = {
-    "add": ("+", 1), "subtract": ("-", 1), "multiply": ("*", 2), "divide": ("/", 2), "power": ("^", 3),
-    "greater": (">", 0), "greater_equal": (">=", 0), "less": ("<", 0), "less_equal": ("<=", 0),
-    "equal": ("==", 0), "not_equal": ("<>", 0), "and": (" and ", -1), "or": (" or ", -2),
+    "add": (" + ", 1), "subtract": (" - ", 1), "multiply": ("*", 2), "divide": ("/", 2), "power": ("^", 3),
+    "greater": (" > ", 0), "greater_equal": (" >= ", 0), "less": (" < ", 0), "less_equal": (" <= ", 0),
+    "equal": (" == ", 0), "not_equal": (" <> ", 0), "and": (" and ", -1), "or": (" or ", -2),
 }
 
 
