@@ -4,8 +4,10 @@ Route (``tool="rumoca"``): rumoca 0.10.2 flattens the model (``to_dict("dae")``)
 :mod:`.dae` and :mod:`.system` translate it to CasADi; :mod:`.index_reduction`
 applies Pantelides' algorithm and the dummy-derivative method; :mod:`.blt`
 sorts the index-1 system into blocks and solves them (exact linear solves,
-Newton for non-linear blocks); :mod:`.initialization` computes initial states
-from ``start``/``fixed``; :mod:`.codegen` generates C with CasADi;
+Newton for non-linear blocks); :mod:`.initialization` poses the Modelica
+initialisation problem (``fixed=true`` starts, ``initial equation`` sections,
+``fixed=false`` parameters), checks its counts structurally and solves it by
+Newton in ``fmi2ExitInitializationMode``; :mod:`.codegen` generates C with CasADi;
 :mod:`.layout` and :mod:`.model_description` describe the FMI interface;
 ``wrapper.c`` is the FMI 2.0 C layer; :mod:`.build` compiles and zips.
 One binary serves both interfaces: for Co-Simulation, ``fmi2DoStep``
@@ -17,9 +19,21 @@ hold their values over a communication step.
 With ``tool="omc"`` (or ``"auto"`` when ``omc`` is on PATH) :mod:`.omc` runs
 OpenModelica on a generated ``.mos`` script instead.
 
+:mod:`.user_model` builds models outside the library (``build_fmus.py --file``)
+with further library roots such as the Modelica Standard Library (``--path``).
+
+The start: an over-determined or inconsistent start is an
+:class:`~.initialization.InitializationError` at build time naming the
+conditions and their variables; an under-determined one is completed as
+Modelica 8.6 says (free states start at their ``start`` values) with an
+:class:`~.initialization.UnderdeterminedStartWarning` naming them; a start that
+does not converge (at build time for the defaults, in the FMU for other
+parameters) fails with the equation of the largest scaled residual
+(fmi2Error, :class:`FmuSimulationError` from :func:`simulate_fmu`).
+
 Limits of the rumoca route, each refused with a clear error where it applies:
-no initial equations (use ``start`` + ``fixed=true``), no ``when``/``reinit``,
-``pre`` or clocks, no arrays or user functions.  State selection is static.
+no ``when``/``reinit``, ``pre`` or clocks, no arrays or user functions.  State
+selection is static.
 Relations are evaluated literally; they are reported as event indicators and
 time events so that the integrator restarts at each switch.  Error-level
 asserts are checked at initialisation and after every accepted step; a failure
