@@ -176,22 +176,23 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     ind_syms = ca.vertcat(*[p_syms[k] for k in ind]) if ind else ca.SX(0, 1)
     f_param = ca.Function(f"{name}_param", [ind_syms], [ca.vertcat(*[p.expression for p in system.parameters])
                                                        if system.parameters else ca.SX(0, 1)])
+    # The residual as one SX function, so that its Jacobian (Newton's and the
+    # residual scaling's) is a compact sparse SX expression rather than MX forward AD.
     n_u, n_p = model.u.numel(), model.p.numel()
-    z = ca.MX.sym("z", len(unknown_syms))
-    prm = ca.MX.sym("prm", 1 + n_u + n_p)
-    t_mx, u_mx, p_mx = prm[0], prm[1 : 1 + n_u], prm[1 + n_u :]
-
-    def effective_parameters(zz: ca.MX, pp: ca.MX) -> ca.MX:
-        if not free:
-            return pp
-        p_ind = [pp[k] for k in ind]
+    z_s = ca.SX.sym("z", len(unknown_syms))
+    prm_s = ca.SX.sym("prm", 1 + n_u + n_p)
+    p_s = prm_s[1 + n_u :]
+    if free:
+        p_ind = [p_s[k] for k in ind]
         for j, k in enumerate(free):
-            p_ind[ind.index(k)] = zz[n_nodes + j]
-        return f_param(ca.vertcat(*p_ind))
-
-    g = ca.Function(f"{name}_residual", [z, prm], [f_res(z, t_mx, u_mx, effective_parameters(z, p_mx))])
+            p_ind[ind.index(k)] = z_s[n_nodes + j]
+        p_s = f_param(ca.vertcat(*p_ind))
+    r_s = f_res(z_s, prm_s[0], prm_s[1 : 1 + n_u], p_s)
+    g = ca.Function(f"{name}_residual", [z_s, prm_s], [r_s])
+    g_jac = ca.Function(f"{name}_jacobian", [z_s, prm_s], [ca.jacobian(r_s, z_s), r_s])
     rf = ca.rootfinder(f"{name}_newton", "fast_newton", g,
-                       {"abstol": 1e-13, "abstolStep": 1e-15, "max_iter": NEWTON_ITERATIONS, "error_on_fail": False})
+                       {"abstol": 1e-13, "abstolStep": 1e-15, "max_iter": NEWTON_ITERATIONS, "error_on_fail": False,
+                        "jacobian_function": g_jac})
     t, u, p = model.t, model.u, model.p
     # Newton starts from the start values of the states and, for every other
     # variable, its value in the causal solution at those states (start values
@@ -206,10 +207,8 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     guess = ca.vertcat(x_start, others, *[p[k] for k in free])
     params = ca.vertcat(t, u, p)
     z_sol = rf(guess, params)
-    residual = g(z, params)
-    scale = 1.0 + ca.mtimes(ca.fabs(ca.jacobian(residual, z)), ca.fabs(z))
-    f_scaled = ca.Function(f"{name}_scaled", [z, t, u, p], [residual / scale])
-    scaled = f_scaled(z_sol, t, u, p)
+    jac_sol, r_sol = g_jac(z_sol, params)
+    scaled = r_sol / (1.0 + ca.mtimes(ca.fabs(jac_sol), ca.fabs(z_sol)))
     x0 = z_sol[:nx] if nx else ca.MX(0, 1)
     p_free = z_sol[n_nodes:] if free else ca.MX(0, 1)
     return ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], ["x0", "p_free", "residual"])
@@ -222,7 +221,10 @@ def _system_text(reduced, e: int) -> str:
         from .render import render_equation
 
         return render_equation(dae, dae.residuals[e])
-    return f"{reduced.equations[e]} = 0 (differentiated for index reduction)"
+    text = str(reduced.equations[e])
+    if len(text) > 240:
+        text = text[:240] + "..."
+    return f"{text} = 0 (differentiated for index reduction)"
 
 
 def _start_text(system, index: int) -> str:
