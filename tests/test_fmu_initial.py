@@ -144,3 +144,29 @@ def test_free_parameter_that_nothing_determines_is_a_build_error(tmp_path: Path)
     source = "model P parameter Real k(fixed=false); Real x(start=1, fixed=true); equation der(x) = -k*x; end P;"
     with pytest.raises(InitializationError, match="under-determined.*nothing determines k"):
         _build(source, "P", tmp_path)
+
+
+def test_steady_start_works_in_co_simulation_too(tmp_path: Path) -> None:
+    from fmpy import simulate_fmu as fmpy_simulate
+
+    fmu = _fmu("SteadyTank", tmp_path)
+    res = fmpy_simulate(str(fmu), fmi_type="CoSimulation", stop_time=40.0, output_interval=1.0, output=["h", "y"])
+    # Closed form as above: h = y = (Q1/k)^2 = 4 m until the inflow step at t = 50.
+    assert np.max(np.abs(res["h"] - 4.0)) <= 1e-9 and np.max(np.abs(res["y"] - 4.0)) <= 1e-9
+
+
+def test_steady_start_against_a_fixed_library_start_names_the_library_variable(tmp_path: Path) -> None:
+    # In the thesis plant der(dam.h) = 0 means outflow = inflow (eq 3.1), which fixes the penstock
+    # flow Q = Q_in; Penstock fixes Q = Q_start too, so asking for a steady level on top
+    # over-determines the start (the kind of start OpenHPL's issue #73 reported) even though both
+    # say 200 m3/s, and the error names the two conditions.
+    from kaplantools.paths import LIBRARY_DIR
+
+    source = ("model SteadyPlant extends KaplanHydro.Examples.OpenLoopPlant; "
+              "initial equation der(dam.h) = 0; end SteadyPlant;")
+    compiled = rumoca.Session(roots=[str(LIBRARY_DIR.parent)]).loads(source, model="SteadyPlant")
+    with pytest.raises(InitializationError, match="over-determined") as info:
+        build_fmu_from_dae(FlatDae.from_dict(compiled.to_dict("dae"), "SteadyPlant"), tmp_path)
+    assert "initial equation der(dam.h) = 0" in str(info.value)
+    assert "penstock.Q = penstock.Q_start (fixed start value)" in str(info.value)
+    assert "variables der(dam.h), penstock.Q" in str(info.value)

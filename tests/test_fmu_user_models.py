@@ -71,7 +71,12 @@ def test_a_user_model_with_msl_parts_builds_with_path_and_matches_the_native_sim
     # The damper's relative angle is a state that nothing fixes: it starts at its start value.
     assert "UnderdeterminedStartWarning" in proc.stderr and "friction.phi_rel" in proc.stderr
     fmu = tmp_path / "MslPlant.fmu"
-    by_name = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    md = read_model_description(str(fmu))
+    by_name = {v.name: v for v in md.modelVariables}
+    # The blade servo's angle keeps its own ODE as a state although the MSL damper prefers w_rel:
+    # recovering theta from Q = k(theta)*w instead would be singular at theta = 45 deg.
+    states = {d.variable.derivative.name for d in md.derivatives}
+    assert {"turbine.theta", "penstock.Q", "dam.m", "friction.phi_rel"} == states
     assert by_name["shaft.J"].causality == "parameter" and float(by_name["shaft.J"].start) == 12385.0
     deviation = _deviation(file, "MslPlant", fmu, [MSL, REPO_ROOT], 1000.0, 5.0,
                            ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in", "shaft.w", "friction.tau",
