@@ -21,8 +21,10 @@ The counts are checked structurally at build time with a maximum matching:
   completion is reported as an :class:`UnderdeterminedStartWarning` naming them.
 
 The square system is solved with Newton's method on the exact sparse
-Jacobian (CasADi ``fast_newton``, code-generated, started from the start
-values, derivatives at 0).  The generated function also returns every
+Jacobian (CasADi ``fast_newton``, code-generated), started from the states'
+start values and the causal solution there (start values where that is not
+finite), with each equation divided by the size of its terms at the default
+solution so that the stopping test is relative.  The generated function also returns every
 equation's residual scaled by the size of its terms, so that the FMU can
 refuse a start that did not converge and name the equation with the largest
 residual.
@@ -33,6 +35,7 @@ import warnings
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 from .blt import CausalModel
 from .errors import StructuralError
@@ -42,6 +45,8 @@ from .system import Node, node_name
 # fraction of the sum of its terms' magnitudes (1 + sum |dr/dz_j * z_j|).
 CONVERGENCE_TOLERANCE = 1e-8
 NEWTON_ITERATIONS = 100
+# Newton stops when every row-scaled residual is below this (see _newton_function).
+NEWTON_TOLERANCE = 1e-12
 
 
 class InitializationError(StructuralError):
@@ -188,11 +193,6 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
             p_ind[ind.index(k)] = z_s[n_nodes + j]
         p_s = f_param(ca.vertcat(*p_ind))
     r_s = f_res(z_s, prm_s[0], prm_s[1 : 1 + n_u], p_s)
-    g = ca.Function(f"{name}_residual", [z_s, prm_s], [r_s])
-    g_jac = ca.Function(f"{name}_jacobian", [z_s, prm_s], [ca.jacobian(r_s, z_s), r_s])
-    rf = ca.rootfinder(f"{name}_newton", "fast_newton", g,
-                       {"abstol": 1e-13, "abstolStep": 1e-15, "max_iter": NEWTON_ITERATIONS, "error_on_fail": False,
-                        "jacobian_function": g_jac})
     t, u, p = model.t, model.u, model.p
     # Newton starts from the start values of the states and, for every other
     # variable, its value in the causal solution at those states (start values
@@ -206,12 +206,51 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     others = ca.if_else(ca.fabs(others) < ca.inf, others, starts[nx:]) if n_nodes > nx else others
     guess = ca.vertcat(x_start, others, *[p[k] for k in free])
     params = ca.vertcat(t, u, p)
-    z_sol = rf(guess, params)
-    jac_sol, r_sol = g_jac(z_sol, params)
-    scaled = r_sol / (1.0 + ca.mtimes(ca.fabs(jac_sol), ca.fabs(z_sol)))
+    jac_s = ca.jacobian(r_s, z_s)
+    g_jac_unscaled = ca.Function(f"{name}_unscaled_jacobian", [z_s, prm_s], [jac_s])
+
+    def solve(row_scale: ca.DM) -> tuple[ca.MX, ca.MX]:
+        """Newton on the equations divided by ``row_scale``; the solution and the scaled residuals."""
+        inv = ca.DM(1.0 / np.asarray(row_scale).ravel()) if r_s.numel() else ca.DM(0, 1)
+        g = ca.Function(f"{name}_residual", [z_s, prm_s], [r_s * inv])
+        g_jac = ca.Function(f"{name}_jacobian", [z_s, prm_s], [ca.mtimes(ca.diag(inv), jac_s), r_s * inv])
+        rf = ca.rootfinder(f"{name}_newton", "fast_newton", g,
+                           {"abstol": NEWTON_TOLERANCE, "abstolStep": 1e-15, "max_iter": NEWTON_ITERATIONS,
+                            "error_on_fail": False, "jacobian_function": g_jac})
+        z_sol = rf(guess, params)
+        jac_sol, r_sol = g_jac(z_sol, params)
+        # r_i / (1 + sum_j |dr_i/dz_j * z_j|) of the unscaled equations.
+        return z_sol, r_sol / (inv + ca.mtimes(ca.fabs(jac_sol), ca.fabs(z_sol)))
+
+    # Rows scaled by the size of their terms at the default solution: Newton's
+    # absolute tolerance then acts relatively, so it stops after a few iterations
+    # instead of running into round-off on equations of pressures (~1e5 Pa).
+    z_sol, _ = solve(ca.DM.ones(r_s.numel()))
+    f_default = ca.Function(f"{name}_default", [t, u, p], [z_sol, g_jac_unscaled(z_sol, params)])
+    z0, jac0 = f_default(0.0, _default_inputs(system), [info.default for info in system.parameters])
+    row_scale = 1.0 + np.abs(np.asarray(ca.DM(jac0))) @ np.abs(np.asarray(ca.DM(z0)).ravel())
+    row_scale = np.where(np.isfinite(row_scale), row_scale, 1.0)
+    z_sol, scaled = solve(ca.DM(row_scale))
     x0 = z_sol[:nx] if nx else ca.MX(0, 1)
     p_free = z_sol[n_nodes:] if free else ca.MX(0, 1)
     return ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], ["x0", "p_free", "residual"])
+
+
+def _default_inputs(system) -> list[float]:
+    """Inputs at their start values (derivative inputs 0) at the default parameters."""
+    p_syms = list(system.p_sym.values())
+    values = [p.default for p in system.parameters]
+    out = []
+    for _, _, var, order in system.input_symbols():
+        if order:
+            out.append(0.0)
+            continue
+        e = system.start[var.index]
+        e = ca.substitute([e], p_syms, values)[0] if p_syms else e
+        rest = ca.symvar(e)
+        e = ca.substitute([e], rest, [0.0] * len(rest))[0] if rest else e
+        out.append(float(ca.evalf(e)))
+    return out
 
 
 def _system_text(reduced, e: int) -> str:
