@@ -170,3 +170,13 @@ def test_steady_start_against_a_fixed_library_start_names_the_library_variable(t
     assert "initial equation der(dam.h) = 0" in str(info.value)
     assert "penstock.Q = penstock.Q_start (fixed start value)" in str(info.value)
     assert "variables der(dam.h), penstock.Q" in str(info.value)
+
+
+def test_numerically_inconsistent_start_is_a_build_error_naming_an_equation(tmp_path: Path) -> None:
+    # Structurally square (two conditions for two states) but x + y = 1 and 2*x + 2*y = 3 contradict.
+    source = ("model Clash Real x(start=1); Real y(start=1); initial equation x + y = 1; 2*x + 2*y = 3;"
+              " equation der(x) = -x; der(y) = -y; end Clash;")
+    with pytest.raises(InitializationError, match="does not converge.*singular") as info:
+        _build(source, "Clash", tmp_path)
+    assert "initial equation x + y = 1" in str(info.value) and "initial equation 2*x + 2*y = 3" in str(info.value)
+    assert list(tmp_path.iterdir()) == []

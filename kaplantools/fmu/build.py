@@ -120,6 +120,13 @@ def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[
     x0 = [float(v) for v in np.array(x0_dm).ravel()]
     r = np.abs(np.array(residual).ravel())
     if r.size and not np.all(r <= CONVERGENCE_TOLERANCE):
+        dependent = problem.singular_equations(0.0, u0, p0)
+        if dependent:
+            raise InitializationError(
+                f"{system.dae.model}: the initialization does not converge at the default parameters: its "
+                "equations are singular at the start values (inconsistent or redundant); dependent: "
+                + "; ".join(dependent)
+            )
         worst = int(np.argmax(np.where(np.isnan(r), np.inf, r)))
         raise InitializationError(
             f"{system.dae.model}: the initialization does not converge at the default parameters: largest "

@@ -64,6 +64,23 @@ class InitialProblem:
     equation_texts: list[str]
     free_parameters: list[int]  # positions in system.parameters
     completed: list[str]  # states that had to start at their start values
+    # (t, u, p) -> Jacobian of the equations at Newton's start point, for diagnosing a singular start.
+    jacobian_at_guess: ca.Function | None = None
+
+    def singular_equations(self, t: float, u: list[float], p: list[float], limit: int = 6) -> list[str]:
+        """The equations that are numerically dependent at Newton's start point (empty if none)."""
+        if self.jacobian_at_guess is None:
+            return []
+        jac = np.asarray(ca.DM(self.jacobian_at_guess(t, u, p)))
+        if jac.size == 0 or not np.all(np.isfinite(jac)):
+            return []
+        left, sv, _ = np.linalg.svd(jac)
+        if sv[-1] > 1e-12 * max(sv[0], 1.0):
+            return []
+        # A combination of rows that vanishes: the equations that contradict or repeat each other.
+        weights = np.abs(left[:, -1])
+        order = [i for i in np.argsort(-weights) if weights[i] > 1e-6][:limit]
+        return [self.equation_texts[i] for i in order]
 
 
 def _match(incidence: list[list[int]], n_unknowns: int) -> dict[int, int]:
@@ -143,8 +160,9 @@ def initial_problem(model: CausalModel, name: str, warn: bool = True) -> Initial
                 UnderdeterminedStartWarning,
                 stacklevel=3,
             )
-    function = _newton_function(model, name, nodes, free, unknown_syms, equations)
-    return InitialProblem(function=function, equation_texts=texts, free_parameters=free, completed=completed)
+    function, jacobian_at_guess = _newton_function(model, name, nodes, free, unknown_syms, equations)
+    return InitialProblem(function=function, equation_texts=texts, free_parameters=free, completed=completed,
+                          jacobian_at_guess=jacobian_at_guess)
 
 
 def initial_state_function(model: CausalModel, name: str) -> ca.Function:
@@ -155,7 +173,7 @@ def initial_state_function(model: CausalModel, name: str) -> ca.Function:
 
 
 def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: list[int],
-                     unknown_syms: list[ca.SX], equations: list[ca.SX]) -> ca.Function:
+                     unknown_syms: list[ca.SX], equations: list[ca.SX]) -> tuple[ca.Function, ca.Function]:
     system = model.reduced.system
     inputs = system.input_symbols()
     u_syms = [s for _, s, _, _ in inputs]
@@ -228,12 +246,15 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     z_sol, _ = solve(ca.DM.ones(r_s.numel()))
     f_default = ca.Function(f"{name}_default", [t, u, p], [z_sol, g_jac_unscaled(z_sol, params)])
     z0, jac0 = f_default(0.0, _default_inputs(system), [info.default for info in system.parameters])
-    row_scale = 1.0 + np.abs(np.asarray(ca.DM(jac0))) @ np.abs(np.asarray(ca.DM(z0)).ravel())
+    with np.errstate(invalid="ignore", over="ignore"):
+        row_scale = 1.0 + np.abs(np.asarray(ca.DM(jac0))) @ np.abs(np.asarray(ca.DM(z0)).ravel())
     row_scale = np.where(np.isfinite(row_scale), row_scale, 1.0)
     z_sol, scaled = solve(ca.DM(row_scale))
     x0 = z_sol[:nx] if nx else ca.MX(0, 1)
     p_free = z_sol[n_nodes:] if free else ca.MX(0, 1)
-    return ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], ["x0", "p_free", "residual"])
+    jacobian_at_guess = ca.Function(f"{name}_jacobian_at_guess", [t, u, p], [g_jac_unscaled(guess, params)])
+    return (ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], ["x0", "p_free", "residual"]),
+            jacobian_at_guess)
 
 
 def _default_inputs(system) -> list[float]:
