@@ -180,3 +180,12 @@ def test_numerically_inconsistent_start_is_a_build_error_naming_an_equation(tmp_
         _build(source, "Clash", tmp_path)
     assert "initial equation x + y = 1" in str(info.value) and "initial equation 2*x + 2*y = 3" in str(info.value)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_binding_of_a_fixed_false_parameter_acts_as_an_initial_equation(tmp_path: Path) -> None:
+    # k(fixed=false) = 2*a: k = 6, and der(x) = -k*x from x(0) = 1 gives x(1) = exp(-6).
+    source = ("model Bound parameter Real a = 3; parameter Real k(fixed=false) = 2*a;"
+              " Real x(start=1, fixed=true); equation der(x) = -k*x; end Bound;")
+    res = simulate_fmu(_build(source, "Bound", tmp_path), 1.0, output_interval=0.5, outputs=["x", "k"], rtol=RTOL)
+    assert res["k"][0] == pytest.approx(6.0, rel=1e-12)
+    assert res["x"][-1] == pytest.approx(np.exp(-6.0), rel=1e-6)

@@ -192,13 +192,15 @@ def _parameters(dae: FlatDae, tr: ExpressionTranslator, p_sym: dict[int, ca.SX])
             resolved[i] = new[k]
     else:
         raise StructuralError(f"{dae.model}: parameter bindings are cyclic")
-    ind_syms = [p_sym[i] for i in p_sym if i in independent]
-    ind_vals = _independent_values(raw, [i for i in p_sym if i in independent], p_sym)
+    ind_idx = [i for i in p_sym if i in independent]
+    ind_syms = [p_sym[i] for i in ind_idx]
+    ind_vals = _independent_values(raw, ind_idx, p_sym)
+    ind_value = dict(zip(ind_idx, ind_vals))
     out = []
     for index in p_sym:
         expr = resolved[index] if index not in independent else p_sym[index]
         if index in independent:
-            default = ind_vals[[i for i in p_sym if i in independent].index(index)]
+            default = ind_value[index]
         else:
             default = float(ca.evalf(ca.substitute([resolved[index]], ind_syms, ind_vals)[0])) if ind_syms else float(ca.evalf(resolved[index]))
         out.append(ParameterInfo(dae.variables[index], index in independent, ca.SX(expr), default,
