@@ -158,6 +158,8 @@ class FlatDae:
     structured: list[tuple[int, str, list[int], Any]] = field(default_factory=list)
     functions: list[Any] = field(default_factory=list)
     sources: SourceMap = field(default_factory=SourceMap)
+    # Residual nodes of the ``initial equation`` sections (lhs - rhs).
+    initial_residuals: list[int] = field(default_factory=list)
 
     @classmethod
     def from_dict(cls, export: Mapping[str, Any], model: str) -> "FlatDae":
@@ -215,6 +217,11 @@ class FlatDae:
                 structured.append((body["domain"], body["scalar_view"], list(body["bodies"]), body.get("provenance")))
             else:
                 raise UnsupportedModelError(f"{model}: equation operation {sorted(op)} is not supported")
+        initial_residuals = []
+        for op in storage.get("initialization_equation_operations", []):
+            if "residual" not in op:
+                raise UnsupportedModelError(f"{model}: initial equation operation {sorted(op)} is not supported")
+            initial_residuals.append(op["residual"]["residual"])
         asserts = []
         for action in storage.get("event_actions", []):
             kind = action["kind"]
@@ -242,6 +249,7 @@ class FlatDae:
             structured=structured,
             functions=list(storage.get("functions", [])),
             sources=SourceMap.from_export(export),
+            initial_residuals=initial_residuals,
         )
         dae.operand_offsets = _operand_offsets(dae.nodes)
         dae.subscript_offsets = _subscript_offsets(dae.nodes)
@@ -274,12 +282,13 @@ class FlatDae:
         return self.variables[coordinate]
 
 
-def load_dae(library: Path, model: str) -> FlatDae:
-    """Flatten ``model`` from the package file ``library`` with rumoca."""
+def load_dae(library: Path, model: str, roots: Sequence[Path] = ()) -> FlatDae:
+    """Flatten ``model`` from the file ``library`` with rumoca; ``roots``: folders holding other libraries."""
     import rumoca
 
     try:
-        compiled = rumoca.Session().load(str(library), model=model)
+        session = rumoca.Session(roots=[str(r) for r in roots]) if roots else rumoca.Session()
+        compiled = session.load(str(library), model=model)
         export = compiled.to_dict("dae")
     except BaseException as error:  # rumoca's internal panics derive from BaseException
         _raise_on_panic(error, model)
@@ -315,11 +324,6 @@ def _raise_on_panic(error: BaseException, model: str) -> None:
 
 
 def _refuse_unsupported(storage: Mapping[str, Any], model: str) -> None:
-    if storage.get("initialization_equation_operations"):
-        raise UnsupportedModelError(
-            f"{model}: initial equations are not supported by the FMU route; "
-            "give the states start values with fixed=true instead"
-        )
     for key, what in [
         ("discrete_real_equations", "when-equations"),
         ("model_event_transactions", "when-equations/reinit"),
