@@ -134,7 +134,7 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
 
     t = ca.MX.sym("t")
     x = ca.MX.sym("x", len(reduced.states))
-    inputs = system.input_symbols()
+    inputs = system.known_symbols()
     u = ca.MX.sym("u", len(inputs))
     p = ca.MX.sym("p", len(system.p_sym))
     known: dict[str, ca.MX] = {system.time.name(): t}
@@ -198,7 +198,7 @@ def check_solution(model: CausalModel, t: float, x: list[float], u: list[float],
     node_vals = [float(v) for v in ca.DM(f_vals(t, x, u, p)).full().ravel()]
     named = {system.node_sym[n].name(): v for n, v in zip(nodes, node_vals)}
     named[system.time.name()] = t
-    for k, (_, sym, _, _) in enumerate(system.input_symbols()):
+    for k, (_, sym, _, _) in enumerate(system.known_symbols()):
         named[sym.name()] = u[k]
     for k, i in enumerate(system.p_sym):
         named[system.p_sym[i].name()] = p[k]

@@ -25,6 +25,7 @@ import numpy as np
 from .blt import CausalModel, causalize, check_solution
 from .codegen import write_sources
 from .dae import FlatDae, load_dae
+from .discrete import discrete_start_values
 from .errors import FmuBuildError
 from ..library import example_models, experiment_annotation, short_name
 from .index_reduction import ReducedSystem, reduce_index
@@ -113,7 +114,8 @@ def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[
     """Initial states, inputs and parameters at the defaults (start values, bindings)."""
     system = causal.reduced.system
     layout0 = make_layout(causal, system.dae.model)
-    u0 = [float(v.start or 0.0) for v in layout0.variables if v.causality == "input"]
+    # The u vector: FMU inputs, then the discrete variables (start values).
+    u0 = [float(v.start or 0.0) for v in layout0.variables if v.causality == "input"] + discrete_start_values(system)
     p0 = [p.default for p in system.parameters]
     f = initial_state_function(causal, "x0_default")
     x0 = [float(v) for v in np.array(f(0.0, u0, p0)).ravel()]

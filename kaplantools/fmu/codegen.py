@@ -7,6 +7,10 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
 * ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
+* ``<id>_update(t, x, u, p_all, pre_d, pre_c, ticks, init) -> (d, x_new, c)`` -- one event
+  iteration of the discrete equations (:mod:`.discrete`)
+
+``u`` is the FMU inputs followed by the discrete variables.
 """
 from __future__ import annotations
 
@@ -17,6 +21,7 @@ from pathlib import Path
 import casadi as ca
 
 from .blt import CausalModel
+from .discrete import discrete_start_values, discrete_update_function
 from .initialization import initial_state_function
 from .layout import FmuLayout
 
@@ -54,8 +59,9 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     events = model.substitute_mx(system.event_indicators)
     f_events = ca.Function(f"{prefix}_events", ins, [ca.vertcat(*events) if events else ca.MX(0, 1)],
                            ["t", "x", "u", "p"], ["z"])
+    f_update = discrete_update_function(model, f"{prefix}_update")
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
-    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events)]
+    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_update)]
 
 
 def _dense(f: ca.Function) -> ca.Function:
@@ -96,6 +102,8 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
             defaults[var.vr] = var.start
     for k, info in enumerate(system.parameters):
         defaults[layout.off_param + k] = info.default
+    for k, value in enumerate(discrete_start_values(system)):
+        defaults[layout.off_discrete + k] = value
 
     parts: list[str] = []
     starts = [0]
@@ -147,6 +155,13 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define FN_ASSERT {identifier}_assert",
         f"#define FN_EVENTS {identifier}_events",
         f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
+        f"#define FN_UPDATE {identifier}_update",
+        f"#define N_DISCRETE {layout.n_discrete}",
+        f"#define OFF_DISCRETE {layout.off_discrete}",
+        f"#define N_CONDITIONS {len(system.dae.conditions)}",
+        f"#define N_CLOCKS {len(system.discrete.clocks)}",
+        _c_array("double", "CLOCK_START", [repr(float(c.start)) for c in system.discrete.clocks]),
+        _c_array("double", "CLOCK_INTERVAL", [repr(float(c.interval)) for c in system.discrete.clocks]),
         "typedef enum { PART_TEXT, PART_REAL, PART_INTEGER, PART_BOOLEAN } PartKind;",
         "typedef struct { PartKind kind; const char *text; int value_index; int digits; int min_length; int left_justified; } MessagePart;",
         _c_array("int", "INDEPENDENT", [str(k) for k in layout.independent]),

@@ -13,6 +13,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import casadi as ca
 
+from .discrete import DiscreteSpec, parse_discrete
 from .errors import FmuBuildError, UnsupportedModelError
 
 Symbolic = Any  # casadi.SX or casadi.MX
@@ -141,6 +142,8 @@ class FlatDae:
     roots: list[int] = field(default_factory=list)
     # Instants at which a relation of time alone switches (e.g. time < startTime).
     time_events: list[float] = field(default_factory=list)
+    # when/elsewhen assignments, reinit, sample clocks (see discrete.py).
+    discrete: DiscreteSpec = field(default_factory=DiscreteSpec)
 
     @classmethod
     def from_dict(cls, export: Mapping[str, Any], model: str) -> "FlatDae":
@@ -189,8 +192,7 @@ class FlatDae:
                 # AssertionLevel.warning: rumoca keeps the condition itself (not a guard).
                 spec = kind["warning"]
                 asserts.append(AssertSpec(guard=None, message=spec["message"], level="warning", condition=spec["condition"]))
-            else:
-                raise UnsupportedModelError(f"{model}: event action {kind!r} (when/reinit) is not supported")
+            # Other actions (reinit, ...) are read, or refused, by parse_discrete below.
         dae = cls(
             model=model,
             variables=variables,
@@ -202,6 +204,7 @@ class FlatDae:
             asserts=asserts,
         )
         dae.operand_offsets = _operand_offsets(dae.nodes)
+        dae.discrete = parse_discrete(export, model, variables, dae.nodes)
         dae.roots = [r["root"]["relation"] for r in storage.get("roots", []) if "root" in r]
         for event in storage.get("time_events", []):
             if "instant" not in event:
@@ -244,10 +247,8 @@ def _refuse_unsupported(storage: Mapping[str, Any], model: str) -> None:
             "give the states start values with fixed=true instead"
         )
     for key, what in [
-        ("discrete_real_equations", "when-equations"),
         ("model_event_transactions", "when-equations/reinit"),
         ("previous_values", "pre()"),
-        ("clocks", "clocked equations"),
         ("delays", "delay()"),
         ("functions", "user-defined functions"),
     ]:

@@ -44,6 +44,12 @@ class FmuLayout:
     # Positions (within the state section) fed by start-value expressions.
     other_nodes: list[Node] = field(default_factory=list)
     n_event_indicators: int = 0
+    # Discrete variables: the last n_discrete entries of the input section (the u vector).
+    n_discrete: int = 0
+
+    @property
+    def off_discrete(self) -> int:
+        return self.off_input + self.n_inputs - self.n_discrete
 
     @property
     def off_der(self) -> int:
@@ -118,6 +124,19 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
                                         "continuous" if var.value_type == "real" else "discrete", None,
                                         start, unit, desc))
         vr += 1
+    held = system.discrete.held if system.discrete is not None else set()
+    for index in system.d_sym:
+        var = dae.variables[index]
+        ftype = _FMI_TYPE.get(var.value_type, "Real")
+        causality = "output" if var.role == "output" or (var.declared_causality == "output" and "." not in var.name) else "local"
+        # A variable assigned only in when-branches starts at its start value; the others are computed.
+        if index in held:
+            variables.append(ScalarVariable(vr, var.name, ftype, causality, "discrete", "exact",
+                                            evaluate(system.start[index]), var.unit, var.description))
+        else:
+            variables.append(ScalarVariable(vr, var.name, ftype, causality, "discrete", "calculated", None,
+                                            var.unit, var.description))
+        vr += 1
     independent: list[int] = []
     for k, info in enumerate(system.parameters):
         var = info.variable
@@ -147,12 +166,13 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
         model_name=model_name,
         variables=variables,
         n_states=nx,
-        n_inputs=len(system.input_symbols()),
+        n_inputs=len(system.known_symbols()),
         n_parameters=len(system.parameters),
         n_other=len(others),
         independent=independent,
         other_nodes=others,
         n_event_indicators=len(system.event_indicators),
+        n_discrete=len(system.d_sym),
     )
 
 

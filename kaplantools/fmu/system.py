@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 
 from .dae import ExpressionTranslator, FlatDae, MessagePart, NumberPart, Variable
+from .discrete import DISCRETE_ROLES, PRE_ROLES, DiscreteSystem, translate_discrete
 from .errors import StructuralError, UnsupportedModelError
 
 Node = tuple[int, int]
@@ -63,6 +64,14 @@ class EquationSystem:
     u_der_sym: dict[int, ca.SX] = field(default_factory=dict)
     # Event indicators: lhs - rhs of the relations that rumoca marks as roots.
     event_indicators: list[ca.SX] = field(default_factory=list)
+    # Discrete variables (piecewise constant, changed at events only) and their update.
+    d_sym: dict[int, ca.SX] = field(default_factory=dict)
+    discrete: DiscreteSystem | None = None
+
+    def known_symbols(self) -> list[tuple[str, ca.SX, Variable, int]]:
+        """The FMU inputs, then the discrete variables: the ``u`` vector of the generated functions."""
+        return self.input_symbols() + [(self.dae.variables[i].name, s, self.dae.variables[i], 0)
+                                       for i, s in self.d_sym.items()]
 
     def input_symbols(self) -> list[tuple[str, ca.SX, Variable, int]]:
         """(FMI name, symbol, variable, derivative order) of every FMU input, in order."""
@@ -89,8 +98,12 @@ def build_system(dae: FlatDae) -> EquationSystem:
     p_sym: dict[int, ca.SX] = {}
     u_sym: dict[int, ca.SX] = {}
     node_sym: dict[Node, ca.SX] = {}
+    d_sym: dict[int, ca.SX] = {}
+    pre_sym: dict[tuple[str, int], ca.SX] = {}
     for var in dae.variables:
-        if var.role in PARAMETER_ROLES:
+        if var.role in DISCRETE_ROLES:
+            d_sym[var.index] = ca.SX.sym(var.name)
+        elif var.role in PARAMETER_ROLES:
             p_sym[var.index] = ca.SX.sym(var.name)
         elif var.role == "input":
             u_sym[var.index] = ca.SX.sym(var.name)
@@ -115,11 +128,17 @@ def build_system(dae: FlatDae) -> EquationSystem:
             return node_sym[(index, 1)]
         if role in ("state", *ALGEBRAIC_ROLES):
             return node_sym[(index, 0)]
+        if role in DISCRETE_ROLES:
+            return d_sym[index]
+        if role in PRE_ROLES:
+            return pre_sym.setdefault((role, index), ca.SX.sym(f"pre({dae.variables[index].name})"))
         raise UnsupportedModelError(f"{dae.model}: reference to a {role!r} variable is not supported")
 
     tr = ExpressionTranslator(dae, lookup, time)
     parameters = _parameters(dae, tr, p_sym)
     equations = [ca.SX(tr.expr(r)) for r in dae.residuals]
+    if pre_sym:
+        raise UnsupportedModelError(f"{dae.model}: pre() outside a when-clause is not supported")
     asserts = []
     for spec in dae.asserts:
         parts = tr.message_parts(spec.message)
@@ -133,9 +152,13 @@ def build_system(dae: FlatDae) -> EquationSystem:
     for index in [i for (i, order) in node_sym if order == 0] + list(u_sym):
         var = dae.variables[index]
         start[index] = ca.SX(tr.expr(var.start)) if var.start is not None else ca.SX(0.0)
+    for index in d_sym:
+        var = dae.variables[index]
+        start[index] = ca.SX(tr.expr(var.start)) if var.start is not None else ca.SX(0.0)
     indicators = [z for z in (tr.zero_crossing(r) for r in dict.fromkeys(dae.roots)) if z is not None]
     system = EquationSystem(dae, time, parameters, p_sym, u_sym, node_sym, equations, asserts, start,
-                            event_indicators=[ca.SX(z) for z in indicators])
+                            event_indicators=[ca.SX(z) for z in indicators], d_sym=d_sym,
+                            discrete=translate_discrete(dae, dae.discrete, tr.expr, d_sym, pre_sym))
     return system
 
 

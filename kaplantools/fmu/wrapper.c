@@ -19,6 +19,13 @@
 #define DEFAULT_TOLERANCE 1e-6
 #endif
 
+#define ND1 (N_DISCRETE > 0 ? N_DISCRETE : 1)
+#define NC1 (N_CONDITIONS > 0 ? N_CONDITIONS : 1)
+#define NCLK1 (N_CLOCKS > 0 ? N_CLOCKS : 1)
+#define NX1 (N_STATES > 0 ? N_STATES : 1)
+/* Event iterations (pre := current) allowed at one instant before giving up. */
+#define MAX_EVENT_ITERATIONS 1000
+
 #if defined(_WIN32)
 #define FMI2_EXPORT __declspec(dllexport)
 #else
@@ -91,6 +98,15 @@ typedef struct {
     double rtol;      /* relative tolerance of the internal integrator */
     double h_next;    /* proposed internal step size, 0: choose one */
     double scratch_other[N_OTHER > 0 ? N_OTHER : 1];
+    /* Discrete behaviour (see discrete.py): pre() of the discrete variables and of the
+     * when-conditions, sample clocks, initial(). */
+    double pre_d[ND1];
+    double cond_pre[NC1];
+    double ticks[NCLK1];
+    long tick_index[NCLK1];
+    double init_flag;
+    int instant_open;
+    int instant_states_changed;
 } Instance;
 
 static void log_message(Instance *c, fmi2Status status, const char *category, const char *text) {
@@ -205,6 +221,147 @@ static fmi2Status check_asserts(Instance *c) {
     return status;
 }
 
+/* ------------------------------------------------------------ discrete behaviour
+ *
+ * An event instant runs event iterations until no discrete variable changes.
+ * One iteration: pre_d := d; evaluate FN_UPDATE with pre_d fixed until d
+ * settles (a discrete value may read another one computed in the same
+ * iteration, e.g. edge(up)); then apply the reinit() values to the states and
+ * store the condition values as pre() of the when-conditions.  A when fires
+ * when its condition is true and its pre() is false.  Sample clocks tick at
+ * start + k * interval; initial() is true during initialisation only.
+ */
+
+static int call_update(Instance *c, double *d_new, double *x_new, double *c_now) {
+    const double *in[8] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM],
+                           c->pre_d, c->cond_pre, c->ticks, &c->init_flag};
+    double *out[3] = {d_new, x_new, c_now};
+    return call_fn(c, FN_UPDATE, in, 8, out, 3);
+}
+
+static double tick_time(int s, long k) { return CLOCK_START[s] + (double)k * CLOCK_INTERVAL[s]; }
+static double tick_tol(double t) { return 1e-10 * fmax(1.0, fabs(t)); }
+
+/* -1: failure, 0: nothing changed (the instant is settled), 1: discrete values or states changed. */
+static int discrete_iteration(Instance *c) {
+    double d_new[ND1], x_new[NX1], c_now[NC1];
+    double *d = &c->v[OFF_DISCRETE];
+    if (update_parameters(c) != fmi2OK) return -1;
+    for (int k = 0; k < N_DISCRETE; k++) c->pre_d[k] = d[k];
+    int settled = 0;
+    for (int pass = 0; pass <= N_DISCRETE + 1 && !settled; pass++) {
+        if (call_update(c, d_new, x_new, c_now)) return -1;
+        settled = 1;
+        for (int k = 0; k < N_DISCRETE; k++) {
+            if (d_new[k] != d[k]) settled = 0;
+            d[k] = d_new[k];
+        }
+    }
+    if (!settled) {
+        log_message(c, fmi2Error, "logStatusError", "the discrete equations do not settle within one event iteration");
+        return -1;
+    }
+    int changed = 0;
+    for (int k = 0; k < N_DISCRETE; k++) {
+        if (!isfinite(d[k])) {
+            log_message(c, fmi2Error, "logStatusError", "a discrete variable is not finite after an event");
+            return -1;
+        }
+        if (d[k] != c->pre_d[k]) changed = 1;
+    }
+    for (int i = 0; i < N_STATES; i++) {
+        if (x_new[i] != c->v[i]) {
+            if (!isfinite(x_new[i])) {
+                log_message(c, fmi2Error, "logStatusError", "reinit() gives a state a value that is not finite");
+                return -1;
+            }
+            c->v[i] = x_new[i];
+            changed = 1;
+            c->instant_states_changed = 1;
+        }
+    }
+    for (int k = 0; k < N_CONDITIONS; k++) c->cond_pre[k] = c_now[k];
+    c->values_dirty = 1;
+    return changed;
+}
+
+static void open_instant(Instance *c) {
+    for (int s = 0; s < N_CLOCKS; s++) {
+        /* Ticks that an importer stepped over without an event are gone. */
+        while (tick_time(s, c->tick_index[s]) < c->time - tick_tol(c->time)) c->tick_index[s]++;
+        c->ticks[s] = fabs(tick_time(s, c->tick_index[s]) - c->time) <= tick_tol(c->time) ? 1.0 : 0.0;
+    }
+    c->instant_open = 1;
+    c->instant_states_changed = 0;
+}
+
+/* After the instant sample() and initial() are false again: their pre() values follow. */
+static int close_instant(Instance *c) {
+    double d_new[ND1], x_new[NX1], c_now[NC1];
+    for (int s = 0; s < N_CLOCKS; s++) {
+        if (c->ticks[s] != 0.0) c->tick_index[s]++;
+        c->ticks[s] = 0.0;
+    }
+    c->init_flag = 0.0;
+    c->instant_open = 0;
+    if (N_CONDITIONS == 0) return 0;
+    if (call_update(c, d_new, x_new, c_now)) return -1;
+    for (int k = 0; k < N_CONDITIONS; k++) c->cond_pre[k] = c_now[k];
+    return 0;
+}
+
+/* The first sample tick strictly after t, or INFINITY. */
+static double next_tick(Instance *c, double t) {
+    double next = INFINITY;
+    for (int s = 0; s < N_CLOCKS; s++) {
+        long k = c->tick_index[s];
+        while (tick_time(s, k) <= t + tick_tol(t)) k++;
+        next = fmin(next, tick_time(s, k));
+    }
+    return next;
+}
+
+static int is_tick(Instance *c, double t) {
+    for (int s = 0; s < N_CLOCKS; s++)
+        if (fabs(tick_time(s, c->tick_index[s]) - t) <= tick_tol(t)) return 1;
+    return 0;
+}
+
+/* Initialisation: pre() of every discrete variable is its start value, conditions that
+ * hold from the start do not fire, when initial() does. */
+static int init_discrete(Instance *c) {
+    double d_new[ND1], x_new[NX1], c_now[NC1];
+    for (int k = 0; k < N_DISCRETE; k++) c->pre_d[k] = c->v[OFF_DISCRETE + k];
+    for (int s = 0; s < N_CLOCKS; s++) {
+        double k = ceil((c->time - CLOCK_START[s]) / CLOCK_INTERVAL[s] - 1e-9);
+        c->tick_index[s] = k > 0.0 ? (long)k : 0;
+        c->ticks[s] = 0.0;
+    }
+    c->init_flag = 0.0;
+    if (call_update(c, d_new, x_new, c_now)) return -1;
+    for (int k = 0; k < N_CONDITIONS; k++) c->cond_pre[k] = c_now[k];
+    c->init_flag = 1.0;
+    c->instant_open = 1;
+    c->instant_states_changed = 0;
+    if (discrete_iteration(c) < 0) return -1;
+    return close_instant(c);
+}
+
+/* A whole event instant (Co-Simulation): iterate until the discrete variables settle. */
+static int event_instant(Instance *c) {
+    open_instant(c);
+    for (int it = 0;; it++) {
+        if (it >= MAX_EVENT_ITERATIONS) {
+            log_message(c, fmi2Error, "logStatusError", "the event iteration does not converge");
+            return -1;
+        }
+        int r = discrete_iteration(c);
+        if (r < 0) return -1;
+        if (r == 0) break;
+    }
+    return close_instant(c);
+}
+
 /* ---------------------------------------------------------------- common API */
 
 FMI2_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
@@ -285,7 +442,17 @@ FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
     Instance *c = (Instance *)comp;
     c->params_dirty = 1;
     if (update_values(c) != fmi2OK) return fmi2Error;
+    if (init_discrete(c) != 0) {
+        c->mode = MODE_ERROR;
+        return fmi2Error;
+    }
     c->mode = MODE_EVENT;
+    /* Co-Simulation runs the event iteration at the start time itself (Model Exchange:
+     * the importer calls fmi2NewDiscreteStates). */
+    if (c->type == fmi2CoSimulation && event_instant(c) != 0) {
+        c->mode = MODE_ERROR;
+        return fmi2Error;
+    }
     return check_asserts(c);
 }
 
@@ -299,6 +466,13 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
     for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
     for (int a = 0; a < N_ASSERTS; a++) c->warned[a] = 0;
+    for (int s = 0; s < N_CLOCKS; s++) {
+        c->ticks[s] = 0.0;
+        c->tick_index[s] = 0;
+    }
+    c->init_flag = 0.0;
+    c->instant_open = 0;
+    c->instant_states_changed = 0;
     c->time = 0.0;
     c->h_next = 0.0;
     c->rtol = DEFAULT_TOLERANCE;
@@ -455,6 +629,14 @@ FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *
     info->valuesOfContinuousStatesChanged = fmi2False;
     info->nextEventTimeDefined = fmi2False;
     info->nextEventTime = 0.0;
+    if (!c->instant_open) open_instant(c);
+    int r = discrete_iteration(c);
+    if (r < 0 || (r == 0 && close_instant(c) != 0)) {
+        c->mode = MODE_ERROR;
+        return fmi2Error;
+    }
+    info->newDiscreteStatesNeeded = r > 0 ? fmi2True : fmi2False;
+    info->valuesOfContinuousStatesChanged = c->instant_states_changed ? fmi2True : fmi2False;
     /* Time events: the integrator stops exactly where a relation of time switches. */
     for (int k = 0; k < N_TIME_EVENTS; k++) {
         if (TIME_EVENTS[k] > c->time * (1.0 + 1e-15) + 1e-300) {
@@ -462,6 +644,11 @@ FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *
             info->nextEventTime = TIME_EVENTS[k];
             break;
         }
+    }
+    double tick = next_tick(c, c->time);
+    if (tick < INFINITY && (!info->nextEventTimeDefined || tick < info->nextEventTime)) {
+        info->nextEventTimeDefined = fmi2True;
+        info->nextEventTime = tick;
     }
     c->values_dirty = 1;
     return fmi2OK;
@@ -647,7 +834,7 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
             }
         }
         /* Where this step must end at the latest: communication point, time event, crossing bracket. */
-        double t_stop = fmin(t_end, next_time_event(t));
+        double t_stop = fmin(t_end, fmin(next_time_event(t), next_tick(c, t)));
         int forced = 0;
         double h_try = h;
         if (bracket < INFINITY) {
@@ -723,13 +910,17 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
         fmi2Status s_assert = check_asserts(c);
         if (s_assert == fmi2Error) return fmi2Error;
         if (s_assert > status) status = s_assert;
-        if (forced || crossed || touched || is_time_event(t)) {
-            /* Event: restart with the derivatives of the new relation values. */
+        if (forced || crossed || touched || is_time_event(t) || is_tick(c, t)) {
+            /* Event: update the discrete variables (and reinit states), then restart
+             * with the derivatives of the new relation values. */
             if (c->logging) {
                 char msg[128];
-                snprintf(msg, sizeof msg, "%s event at t = %.17g", is_time_event(t) ? "time" : "state", t);
+                snprintf(msg, sizeof msg, "%s event at t = %.17g", is_time_event(t) || is_tick(c, t) ? "time" : "state", t);
                 log_message(c, fmi2OK, "logAll", msg);
             }
+            if (event_instant(c) != 0) return cs_fail(c, "the event iteration failed");
+            for (int i = 0; i < N_STATES; i++) x[i] = c->v[i];
+            if (cs_indicators(c, t, x, z0)) return cs_fail(c, "evaluating the event indicators failed");
             bracket = INFINITY;
             fresh = 1;
         }

@@ -1,0 +1,457 @@
+"""Discrete behaviour: ``when``/``elsewhen``, ``pre``, ``reinit``, ``edge``, ``change``, ``initial()``, ``sample``.
+
+rumoca 0.10.2's DAE export describes discrete behaviour as data:
+
+* discrete variables have role ``discrete_real`` (``discrete Real``) or
+  ``discrete_value`` (Integer, Boolean); ``pre(v)`` is a coordinate
+  ``pre_state``/``pre_discrete_value``/``pre_discrete_real``/``pre_algebraic``;
+* ``discrete_value_owners`` give Integer/Boolean values per branch, either
+  ``always`` (``b = x > 0.3``) or ``when`` a trigger condition rises;
+  ``discrete_real_equations`` give residuals ``v - expr`` for discrete Reals;
+  the branches of an ``elsewhen`` chain are listed in source order;
+* ``event_actions`` carry ``reinit`` (besides asserts);
+* ``conditions`` are relations, discrete expressions (``edge(b)`` arrives as
+  ``b and not pre(b)``, ``change(b)`` as ``b <> pre(b)``), ``initial``, a
+  periodic clock (``sample(start, interval)``, with start and interval
+  evaluated by rumoca, so they are fixed when the FMU is built) or
+  ``any_rise`` (``when {c1, c2}``).
+
+A ``when`` fires when its condition rises: it is true now and was false
+before (``pre``).  The FMU keeps the condition values of the previous event
+iteration; relations are therefore stored values that change at events only,
+which needs the integrator to stop at every sign change of the relation's
+event indicator (both the importer's and the Co-Simulation one do).
+
+:func:`discrete_update_function` builds one CasADi function for an event
+iteration, ``update(t, x, u, p, pre_d, pre_c, ticks, init) -> (d, x, c)``: ``u``
+holds the inputs followed by the current discrete values, ``pre_d`` the
+discrete values before this iteration, ``pre_c`` the condition values,
+``ticks`` which sample clocks tick now, ``init`` 1 during initialisation (for
+``initial()``).  The wrapper repeats it with ``pre_d`` fixed until the
+discrete values settle (so ``edge(up)`` sees the new ``up``), then applies the
+``reinit`` values, and iterates the FMI event loop until ``d == pre_d``.
+
+Anything else (clocked synchronous equations, ``terminate``, a ``reinit`` of
+a variable that is not a state) is refused at build time with its name and
+source line.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Sequence
+
+import casadi as ca
+
+from .errors import UnsupportedModelError
+
+DISCRETE_ROLES = ("discrete_real", "discrete_value")
+PRE_ROLES = ("pre_state", "pre_discrete_value", "pre_discrete_real", "pre_algebraic")
+
+# Bound on the passes with pre() fixed: an acyclic chain of n discrete variables settles in n + 1.
+# (Cycles are refused at build time.)
+
+
+@dataclass(frozen=True)
+class Branch:
+    trigger: int | None  # index into conditions; None: always active
+    value: int  # expression node
+
+
+@dataclass(frozen=True)
+class Assignment:
+    """The value of one discrete variable: the first active branch, else its pre() value."""
+
+    target: int  # variable index
+    branches: tuple[Branch, ...]
+
+
+@dataclass(frozen=True)
+class Reinit:
+    state: int  # variable index
+    trigger: int
+    value: int
+
+
+@dataclass(frozen=True)
+class SampleClock:
+    """``sample(start, interval)``: ticks at start + k * interval, k = 0, 1, ..."""
+
+    start: float
+    interval: float
+
+
+@dataclass
+class DiscreteSpec:
+    assignments: list[Assignment] = field(default_factory=list)
+    reinits: list[Reinit] = field(default_factory=list)
+    clocks: list[SampleClock] = field(default_factory=list)
+
+    @property
+    def empty(self) -> bool:
+        return not (self.assignments or self.reinits or self.clocks)
+
+
+class SourceLines:
+    """Maps rumoca's source spans to ``file:line`` for error messages."""
+
+    def __init__(self, export: Mapping[str, Any]) -> None:
+        self._files: dict[int, tuple[str, str]] = {}
+        for entry in (export.get("source_map") or {}).get("files", []):
+            ident, name, text = entry[0], entry[1], entry[2]
+            self._files[int(ident)] = (str(name), str(text or ""))
+
+    def where(self, item: Mapping[str, Any] | None) -> str:
+        span = ((item or {}).get("provenance") or {}).get("span") if isinstance(item, Mapping) else None
+        if not span:
+            return "unknown line"
+        name, text = self._files.get(int(span["source"]), ("<model>", ""))
+        if not text:
+            return name
+        line = text.count("\n", 0, int(span["start"])) + 1
+        return f"{name}:{line}"
+
+    def snippet(self, item: Mapping[str, Any] | None) -> str:
+        span = ((item or {}).get("provenance") or {}).get("span") if isinstance(item, Mapping) else None
+        if not span:
+            return ""
+        _, text = self._files.get(int(span["source"]), ("", ""))
+        return text[int(span["start"]) : int(span["end"])].strip()
+
+
+def _refuse(model: str, construct: str, lines: SourceLines, item: Mapping[str, Any] | None) -> UnsupportedModelError:
+    snippet = lines.snippet(item)
+    shown = f" ({snippet!r})" if snippet else ""
+    return UnsupportedModelError(
+        f"{model}: {construct} at {lines.where(item)}{shown} is not supported by the FMU route"
+    )
+
+
+def _trigger(model: str, activation: Any, lines: SourceLines, item: Mapping[str, Any]) -> int | None:
+    if activation == "always":
+        return None
+    if isinstance(activation, Mapping) and "when" in activation:
+        when = activation["when"]
+        if when["trigger"] != when["guard"]:
+            raise _refuse(model, "a guarded when-branch", lines, item)
+        return int(when["trigger"])
+    raise _refuse(model, f"discrete activation {activation!r}", lines, item)
+
+
+def parse_discrete(export: Mapping[str, Any], model: str, variables: Sequence[Any],
+                   nodes: Sequence[Any]) -> DiscreteSpec:
+    """The discrete parts of the export, or an :class:`UnsupportedModelError` naming what is not handled."""
+    storage = export["storage"]
+    lines = SourceLines(export)
+    spec = DiscreteSpec()
+    for own in storage.get("clock_ownerships", []):
+        if own.get("sampled"):
+            name = variables[own["variable"]].name if own.get("variable") is not None else "?"
+            raise UnsupportedModelError(
+                f"{model}: clocked synchronous equations (Clock, sample(x, clock), hold) are not supported "
+                f"by the FMU route; {name} is a clocked variable (declared at "
+                f"{lines.where({'provenance': {'span': _declaration_span(export, own['variable'])}})}); "
+                "use when sample(start, interval) instead"
+            )
+    for clock in storage.get("clocks", []):
+        kind = clock.get("kind", {})
+        periodic = kind.get("periodic") if isinstance(kind, Mapping) else None
+        if not periodic or "lattice" not in periodic or periodic.get("anchor", "absolute") != "absolute":
+            raise _refuse(model, f"clock {kind!r}", lines, clock)
+        lattice = periodic["lattice"]
+        period = float(lattice["period"]["num"]) / float(lattice["period"]["den"])
+        phase = float(lattice["phase"]["num"]) / float(lattice["phase"]["den"])
+        if not period > 0.0:
+            raise _refuse(model, f"sample() with interval {period}", lines, clock)
+        spec.clocks.append(SampleClock(start=phase, interval=period))
+    by_target: dict[int, list[Branch]] = {}
+    for owner in storage.get("discrete_value_owners", []):
+        if owner.get("structure") is not None:
+            raise _refuse(model, "a structured discrete assignment", lines, owner)
+        targets = list(owner["targets"])
+        for branch in owner["branches"]:
+            trigger = _trigger(model, branch["activation"], lines, branch)
+            values = branch["values"]
+            if len(values) != len(targets):
+                raise _refuse(model, "a multi-valued discrete assignment", lines, branch)
+            for target, value in zip(targets, values):
+                by_target.setdefault(int(target), []).append(Branch(trigger, int(value["value"])))
+    for equation in storage.get("discrete_real_equations", []):
+        trigger = _trigger(model, equation["activation"], lines, equation)
+        target, value = _solved_for_discrete(nodes, int(equation["residual"]))
+        if target is None:
+            raise _refuse(model, "a discrete Real equation not of the form v = expression", lines, equation)
+        by_target.setdefault(target, []).append(Branch(trigger, value))
+    for target, branches in by_target.items():
+        spec.assignments.append(Assignment(target, tuple(branches)))
+    for action in storage.get("event_actions", []):
+        kind = action["kind"]
+        if not isinstance(kind, Mapping):
+            raise _refuse(model, f"event action {kind!r}", lines, action)
+        if "reinitialize" in kind:
+            if action["trigger"] != action["guard"]:
+                raise _refuse(model, "a guarded reinit()", lines, action)
+            body = kind["reinitialize"]
+            spec.reinits.append(Reinit(int(body["state"]), int(action["trigger"]), int(body["value"])))
+        elif "terminate" in kind:
+            raise _refuse(model, "terminate()", lines, action)
+        elif not ("assert" in kind or "warning" in kind):
+            raise _refuse(model, f"event action {sorted(kind)}", lines, action)
+    conditions = storage.get("conditions", [])
+    for item in conditions:
+        _check_condition(model, item["node"], lines, item)
+    return spec
+
+
+def _declaration_span(export: Mapping[str, Any], variable: int) -> Any:
+    decl = export["storage"]["variables"][variable].get("declaration") or {}
+    return decl.get("span")
+
+
+def _check_condition(model: str, cond: Any, lines: SourceLines, item: Mapping[str, Any]) -> None:
+    if cond in ("always", "never", "initial"):
+        return
+    if isinstance(cond, Mapping) and len(cond) == 1:
+        (kind, _), = cond.items()
+        if kind in ("relation", "discrete", "expression", "clock", "any_rise", "not", "and", "or"):
+            return
+    raise _refuse(model, f"when-condition {cond!r}", lines, item)
+
+
+def _solved_for_discrete(nodes: Sequence[Any], residual: int) -> tuple[int | None, int]:
+    """``v - expr`` with ``v`` a discrete Real coordinate: (v, expr)."""
+    (kind, body), = nodes[residual].items()
+    if kind == "binary" and body["operator"] == "subtract":
+        (lkind, lbody), = nodes[body["lhs"]].items()
+        if lkind == "coordinate" and isinstance(lbody, Mapping) and "discrete_real" in lbody:
+            return int(lbody["discrete_real"]), int(body["rhs"])
+    return None, residual
+
+
+# --------------------------------------------------------------------- symbolic form
+
+
+@dataclass
+class DiscreteSystem:
+    """The discrete spec as SX expressions of the system's symbols plus the event-iteration symbols."""
+
+    order: list[int]  # discrete variable indices, in the order of the d vector
+    d_sym: dict[int, ca.SX]
+    pre_sym: dict[tuple[str, int], ca.SX]  # (role, variable index) -> symbol of pre(v)
+    condition_levels: list[ca.SX]  # value of each condition now (any_rise: 0)
+    fired: dict[int, ca.SX]  # trigger condition index -> 1 when it fires
+    values: list[ca.SX]  # new value of each d entry
+    reinits: list[tuple[int, ca.SX, ca.SX]]  # (state variable index, fired, value)
+    pre_c: ca.SX
+    ticks: ca.SX
+    init: ca.SX
+    clocks: list[SampleClock]
+    # Variables assigned only in when-branches keep their value between events (initial="exact").
+    held: set[int] = field(default_factory=set)
+
+
+def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX],
+                       d_sym: dict[int, ca.SX], pre_sym: dict[tuple[str, int], ca.SX]) -> DiscreteSystem:
+    """``expr(node)``: the model's expression translator (pre() coordinates fill ``pre_sym``)."""
+    conditions = dae.conditions
+    n_c = len(conditions)
+    pre_c = ca.SX.sym("pre_c", n_c) if n_c else ca.SX(0, 1)
+    ticks = ca.SX.sym("ticks", len(spec.clocks)) if spec.clocks else ca.SX(0, 1)
+    init = ca.SX.sym("init")
+
+    def level(k: int) -> ca.SX:
+        cond = conditions[k]
+        if cond == "always":
+            return ca.SX(1.0)
+        if cond == "never":
+            return ca.SX(0.0)
+        if cond == "initial":
+            return init
+        (kind, arg), = cond.items()
+        if kind == "relation":
+            return ca.SX(expr(dae.relations[arg]))
+        if kind in ("discrete", "expression"):
+            return ca.SX(expr(arg))
+        if kind == "clock":
+            return ticks[int(arg)]
+        if kind == "not":
+            return ca.logic_not(level(int(arg)))
+        if kind in ("and", "or"):
+            parts = [level(int(i)) for i in (arg.values() if isinstance(arg, Mapping) else arg)]
+            out = parts[0]
+            for p in parts[1:]:
+                out = ca.logic_and(out, p) if kind == "and" else ca.logic_or(out, p)
+            return out
+        if kind == "any_rise":
+            return ca.SX(0.0)
+        raise UnsupportedModelError(f"{dae.model}: when-condition kind {kind!r} is not supported")
+
+    def fires(k: int) -> ca.SX:
+        cond = conditions[k]
+        if isinstance(cond, Mapping) and "any_rise" in cond:
+            arg = cond["any_rise"]
+            parts = [fires(int(i)) for i in (arg.values() if isinstance(arg, Mapping) else arg)]
+            out = parts[0]
+            for p in parts[1:]:
+                out = ca.logic_or(out, p)
+            return out
+        return ca.logic_and(level(k), ca.logic_not(pre_c[k]))
+
+    levels = [level(k) for k in range(n_c)]
+    fired: dict[int, ca.SX] = {}
+    order = list(d_sym)
+    values = []
+    held = set()
+    by_target = {a.target: a for a in spec.assignments}
+    for index in order:
+        assignment = by_target.get(index)
+        role = dae.variables[index].role
+        previous = pre_sym.setdefault((f"pre_{role}", index), ca.SX.sym(f"pre({dae.variables[index].name})"))
+        if assignment is None:
+            # Declared discrete but never assigned: it keeps its start value.
+            values.append(previous)
+            held.add(index)
+            continue
+        out = previous
+        if all(b.trigger is not None for b in assignment.branches):
+            held.add(index)
+        for branch in reversed(assignment.branches):
+            value = ca.SX(expr(branch.value))
+            if branch.trigger is None:
+                out = value
+            else:
+                if branch.trigger not in fired:
+                    fired[branch.trigger] = fires(branch.trigger)
+                out = ca.if_else(fired[branch.trigger], value, out)
+        values.append(out)
+    reinits = []
+    for r in spec.reinits:
+        if r.trigger not in fired:
+            fired[r.trigger] = fires(r.trigger)
+        reinits.append((r.state, fired[r.trigger], ca.SX(expr(r.value))))
+    return DiscreteSystem(order, d_sym, pre_sym, levels, fired, values, reinits, pre_c, ticks, init,
+                          list(spec.clocks), held)
+
+
+def discrete_start_values(system: Any) -> list[float]:
+    """Start values of the discrete variables (the pre() values at initialisation) at the default parameters."""
+    syms = list(system.p_sym.values())
+    vals = [p.default for p in system.parameters]
+    out = []
+    for index in system.d_sym:
+        e = ca.substitute([system.start[index]], syms, vals)[0] if syms else system.start[index]
+        rest = ca.symvar(e)
+        if rest:
+            raise UnsupportedModelError(
+                f"{system.dae.model}: the start value of {system.dae.variables[index].name} must be a parameter expression"
+            )
+        out.append(float(ca.evalf(e)))
+    return out
+
+
+# --------------------------------------------------------------------- CasADi function
+
+
+def discrete_update_function(model: Any, name: str) -> ca.Function:
+    """``name(t, x, u, p, pre_d, pre_c, ticks, init) -> (d, x_new, c)`` on the causal model ``model``."""
+    from .errors import StructuralError
+    from .system import node_name
+
+    reduced = model.reduced
+    system = reduced.system
+    dae = system.dae
+    ds: DiscreteSystem = system.discrete
+    n_d = len(ds.order)
+    pre_d = ca.MX.sym("pre_d", n_d) if n_d else ca.MX(0, 1)
+    pre_c = ca.MX.sym("pre_c", ds.pre_c.numel()) if ds.pre_c.numel() else ca.MX(0, 1)
+    ticks = ca.MX.sym("ticks", ds.ticks.numel()) if ds.ticks.numel() else ca.MX(0, 1)
+    init = ca.MX.sym("init")
+    known: dict[str, ca.MX] = dict(model.symbols)
+    for k, index in enumerate(ds.order):
+        known[ds.pre_sym[(f"pre_{dae.variables[index].role}", index)].name()] = pre_d[k]
+    for k in range(ds.pre_c.numel()):
+        known[ds.pre_c[k].name()] = pre_c[k]
+    for k in range(ds.ticks.numel()):
+        known[ds.ticks[k].name()] = ticks[k]
+    known[ds.init.name()] = init
+    # pre(v) of a state is its value at the start of the iteration (reinit acts after it).
+    n_u_ext = model.u.numel() - n_d
+    u_pre = ca.vertcat(model.u[:n_u_ext], pre_d) if n_u_ext else pre_d
+    node_list = sorted(model.values)
+    all_values = ca.Function("values_at", [model.t, model.x, model.u, model.p],
+                             [ca.vertcat(*[model.values[n] for n in node_list])])
+    values_pre = all_values(model.t, model.x, u_pre, model.p) if node_list else None
+    for (role, index), sym in ds.pre_sym.items():
+        if sym.name() in known:
+            continue
+        if role == "pre_state" or role == "pre_algebraic":
+            node = (index, 0)
+            if node not in model.values:
+                raise UnsupportedModelError(f"{dae.model}: pre({dae.variables[index].name}) of a variable the FMU does not compute")
+            known[sym.name()] = values_pre[node_list.index(node)] if role == "pre_algebraic" else model.values[node]
+        else:
+            raise UnsupportedModelError(f"{dae.model}: pre() of {dae.variables[index].name} ({role}) is not supported")
+
+    def mx(e: ca.SX) -> ca.MX:
+        syms = ca.symvar(e)
+        if not syms:
+            return ca.MX(ca.evalf(e))
+        missing = [s.name() for s in syms if s.name() not in known]
+        if missing:
+            raise UnsupportedModelError(f"{dae.model}: discrete equation refers to {missing}, which the FMU does not compute")
+        f = ca.Function("f", syms, [e])
+        return f(*[known[s.name()] for s in syms])
+
+    d_new = ca.vertcat(*[mx(v) for v in ds.values]) if n_d else ca.MX(0, 1)
+    x_new = [model.x[k] for k in range(model.x.numel())]
+    for state, fired, value in ds.reinits:
+        node = (state, 0)
+        if node not in reduced.states:
+            raise UnsupportedModelError(
+                f"{dae.model}: reinit({dae.variables[state].name}, ...) of a variable that is not a state of the "
+                "index-reduced system is not supported"
+            )
+        k = reduced.states.index(node)
+        x_new[k] = ca.if_else(mx(fired), mx(value), x_new[k])
+    levels = ca.vertcat(*[mx(c) for c in ds.condition_levels]) if ds.condition_levels else ca.MX(0, 1)
+    # A discrete value that depends on itself within one iteration (not through pre) has no
+    # defined solution order: refuse it rather than iterate to an arbitrary point.
+    if n_d:
+        d_cur = model.u[n_u_ext:]
+        dep = ca.DM(ca.jacobian(d_new, d_cur).sparsity(), 1).full() != 0
+        cycle = _cycle(dep)
+        if cycle:
+            names = ", ".join(dae.variables[ds.order[k]].name for k in cycle)
+            raise StructuralError(f"{dae.model}: the discrete variables {names} depend on each other at the same "
+                                  "event instant (an algebraic loop of discrete equations)")
+    x_out = ca.vertcat(*x_new) if x_new else ca.MX(0, 1)
+    return ca.Function(name, [model.t, model.x, model.u, model.p, pre_d, pre_c, ticks, init],
+                       [d_new, x_out, levels],
+                       ["t", "x", "u", "p", "pre_d", "pre_c", "ticks", "init"], ["d", "x_new", "c"])
+
+
+def _cycle(dep: Any) -> list[int]:
+    """Some cycle (as node list) of the directed graph dep[i, j] (i depends on j), or []."""
+    n = dep.shape[0]
+    state = [0] * n
+
+    def visit(i: int, path: list[int]) -> list[int]:
+        state[i] = 1
+        path.append(i)
+        for j in range(n):
+            if dep[i, j]:
+                if state[j] == 1:
+                    return path[path.index(j):]
+                if state[j] == 0:
+                    found = visit(j, path)
+                    if found:
+                        return found
+        path.pop()
+        state[i] = 2
+        return []
+
+    for i in range(n):
+        if state[i] == 0:
+            found = visit(i, [])
+            if found:
+                return found
+    return []
