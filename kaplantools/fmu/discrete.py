@@ -111,18 +111,23 @@ class SourceLines:
         return f"{name}:{line}"
 
     def snippet(self, item: Mapping[str, Any] | None) -> str:
+        """The source line the span starts on."""
         span = ((item or {}).get("provenance") or {}).get("span") if isinstance(item, Mapping) else None
         if not span:
             return ""
         _, text = self._files.get(int(span["source"]), ("", ""))
-        return text[int(span["start"]) : int(span["end"])].strip()
+        start = int(span["start"])
+        begin = text.rfind("\n", 0, start) + 1
+        end = text.find("\n", start)
+        return text[begin : end if end >= 0 else len(text)].strip()
 
 
-def _refuse(model: str, construct: str, lines: SourceLines, item: Mapping[str, Any] | None) -> UnsupportedModelError:
+def _refuse(model: str, construct: str, lines: SourceLines, item: Mapping[str, Any] | None,
+            hint: str = "") -> UnsupportedModelError:
     snippet = lines.snippet(item)
     shown = f" ({snippet!r})" if snippet else ""
     return UnsupportedModelError(
-        f"{model}: {construct} at {lines.where(item)}{shown} is not supported by the FMU route"
+        f"{model}: {construct} at {lines.where(item)}{shown} is not supported by the FMU route{hint}"
     )
 
 
@@ -145,13 +150,14 @@ def parse_discrete(export: Mapping[str, Any], model: str, variables: Sequence[An
     spec = DiscreteSpec()
     for own in storage.get("clock_ownerships", []):
         if own.get("sampled"):
-            name = variables[own["variable"]].name if own.get("variable") is not None else "?"
-            raise UnsupportedModelError(
-                f"{model}: clocked synchronous equations (Clock, sample(x, clock), hold) are not supported "
-                f"by the FMU route; {name} is a clocked variable (declared at "
-                f"{lines.where({'provenance': {'span': _declaration_span(export, own['variable'])}})}); "
-                "use when sample(start, interval) instead"
-            )
+            variable = int(own["variable"])
+            # Point at the clocked equation that defines the variable, else at its declaration.
+            where: Mapping[str, Any] = {"provenance": {"span": _declaration_span(export, variable)}}
+            for equation in storage.get("discrete_real_equations", []):
+                if _solved_for_discrete(nodes, int(equation["residual"]))[0] == variable:
+                    where = equation
+            raise _refuse(model, f"a clocked synchronous equation (Clock, sample(x, clock), hold) for "
+                                 f"{variables[variable].name}", lines, where, "; use when sample(start, interval)")
     for clock in storage.get("clocks", []):
         kind = clock.get("kind", {})
         periodic = kind.get("periodic") if isinstance(kind, Mapping) else None
