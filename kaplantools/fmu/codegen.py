@@ -21,7 +21,7 @@ from pathlib import Path
 import casadi as ca
 
 from .blt import CausalModel
-from .discrete import discrete_start_values, discrete_update_function
+from .discrete import RELATION_HYSTERESIS, discrete_start_values, discrete_update_function, indicator_hysteresis
 from .initialization import initial_state_function
 from .layout import FmuLayout
 
@@ -156,9 +156,12 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define FN_EVENTS {identifier}_events",
         f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
         f"#define FN_UPDATE {identifier}_update",
+        f"#define RELATION_HYSTERESIS {RELATION_HYSTERESIS!r}",
+        _c_array("int", "INDICATOR_CONDITION", [str(a) for a, _ in indicator_hysteresis(system.dae)]),
+        _c_array("double", "INDICATOR_SIGN", [repr(float(s)) for _, s in indicator_hysteresis(system.dae)]),
         f"#define N_DISCRETE {layout.n_discrete}",
         f"#define OFF_DISCRETE {layout.off_discrete}",
-        f"#define N_CONDITIONS {len(system.dae.conditions)}",
+        f"#define N_CONDITIONS {system.discrete.pre_c.numel()}",
         f"#define N_CLOCKS {len(system.discrete.clocks)}",
         _c_array("double", "CLOCK_START", [repr(float(c.start)) for c in system.discrete.clocks]),
         _c_array("double", "CLOCK_INTERVAL", [repr(float(c.interval)) for c in system.discrete.clocks]),

@@ -47,8 +47,10 @@ from .errors import UnsupportedModelError
 DISCRETE_ROLES = ("discrete_real", "discrete_value")
 PRE_ROLES = ("pre_state", "pre_discrete_value", "pre_discrete_real", "pre_algebraic")
 
-# Bound on the passes with pre() fixed: an acyclic chain of n discrete variables settles in n + 1.
-# (Cycles are refused at build time.)
+# Offset of the event indicators of stored relations (absolute, in the units of lhs - rhs): the
+# located crossing lies this far past the switching point, well beyond the root-location error
+# of an integrator at tight tolerances, so the relation evaluates to its new value there.
+RELATION_HYSTERESIS = 1e-9
 
 
 @dataclass(frozen=True)
@@ -233,6 +235,30 @@ def _solved_for_discrete(nodes: Sequence[Any], residual: int) -> tuple[int | Non
     return None, residual
 
 
+def indicator_hysteresis(dae: Any) -> list[tuple[int, int]]:
+    """Per event indicator (in the order system.build_system makes them): the condition that stores
+    its relation and the sign of the relation (+1: true for lhs - rhs > 0, -1: for < 0).
+
+    (-1, 0) for indicators without stored relation, and for every indicator of a model without
+    discrete behaviour, whose FMUs keep evaluating relations literally.
+    """
+    out = []
+    stored = {}
+    for k, cond in enumerate(dae.conditions):
+        if isinstance(cond, Mapping) and "relation" in cond:
+            stored.setdefault(int(cond["relation"]), k)
+    for r in dict.fromkeys(dae.roots):
+        (kind, body), = dae.nodes[dae.relations[r]].items()
+        if kind != "binary" or body["operator"] not in ("greater", "greater_equal", "less", "less_equal"):
+            continue  # no indicator (see ExpressionTranslator.zero_crossing)
+        sign = 1 if body["operator"] in ("greater", "greater_equal") else -1
+        if dae.discrete.empty or r not in stored:
+            out.append((-1, 0))
+        else:
+            out.append((stored[r], sign))
+    return out
+
+
 # --------------------------------------------------------------------- symbolic form
 
 
@@ -258,7 +284,8 @@ class DiscreteSystem:
 def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX],
                        d_sym: dict[int, ca.SX], pre_sym: dict[tuple[str, int], ca.SX]) -> DiscreteSystem:
     """``expr(node)``: the model's expression translator (pre() coordinates fill ``pre_sym``)."""
-    conditions = dae.conditions
+    # A model without discrete behaviour keeps no condition values (its update function is trivial).
+    conditions = dae.conditions if not spec.empty else []
     n_c = len(conditions)
     pre_c = ca.SX.sym("pre_c", n_c) if n_c else ca.SX(0, 1)
     ticks = ca.SX.sym("ticks", len(spec.clocks)) if spec.clocks else ca.SX(0, 1)

@@ -232,8 +232,19 @@ static fmi2Status check_asserts(Instance *c) {
  * start + k * interval; initial() is true during initialisation only.
  */
 
+static double tick_tol(double t);
+
+/* At a time event the relations of time take the values they have just after it
+ * (when time > 7 fires at 7). */
+static double event_eval_time(double t) {
+    for (int k = 0; k < N_TIME_EVENTS; k++)
+        if (fabs(TIME_EVENTS[k] - t) <= tick_tol(t)) return fmax(t, nextafter(TIME_EVENTS[k], INFINITY));
+    return t;
+}
+
 static int call_update(Instance *c, double *d_new, double *x_new, double *c_now) {
-    const double *in[8] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM],
+    double t = event_eval_time(c->time);
+    const double *in[8] = {&t, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM],
                            c->pre_d, c->cond_pre, c->ticks, &c->init_flag};
     double *out[3] = {d_new, x_new, c_now};
     return call_fn(c, FN_UPDATE, in, 8, out, 3);
@@ -325,6 +336,17 @@ static int is_tick(Instance *c, double t) {
     for (int s = 0; s < N_CLOCKS; s++)
         if (fabs(tick_time(s, c->tick_index[s]) - t) <= tick_tol(t)) return 1;
     return 0;
+}
+
+/* Indicator of a stored relation (sign s: +1 for >, >=; -1 for <, <=; R its stored value):
+ * z - s * eps * (1 - 2 R) crosses zero a distance eps past the switching point. */
+static void apply_hysteresis(Instance *c, double *z) {
+    for (int m = 0; m < N_EVENT_INDICATORS; m++) {
+        int a = INDICATOR_CONDITION[m];
+        if (a < 0) continue;
+        double stored = c->cond_pre[a] != 0.0 ? 1.0 : 0.0;
+        z[m] -= INDICATOR_SIGN[m] * RELATION_HYSTERESIS * (1.0 - 2.0 * stored);
+    }
 }
 
 /* Initialisation: pre() of every discrete variable is its start value, conditions that
@@ -701,8 +723,12 @@ FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], siz
     return fmi2OK;
 }
 
-/* Relations are evaluated literally (no hysteresis); the indicators only make
- * the integrator stop at each switching point and restart there. */
+/* Relations in continuous equations are evaluated literally; the indicators make
+ * the integrator stop at each switching point and restart there.  In a model with
+ * discrete behaviour, relations that are when-conditions or discrete values are
+ * stored and change at events only; their indicators carry a hysteresis of
+ * RELATION_HYSTERESIS so that the located crossing lies just past the switching
+ * point, where the relation already has its new value. */
 FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], size_t nz) {
     Instance *c = (Instance *)comp;
     if (nz != (size_t)N_EVENT_INDICATORS) return fmi2Error;
@@ -711,6 +737,7 @@ FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], 
     const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
     double *out[1] = {z};
     if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return fmi2Error;
+    apply_hysteresis(c, z);
     return fmi2OK;
 }
 
@@ -776,7 +803,9 @@ static int cs_indicators(Instance *c, double t, const double *x, double *z) {
     if (N_EVENT_INDICATORS == 0) return 0;
     const double *in[4] = {&t, x, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
     double *out[1] = {z};
-    return call_fn(c, FN_EVENTS, in, 4, out, 1);
+    if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return 1;
+    apply_hysteresis(c, z);
+    return 0;
 }
 
 static int is_time_event(double t) {
