@@ -17,9 +17,22 @@ hold their values over a communication step.
 With ``tool="omc"`` (or ``"auto"`` when ``omc`` is on PATH) :mod:`.omc` runs
 OpenModelica on a generated ``.mos`` script instead.
 
+Discrete behaviour (:mod:`.discrete`): ``when``/``elsewhen`` with ``pre``,
+``reinit``, ``edge``, ``change``, ``initial()`` and ``sample(start, interval)``,
+discrete ``Real``/``Integer``/``Boolean`` variables.  Discrete variables sit
+after the inputs in the ``u`` vector of the generated functions; one generated
+function performs an event iteration, which the wrapper repeats until the
+discrete values settle (FMI 2.0 ``fmi2NewDiscreteStates`` in Model Exchange,
+the same loop at every event inside ``fmi2DoStep``); sample ticks are time
+events (``nextEventTime``).  Relations that are when-conditions or discrete
+values are stored and change at events only; their event indicators carry a
+small hysteresis so that the located crossing lies past the switching point.
+
 Limits of the rumoca route, each refused with a clear error where it applies:
-no initial equations (use ``start`` + ``fixed=true``), no ``when``/``reinit``,
-``pre`` or clocks, no arrays or user functions.  State selection is static.
+no initial equations (use ``start`` + ``fixed=true``), no clocked synchronous
+equations (``Clock``, ``sample(x, clock)``, ``hold``) or ``terminate()`` (refused
+with the source line), no arrays or user functions; ``sample()`` start and
+interval are fixed at build time.  State selection is static.
 Relations are evaluated literally; they are reported as event indicators and
 time events so that the integrator restarts at each switch.  Error-level
 asserts are checked at initialisation and after every accepted step; a failure
