@@ -341,3 +341,18 @@ def test_discrete_start_values_must_be_parameter_expressions(tmp_path: Path) -> 
     src = "model S\n  Real x(start=1, fixed=true);\n  discrete Real d(start=x);\nequation\n  der(x) = -x + d;\n  when x < 0.5 then\n    d = 1;\n  end when;\nend S;\n"
     with pytest.raises(UnsupportedModelError, match="start value of d"):
         build_fmu_from_dae(load_dae_source(src, "S"), tmp_path)
+
+
+def test_discrete_start_values_follow_their_parameters(tmp_path: Path) -> None:
+    # pre(u) at the first firing is u's start value u0, also when u0 is changed in the FMU.
+    src = ("model P\n  parameter Real u0 = 3;\n  Real x(start=0, fixed=true);\n  discrete Real u(start=u0);\n"
+           "equation\n  der(x) = u;\n  when time > 1 then\n    u = 2*pre(u);\n  end when;\nend P;\n")
+    fmu = build_fmu_from_dae(load_dae_source(src, "P"), tmp_path)
+    for u0 in (3.0, 5.0):
+        res = simulate_fmu(fmu, 2.0, output_interval=0.1, start_values={"u0": u0}, outputs=["x", "u"], rtol=RTOL)
+        before, after = res.time < 1.0 - 1e-9, res.time > 1.0 + 1e-9
+        np.testing.assert_allclose(res["u"][before], u0)
+        np.testing.assert_allclose(res["u"][after], 2 * u0)
+        # x = u0 t, then u0 + 2 u0 (t - 1)
+        np.testing.assert_allclose(res["x"], np.where(res.time <= 1.0, u0 * res.time, u0 + 2 * u0 * (res.time - 1.0)),
+                                   rtol=1e-8, atol=1e-9)

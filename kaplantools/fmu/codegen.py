@@ -9,6 +9,8 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
 * ``<id>_update(t, x, u, p_all, pre_d, pre_c, ticks, init) -> (d, x_new, c)`` -- one event
   iteration of the discrete equations (:mod:`.discrete`)
+* ``<id>_scales(t, x, u, p_all) -> s`` -- hysteresis scale of the event indicators of stored relations
+* ``<id>_dstart(p_all) -> d0`` -- start values of the discrete variables
 
 ``u`` is the FMU inputs followed by the discrete variables.
 """
@@ -21,7 +23,8 @@ from pathlib import Path
 import casadi as ca
 
 from .blt import CausalModel
-from .discrete import RELATION_HYSTERESIS, discrete_start_values, discrete_update_function, indicator_hysteresis
+from .discrete import (RELATION_HYSTERESIS, discrete_start_function, discrete_start_values, discrete_update_function,
+                       indicator_hysteresis, indicator_scale_function)
 from .initialization import initial_state_function
 from .layout import FmuLayout
 
@@ -60,8 +63,10 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     f_events = ca.Function(f"{prefix}_events", ins, [ca.vertcat(*events) if events else ca.MX(0, 1)],
                            ["t", "x", "u", "p"], ["z"])
     f_update = discrete_update_function(model, f"{prefix}_update")
+    f_scales = indicator_scale_function(model, f"{prefix}_scales")
+    f_dstart = discrete_start_function(model, f"{prefix}_dstart")
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
-    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_update)]
+    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_update, f_scales, f_dstart)]
 
 
 def _dense(f: ca.Function) -> ca.Function:
@@ -157,6 +162,9 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
         f"#define FN_UPDATE {identifier}_update",
         f"#define RELATION_HYSTERESIS {RELATION_HYSTERESIS!r}",
+        f"#define FN_SCALES {identifier}_scales",
+        f"#define FN_DSTART {identifier}_dstart",
+        f"#define N_SCALES {len(system.discrete.indicator_scales)}",
         _c_array("int", "INDICATOR_CONDITION", [str(a) for a, _ in indicator_hysteresis(system.dae)]),
         _c_array("double", "INDICATOR_SIGN", [repr(float(s)) for _, s in indicator_hysteresis(system.dae)]),
         f"#define N_DISCRETE {layout.n_discrete}",

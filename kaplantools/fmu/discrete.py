@@ -47,9 +47,10 @@ from .errors import UnsupportedModelError
 DISCRETE_ROLES = ("discrete_real", "discrete_value")
 PRE_ROLES = ("pre_state", "pre_discrete_value", "pre_discrete_real", "pre_algebraic")
 
-# Offset of the event indicators of stored relations (absolute, in the units of lhs - rhs): the
-# located crossing lies this far past the switching point, well beyond the root-location error
-# of an integrator at tight tolerances, so the relation evaluates to its new value there.
+# Offset of the event indicators of stored relations, relative to max(1, |lhs|, |rhs|): the
+# located crossing lies this far past the switching point, beyond the root-location error of
+# an integrator at tight tolerances and the rounding of lhs - rhs, so the relation evaluates
+# to its new value there.
 RELATION_HYSTERESIS = 1e-9
 
 
@@ -279,6 +280,9 @@ class DiscreteSystem:
     clocks: list[SampleClock]
     # Variables assigned only in when-branches keep their value between events (initial="exact").
     held: set[int] = field(default_factory=set)
+    # max(1, |lhs|, |rhs|) of each event indicator's relation: the scale of its hysteresis
+    # (empty for a model without discrete behaviour).
+    indicator_scales: list[ca.SX] = field(default_factory=list)
 
 
 def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX],
@@ -361,8 +365,15 @@ def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX
         if r.trigger not in fired:
             fired[r.trigger] = fires(r.trigger)
         reinits.append((r.state, fired[r.trigger], ca.SX(expr(r.value))))
+    scales = []
+    if not spec.empty:
+        for r in dict.fromkeys(dae.roots):
+            (kind, body), = dae.nodes[dae.relations[r]].items()
+            if kind == "binary" and body["operator"] in ("greater", "greater_equal", "less", "less_equal"):
+                lhs, rhs = ca.SX(expr(body["lhs"])), ca.SX(expr(body["rhs"]))
+                scales.append(ca.fmax(1.0, ca.fmax(ca.fabs(lhs), ca.fabs(rhs))))
     return DiscreteSystem(order, d_sym, pre_sym, levels, fired, values, reinits, pre_c, ticks, init,
-                          list(spec.clocks), held)
+                          list(spec.clocks), held, scales)
 
 
 def discrete_start_values(system: Any) -> list[float]:
@@ -460,6 +471,21 @@ def discrete_update_function(model: Any, name: str) -> ca.Function:
     return ca.Function(name, [model.t, model.x, model.u, model.p, pre_d, pre_c, ticks, init],
                        [d_new, x_out, levels],
                        ["t", "x", "u", "p", "pre_d", "pre_c", "ticks", "init"], ["d", "x_new", "c"])
+
+
+def discrete_start_function(model: Any, name: str) -> ca.Function:
+    """``name(p) -> d0``: start values of the discrete variables from the parameters."""
+    system = model.reduced.system
+    discrete_start_values(system)  # refuses start values that are not parameter expressions
+    starts = model.substitute_mx([system.start[i] for i in system.d_sym])
+    return ca.Function(name, [model.p], [ca.vertcat(*starts) if starts else ca.MX(0, 1)], ["p"], ["d0"])
+
+
+def indicator_scale_function(model: Any, name: str) -> ca.Function:
+    """``name(t, x, u, p) -> s``: the hysteresis scale of each event indicator (none without discrete behaviour)."""
+    scales = model.substitute_mx(model.reduced.system.discrete.indicator_scales)
+    return ca.Function(name, [model.t, model.x, model.u, model.p],
+                       [ca.vertcat(*scales) if scales else ca.MX(0, 1)], ["t", "x", "u", "p"], ["s"])
 
 
 def _cycle(dep: Any) -> list[int]:

@@ -101,6 +101,7 @@ typedef struct {
     /* Discrete behaviour (see discrete.py): pre() of the discrete variables and of the
      * when-conditions, sample clocks, initial(). */
     double pre_d[ND1];
+    int d_given[ND1];
     double cond_pre[NC1];
     double ticks[NCLK1];
     long tick_index[NCLK1];
@@ -143,6 +144,14 @@ static fmi2Status update_parameters(Instance *c) {
         if (call_fn(c, FN_START, in2, 3, out2, 1)) return fmi2Error;
         for (int k = 0; k < N_STATES; k++)
             if (!c->state_given[k]) c->v[k] = x0[k];
+        if (N_DISCRETE > 0) {
+            double d0[ND1];
+            const double *in3[1] = {&c->v[OFF_PARAM]};
+            double *out3[1] = {d0};
+            if (call_fn(c, FN_DSTART, in3, 1, out3, 1)) return fmi2Error;
+            for (int k = 0; k < N_DISCRETE; k++)
+                if (!c->d_given[k]) c->v[OFF_DISCRETE + k] = d0[k];
+        }
     }
     c->params_dirty = 0;
     c->values_dirty = 1;
@@ -340,13 +349,19 @@ static int is_tick(Instance *c, double t) {
 
 /* Indicator of a stored relation (sign s: +1 for >, >=; -1 for <, <=; R its stored value):
  * z - s * eps * (1 - 2 R) crosses zero a distance eps past the switching point. */
-static void apply_hysteresis(Instance *c, double *z) {
-    for (int m = 0; m < N_EVENT_INDICATORS; m++) {
+static int apply_hysteresis(Instance *c, double t, const double *x, double *z) {
+    if (N_SCALES == 0) return 0;
+    double scale[N_SCALES > 0 ? N_SCALES : 1];
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    double *out[1] = {scale};
+    if (call_fn(c, FN_SCALES, in, 4, out, 1)) return 1;
+    for (int m = 0; m < N_EVENT_INDICATORS && m < N_SCALES; m++) {
         int a = INDICATOR_CONDITION[m];
         if (a < 0) continue;
         double stored = c->cond_pre[a] != 0.0 ? 1.0 : 0.0;
-        z[m] -= INDICATOR_SIGN[m] * RELATION_HYSTERESIS * (1.0 - 2.0 * stored);
+        z[m] -= INDICATOR_SIGN[m] * RELATION_HYSTERESIS * scale[m] * (1.0 - 2.0 * stored);
     }
+    return 0;
 }
 
 /* Initialisation: pre() of every discrete variable is its start value, conditions that
@@ -487,6 +502,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     Instance *c = (Instance *)comp;
     for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
     for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
+    for (int k = 0; k < N_DISCRETE; k++) c->d_given[k] = 0;
     for (int a = 0; a < N_ASSERTS; a++) c->warned[a] = 0;
     for (int s = 0; s < N_CLOCKS; s++) {
         c->ticks[s] = 0.0;
@@ -557,6 +573,8 @@ static fmi2Status set_value(Instance *c, fmi2ValueReference vr, double value) {
     if (check_vr(c, vr) != fmi2OK) return fmi2Error;
     c->v[vr] = value;
     if (vr < (fmi2ValueReference)N_STATES) c->state_given[vr] = 1;
+    if (vr >= (fmi2ValueReference)OFF_DISCRETE && vr < (fmi2ValueReference)(OFF_DISCRETE + N_DISCRETE))
+        c->d_given[vr - OFF_DISCRETE] = 1;
     if (vr >= (fmi2ValueReference)OFF_PARAM && vr < (fmi2ValueReference)OFF_OTHER) c->params_dirty = 1;
     c->values_dirty = 1;
     return fmi2OK;
@@ -737,7 +755,7 @@ FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], 
     const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
     double *out[1] = {z};
     if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return fmi2Error;
-    apply_hysteresis(c, z);
+    if (apply_hysteresis(c, c->time, &c->v[0], z)) return fmi2Error;
     return fmi2OK;
 }
 
@@ -804,8 +822,7 @@ static int cs_indicators(Instance *c, double t, const double *x, double *z) {
     const double *in[4] = {&t, x, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
     double *out[1] = {z};
     if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return 1;
-    apply_hysteresis(c, z);
-    return 0;
+    return apply_hysteresis(c, t, x, z);
 }
 
 static int is_time_event(double t) {
