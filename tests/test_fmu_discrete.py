@@ -225,7 +225,11 @@ def _events_reference(t: np.ndarray) -> dict[str, np.ndarray]:
     # m: 1 at initialisation, times 10 at each rise, + 1 when time > 7 becomes true (first branch wins).
     m = 10.0**n_rise + (t > 7.0)
     ticks = np.arange(1.0, 10.0 + 1e-9, 2.0)
+    # when {x > 0.9, x < -0.9}: fires when either condition becomes true.
+    a = np.arcsin(0.9)
+    any_rise = np.sort(np.concatenate([a + 2 * np.pi * np.arange(2), np.pi + a + 2 * np.pi * np.arange(2)]))
     return {
+        "n_any": np.sum(t[:, None] >= any_rise[None, :], axis=1).astype(float),
         "x": np.sin(t),
         "up": (n_rise > n_fall).astype(float),
         "level": np.where(n_rise > n_fall, 2.0, 1.0),
@@ -235,11 +239,11 @@ def _events_reference(t: np.ndarray) -> dict[str, np.ndarray]:
         "x_init": np.full_like(t, 2.0),
         "m": m,
         "n_sample": np.sum(t[:, None] >= ticks[None, :], axis=1).astype(float),
-        "_events": np.concatenate([rises, falls, ticks, [7.0]]),
+        "_events": np.concatenate([rises, falls, ticks, [7.0], any_rise]),
     }
 
 
-EVENT_SIGNALS = ["x", "up", "level", "n_rise", "n_change", "t_rise", "x_init", "m", "n_sample"]
+EVENT_SIGNALS = ["x", "up", "level", "n_rise", "n_change", "t_rise", "x_init", "m", "n_sample", "n_any"]
 
 
 @pytest.mark.parametrize("interface", ["ME", "CS"])
@@ -253,7 +257,7 @@ def test_edge_change_pre_initial_elsewhen_and_sample(fmus: dict[str, Path], inte
     assert max(errors.values()) < RANGE_TOL, errors
     # The last rising edge: x's own integration error (about 1e-8 at rtol 1e-10) over dx/dt = 0.87.
     assert abs(res["t_rise"][-1] - (np.pi / 6 + 2 * np.pi)) < 1e-7
-    assert res["m"][-1] == 101 and res["n_sample"][-1] == 5 and res["n_change"][-1] == 4
+    assert res["m"][-1] == 101 and res["n_sample"][-1] == 5 and res["n_change"][-1] == 4 and res["n_any"][-1] == 3
 
 
 def test_discrete_events_native_simulation_agrees(fmus: dict[str, Path]) -> None:
@@ -288,6 +292,11 @@ def test_discrete_fmus_pass_fmpy_validation_and_declare_discrete_variables(fmus:
     }[name]
     for var, kind in expected.items():
         assert kinds[var] == kind
+    if name == "SampledPI":
+        # rumoca evaluates sample(0, Ts): the FMU must not offer Ts as a tunable parameter.
+        ts = next(v for v in md.modelVariables if v.name == "Ts")
+        assert (ts.causality, ts.variability, float(ts.start)) == ("local", "constant", TS)
+        assert next(v for v in md.modelVariables if v.name == "K").causality == "parameter"
 
 
 @pytest.mark.parametrize("kind", ["me", "cs"])

@@ -37,6 +37,7 @@ source line.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
 
@@ -88,6 +89,9 @@ class DiscreteSpec:
     assignments: list[Assignment] = field(default_factory=list)
     reinits: list[Reinit] = field(default_factory=list)
     clocks: list[SampleClock] = field(default_factory=list)
+    # Names written in the sample(start, interval) calls: rumoca evaluates those arguments, so the
+    # parameters they name cannot be changed in the FMU (see frozen_parameters).
+    sample_names: set[str] = field(default_factory=set)
 
     @property
     def empty(self) -> bool:
@@ -112,6 +116,14 @@ class SourceLines:
             return name
         line = text.count("\n", 0, int(span["start"])) + 1
         return f"{name}:{line}"
+
+    def text(self, item: Mapping[str, Any] | None) -> str:
+        """The source text of the span."""
+        span = ((item or {}).get("provenance") or {}).get("span") if isinstance(item, Mapping) else None
+        if not span:
+            return ""
+        _, text = self._files.get(int(span["source"]), ("", ""))
+        return text[int(span["start"]) : int(span["end"])]
 
     def snippet(self, item: Mapping[str, Any] | None) -> str:
         """The source line the span starts on."""
@@ -172,6 +184,8 @@ def parse_discrete(export: Mapping[str, Any], model: str, variables: Sequence[An
         if not period > 0.0:
             raise _refuse(model, f"sample() with interval {period}", lines, clock)
         spec.clocks.append(SampleClock(start=phase, interval=period))
+        call = lines.text(clock)
+        spec.sample_names |= {n for n in re.findall(r"[A-Za-z_][A-Za-z0-9_.]*", call) if n != "sample"}
     by_target: dict[int, list[Branch]] = {}
     for owner in storage.get("discrete_value_owners", []):
         if owner.get("structure") is not None:
@@ -374,6 +388,26 @@ def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX
                 scales.append(ca.fmax(1.0, ca.fmax(ca.fabs(lhs), ca.fabs(rhs))))
     return DiscreteSystem(order, d_sym, pre_sym, levels, fired, values, reinits, pre_c, ticks, init,
                           list(spec.clocks), held, scales)
+
+
+def frozen_parameters(system: Any) -> set[int]:
+    """Parameters (variable indices) the sample() ticks depend on, and the parameters those are bound to.
+
+    rumoca folds sample(start, interval) to numbers, so the FMU exposes these parameters as
+    constants rather than let a changed value disagree with the ticks.  Names are matched by
+    their last components (``Ts`` in ``gov.Ts``), which may freeze a same-named parameter of
+    another component too: that is safe, a wrong tick is not.
+    """
+    names = system.dae.discrete.sample_names
+    if not names:
+        return set()
+    out = set()
+    for info in system.parameters:
+        name = info.variable.name
+        if any(name == n or name.endswith("." + n) for n in names):
+            out.add(info.variable.index)
+            out |= {i for i, sym in system.p_sym.items() if ca.depends_on(info.expression, sym)}
+    return out
 
 
 def discrete_start_values(system: Any) -> list[float]:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 
 from .blt import CausalModel
+from .discrete import frozen_parameters
 from .errors import UnsupportedModelError
 from .system import Node, node_name
 
@@ -138,6 +139,7 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
                                             var.unit, var.description))
         vr += 1
     independent: list[int] = []
+    frozen = frozen_parameters(system)  # fixed by sample() when the FMU was built
     for k, info in enumerate(system.parameters):
         var = info.variable
         ftype = _FMI_TYPE.get(var.value_type)
@@ -145,7 +147,7 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
             raise UnsupportedModelError(f"{dae.model}: parameter {var.name} of type {var.value_type} is not supported")
         if info.independent:
             independent.append(k)
-            if var.evaluable and not var.is_tunable:
+            if (var.evaluable and not var.is_tunable) or var.index in frozen:
                 # Already folded into the flattened equations: changing it could not act.
                 variables.append(ScalarVariable(vr, var.name, ftype, "local", "constant", "exact", info.default, var.unit, var.description))
             else:

@@ -9,6 +9,7 @@ model DiscreteEvents "edge, change, pre, initial(), elsewhen and sample(start, i
   Integer m(start = 0) "1 at initialisation, times 10 at each rise of up, plus 1 when time > 7";
   Integer n_sample(start = 0) "Ticks of sample(1, 2)";
   Integer level "2 while up, else 1";
+  Integer n_any(start = 0) "Firings of when {x > 0.9, x < -0.9}";
 equation
   der(x) = cos(time);
   up = x > 0.5;
@@ -33,7 +34,11 @@ equation
   when sample(1, 2) then
     n_sample = pre(n_sample) + 1;
   end when;
+  when {x > 0.9, x < -0.9} then
+    n_any = pre(n_any) + 1;
+  end when;
   annotation (experiment(StopTime = 10, Tolerance = 1e-10),
     Documentation(info = "<html><p>x = sin(t) rises through 0.5 at pi/6 + 2 pi k and falls at
-5 pi/6 + 2 pi k; sample(1, 2) ticks at 1, 3, 5, 7, 9.</p></html>"));
+5 pi/6 + 2 pi k; sample(1, 2) ticks at 1, 3, 5, 7, 9; x rises above 0.9 at asin(0.9) + 2 pi k
+and falls below -0.9 at pi + asin(0.9) + 2 pi k.</p></html>"));
 end DiscreteEvents;

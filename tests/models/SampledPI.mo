@@ -1,6 +1,6 @@
 within;
 model SampledPI "First-order plant under a PI controller sampled with when sample(0, Ts) (test model)"
-  constant Real Ts = 0.1 "Sampling interval [s] (sample() intervals are fixed when the FMU is built)";
+  parameter Real Ts = 0.1 "Sampling interval [s] (fixed when the FMU is built: a constant of the FMU)";
   parameter Real K = 2 "Proportional gain";
   parameter Real Ti = 0.5 "Integral time [s]";
   parameter Real T = 1 "Plant time constant [s]";
