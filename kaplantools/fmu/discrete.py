@@ -18,9 +18,13 @@ rumoca 0.10.2's DAE export describes discrete behaviour as data:
 
 A ``when`` fires when its condition rises: it is true now and was false
 before (``pre``).  The FMU keeps the condition values of the previous event
-iteration; relations are therefore stored values that change at events only,
-which needs the integrator to stop at every sign change of the relation's
-event indicator (both the importer's and the Co-Simulation one do).
+iteration; relations are therefore stored values that change at events only.
+An integrator locates a crossing only to its root tolerance, possibly just
+before the switching point, where the relation would still have its old value
+and the crossing would be lost; so the event indicator of a stored relation is
+offset by RELATION_HYSTERESIS * max(1, |lhs|, |rhs|) towards its new side
+(:func:`indicator_hysteresis`), and the located event lies just past the switch.
+sample() parameters are frozen (:func:`frozen_parameters`).
 
 :func:`discrete_update_function` builds one CasADi function for an event
 iteration, ``update(t, x, u, p, pre_d, pre_c, ticks, init) -> (d, x, c)``: ``u``
