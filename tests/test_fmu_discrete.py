@@ -365,3 +365,13 @@ def test_discrete_start_values_follow_their_parameters(tmp_path: Path) -> None:
         # x = u0 t, then u0 + 2 u0 (t - 1)
         np.testing.assert_allclose(res["x"], np.where(res.time <= 1.0, u0 * res.time, u0 + 2 * u0 * (res.time - 1.0)),
                                    rtol=1e-8, atol=1e-9)
+
+
+def test_reinit_of_a_variable_index_reduction_made_algebraic_is_refused_with_its_line(tmp_path: Path) -> None:
+    # x1 = x2 couples two masses: index reduction keeps x1, v1 as states and makes v2 a dummy
+    # derivative, so reinit(v2, ...) has no state to act on.
+    src = ("model D\n  Real x1(start=0, fixed=true);\n  Real v1(start=1, fixed=true);\n  Real x2;\n  Real v2;\n"
+           "  Real f;\nequation\n  der(x1) = v1;\n  der(v1) = f;\n  der(x2) = v2;\n  der(v2) = -f - 1;\n  x1 = x2;\n"
+           "  when x1 > 0.3 then\n    reinit(v2, 0);\n  end when;\nend D;\n")
+    with pytest.raises(UnsupportedModelError, match=r"reinit\(v2, \.\.\.\) at input\.mo:14 \('reinit\(v2, 0\);'\) of a variable that is not a state"):
+        build_fmu_from_dae(load_dae_source(src, "D"), tmp_path)

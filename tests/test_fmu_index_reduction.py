@@ -223,3 +223,19 @@ def test_assert_levels_and_string_formatting(tmp_path) -> None:
     match = re.fullmatch(r"x = (0\.1|0\.0\d{1,3}), n = 3, b = true", str(info.value))
     assert match, str(info.value)
     assert 0.09 < float(match.group(1)) <= 0.1
+
+
+def test_linear_block_without_outside_inputs_is_solved(tmp_path) -> None:
+    # x1 = x2 couples two unit masses: the reduced system has a linear block (f and the dummy
+    # derivatives) that reads no time, state, input or parameter. Closed form: both move with
+    # der(v) = -1/2 from v = 1, so x1 = t - t^2/4 and f = -1/2.
+    from kaplantools.fmu.build import build_fmu_from_dae
+    from kaplantools.fmu.simulate import simulate_fmu
+
+    src = ("model D Real x1(start=0, fixed=true); Real v1(start=1, fixed=true); Real x2; Real v2; Real f; "
+           "equation der(x1) = v1; der(v1) = f; der(x2) = v2; der(v2) = -f - 1; x1 = x2; end D;")
+    fmu = build_fmu_from_dae(load_dae_source(src, "D"), tmp_path)
+    res = simulate_fmu(fmu, 2.0, output_interval=0.1, outputs=["x1", "x2", "f"], rtol=1e-9)
+    np.testing.assert_allclose(res["x1"], res.time - res.time**2 / 4, atol=1e-8)
+    np.testing.assert_allclose(res["x2"], res["x1"], atol=1e-12)
+    np.testing.assert_allclose(res["f"], -0.5, atol=1e-12)

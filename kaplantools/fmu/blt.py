@@ -167,7 +167,8 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
             # loses digits that Householder QR on the numbers keeps.
             r0 = ca.substitute(r, z, ca.DM.zeros(z.shape))
             f = ca.Function(f"blk{b}", others, [jac, r0])
-            a_mx, b_mx = f(*[known[s.name()] for s in others])
+            # call() with a list: a Function without inputs called as f() would return a dict.
+            a_mx, b_mx = (ca.MX(m) for m in f.call([known[s.name()] for s in others]))
             res = ca.solve(a_mx, -b_mx, "qr")
         else:
             g = ca.Function(f"res{b}", [z, ca.vertcat(*others)], [r])

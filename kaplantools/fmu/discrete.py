@@ -78,6 +78,7 @@ class Reinit:
     state: int  # variable index
     trigger: int
     value: int
+    at: str = ""  # source line, for errors found after index reduction
 
 
 @dataclass(frozen=True)
@@ -218,7 +219,8 @@ def parse_discrete(export: Mapping[str, Any], model: str, variables: Sequence[An
             if action["trigger"] != action["guard"]:
                 raise _refuse(model, "a guarded reinit()", lines, action)
             body = kind["reinitialize"]
-            spec.reinits.append(Reinit(int(body["state"]), int(action["trigger"]), int(body["value"])))
+            at = f"{lines.where(action)} ({lines.snippet(action)!r})"
+            spec.reinits.append(Reinit(int(body["state"]), int(action["trigger"]), int(body["value"]), at))
         elif "terminate" in kind:
             raise _refuse(model, "terminate()", lines, action)
         elif not ("assert" in kind or "warning" in kind):
@@ -291,7 +293,7 @@ class DiscreteSystem:
     condition_levels: list[ca.SX]  # value of each condition now (any_rise: 0)
     fired: dict[int, ca.SX]  # trigger condition index -> 1 when it fires
     values: list[ca.SX]  # new value of each d entry
-    reinits: list[tuple[int, ca.SX, ca.SX]]  # (state variable index, fired, value)
+    reinits: list[tuple[int, ca.SX, ca.SX, str]]  # (state variable index, fired, value, source line)
     pre_c: ca.SX
     ticks: ca.SX
     init: ca.SX
@@ -382,7 +384,7 @@ def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX
     for r in spec.reinits:
         if r.trigger not in fired:
             fired[r.trigger] = fires(r.trigger)
-        reinits.append((r.state, fired[r.trigger], ca.SX(expr(r.value))))
+        reinits.append((r.state, fired[r.trigger], ca.SX(expr(r.value)), r.at))
     scales = []
     if not spec.empty:
         for r in dict.fromkeys(dae.roots):
@@ -485,12 +487,12 @@ def discrete_update_function(model: Any, name: str) -> ca.Function:
 
     d_new = ca.vertcat(*[mx(v) for v in ds.values]) if n_d else ca.MX(0, 1)
     x_new = [model.x[k] for k in range(model.x.numel())]
-    for state, fired, value in ds.reinits:
+    for state, fired, value, at in ds.reinits:
         node = (state, 0)
         if node not in reduced.states:
             raise UnsupportedModelError(
-                f"{dae.model}: reinit({dae.variables[state].name}, ...) of a variable that is not a state of the "
-                "index-reduced system is not supported"
+                f"{dae.model}: reinit({dae.variables[state].name}, ...) at {at} of a variable that is not a state of "
+                "the index-reduced system is not supported by the FMU route (index reduction chose another state)"
             )
         k = reduced.states.index(node)
         x_new[k] = ca.if_else(mx(fired), mx(value), x_new[k])
