@@ -338,10 +338,30 @@ end Clocked;
         load_dae_source(src, "Clocked")
 
 
-def test_terminate_is_refused_with_its_line() -> None:
-    src = 'model Stop\n  Real x(start=1, fixed=true);\nequation\n  der(x) = -x;\n  when x < 0.5 then\n    terminate("low");\n  end when;\nend Stop;\n'
-    with pytest.raises(UnsupportedModelError, match=r"terminate\(\) at input\.mo:5"):
+def test_terminate_with_a_computed_message_is_refused_with_its_line() -> None:
+    src = ('model Stop\n  Real x(start=1, fixed=true);\nequation\n  der(x) = -x;\n  when x < 0.5 then\n'
+           '    terminate("x = " + String(x));\n  end when;\nend Stop;\n')
+    with pytest.raises(UnsupportedModelError, match=r"terminate\(\) with a computed message at input\.mo:5"):
         load_dae_source(src, "Stop")
+
+
+@pytest.mark.parametrize("interface", ["ME", "CS"])
+def test_terminate_ends_the_simulation_at_the_event(tmp_path: Path, interface: str) -> None:
+    # x = exp(-t) falls below 0.5 at t = ln 2, where terminate() ends the run.
+    src = ('model Stop\n  Real x(start=1, fixed=true);\nequation\n  der(x) = -x;\n  when x < 0.5 then\n'
+           '    terminate("x fell below 0.5");\n  end when;\nend Stop;\n')
+    fmu = build_fmu_from_dae(load_dae_source(src, "Stop"), tmp_path, experiment={"Tolerance": RTOL})
+    messages: list[str] = []
+
+    def logger(env, instance, status, category, message) -> None:
+        messages.append(message.decode())
+
+    fmi_type = "ModelExchange" if interface == "ME" else "CoSimulation"
+    res = fmpy.simulate_fmu(str(fmu), fmi_type=fmi_type, stop_time=2.0, output_interval=0.01, output=["x"],
+                            relative_tolerance=RTOL, logger=logger, debug_logging=True)
+    assert abs(res["time"][-1] - np.log(2.0)) < 1e-7, res["time"][-1]
+    assert abs(res["x"][-1] - 0.5) < 1e-7
+    assert "x fell below 0.5" in messages
 
 
 def test_discrete_start_values_must_be_parameter_expressions(tmp_path: Path) -> None:

@@ -150,10 +150,11 @@ def test_fixed_algebraic_start_determines_the_state() -> None:
 def test_unbalanced_or_unsupported_models_are_refused() -> None:
     with pytest.raises(UnsupportedModelError, match="initial equations"):
         load_dae_source("model I Real x; initial equation x = 2; equation der(x) = -x; end I;", "I")
-    # when/reinit is supported now (tests/test_fmu_discrete.py); terminate() is still refused.
+    # when/reinit is supported now (tests/test_fmu_discrete.py); a computed terminate() message is refused.
     with pytest.raises(UnsupportedModelError, match="terminate"):
         load_dae_source(
-            "model W Real x(start=1, fixed=true); equation der(x) = -x; when x < 0.5 then terminate(\"low\"); end when; end W;",
+            "model W Real x(start=1, fixed=true); equation der(x) = -x; "
+            "when x < 0.5 then terminate(\"x = \" + String(x)); end when; end W;",
             "W",
         )
     # Structurally singular: y appears in no equation that can determine it.

@@ -7,7 +7,7 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
 * ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
-* ``<id>_update(t, x, u, p_all, pre_d, pre_c, ticks, init) -> (d, x_new, c)`` -- one event
+* ``<id>_update(t, x, u, p_all, pre_d, pre_c, ticks, init) -> (d, x_new, c, terminate)`` -- one event
   iteration of the discrete equations (:mod:`.discrete`)
 * ``<id>_scales(t, x, u, p_all) -> s`` -- hysteresis scale of the event indicators of stored relations
 * ``<id>_dstart(p_all) -> d0`` -- start values of the discrete variables
@@ -171,6 +171,9 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define OFF_DISCRETE {layout.off_discrete}",
         f"#define N_CONDITIONS {system.discrete.pre_c.numel()}",
         f"#define N_CLOCKS {len(system.discrete.clocks)}",
+        f"#define N_TERMINATES {len(system.discrete.terminates)}",
+        f"static const char *TERMINATE_MESSAGES[{max(1, len(system.discrete.terminates))}] = "
+        f"{{{', '.join(_c_string(m) for _, m in system.discrete.terminates) or 'NULL'}}};",
         _c_array("double", "CLOCK_START", [repr(float(c.start)) for c in system.discrete.clocks]),
         _c_array("double", "CLOCK_INTERVAL", [repr(float(c.interval)) for c in system.discrete.clocks]),
         "typedef enum { PART_TEXT, PART_REAL, PART_INTEGER, PART_BOOLEAN } PartKind;",

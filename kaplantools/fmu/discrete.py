@@ -35,8 +35,12 @@ discrete values before this iteration, ``pre_c`` the condition values,
 discrete values settle (so ``edge(up)`` sees the new ``up``), then applies the
 ``reinit`` values, and iterates the FMI event loop until ``d == pre_d``.
 
-Anything else (clocked synchronous equations, ``terminate``, a ``reinit`` of
-a variable that is not a state) is refused at build time with its name and
+``terminate(message)`` (a literal message) ends the simulation: Model Exchange
+reports ``terminateSimulation``, ``fmi2DoStep`` returns ``fmi2Discard`` with
+``fmi2Terminated`` true at the event time.
+
+Anything else (clocked synchronous equations, a computed ``terminate``
+message, a ``reinit`` of a variable that is not a state) is refused at build time with its name and
 source line.
 """
 from __future__ import annotations
@@ -89,10 +93,17 @@ class SampleClock:
     interval: float
 
 
+@dataclass(frozen=True)
+class Terminate:
+    trigger: int
+    message: str
+
+
 @dataclass
 class DiscreteSpec:
     assignments: list[Assignment] = field(default_factory=list)
     reinits: list[Reinit] = field(default_factory=list)
+    terminates: list[Terminate] = field(default_factory=list)
     clocks: list[SampleClock] = field(default_factory=list)
     # Names written in the sample(start, interval) calls: rumoca evaluates those arguments, so the
     # parameters they name cannot be changed in the FMU (see frozen_parameters).
@@ -100,7 +111,7 @@ class DiscreteSpec:
 
     @property
     def empty(self) -> bool:
-        return not (self.assignments or self.reinits or self.clocks)
+        return not (self.assignments or self.reinits or self.clocks or self.terminates)
 
 
 class SourceLines:
@@ -222,7 +233,10 @@ def parse_discrete(export: Mapping[str, Any], model: str, variables: Sequence[An
             at = f"{lines.where(action)} ({lines.snippet(action)!r})"
             spec.reinits.append(Reinit(int(body["state"]), int(action["trigger"]), int(body["value"]), at))
         elif "terminate" in kind:
-            raise _refuse(model, "terminate()", lines, action)
+            (mkind, mbody), = nodes[kind["terminate"]["message"]].items()
+            if action["trigger"] != action["guard"] or mkind != "literal" or "string" not in mbody:
+                raise _refuse(model, "terminate() with a computed message", lines, action)
+            spec.terminates.append(Terminate(int(action["trigger"]), str(mbody["string"])))
         elif not ("assert" in kind or "warning" in kind):
             raise _refuse(model, f"event action {sorted(kind)}", lines, action)
     conditions = storage.get("conditions", [])
@@ -294,6 +308,7 @@ class DiscreteSystem:
     fired: dict[int, ca.SX]  # trigger condition index -> 1 when it fires
     values: list[ca.SX]  # new value of each d entry
     reinits: list[tuple[int, ca.SX, ca.SX, str]]  # (state variable index, fired, value, source line)
+    terminates: list[tuple[ca.SX, str]]  # (fired, message)
     pre_c: ca.SX
     ticks: ca.SX
     init: ca.SX
@@ -385,6 +400,11 @@ def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX
         if r.trigger not in fired:
             fired[r.trigger] = fires(r.trigger)
         reinits.append((r.state, fired[r.trigger], ca.SX(expr(r.value)), r.at))
+    terminates = []
+    for term in spec.terminates:
+        if term.trigger not in fired:
+            fired[term.trigger] = fires(term.trigger)
+        terminates.append((fired[term.trigger], term.message))
     scales = []
     if not spec.empty:
         for r in dict.fromkeys(dae.roots):
@@ -392,7 +412,7 @@ def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX
             if kind == "binary" and body["operator"] in ("greater", "greater_equal", "less", "less_equal"):
                 lhs, rhs = ca.SX(expr(body["lhs"])), ca.SX(expr(body["rhs"]))
                 scales.append(ca.fmax(1.0, ca.fmax(ca.fabs(lhs), ca.fabs(rhs))))
-    return DiscreteSystem(order, d_sym, pre_sym, levels, fired, values, reinits, pre_c, ticks, init,
+    return DiscreteSystem(order, d_sym, pre_sym, levels, fired, values, reinits, terminates, pre_c, ticks, init,
                           list(spec.clocks), held, scales)
 
 
@@ -436,7 +456,7 @@ def discrete_start_values(system: Any) -> list[float]:
 
 
 def discrete_update_function(model: Any, name: str) -> ca.Function:
-    """``name(t, x, u, p, pre_d, pre_c, ticks, init) -> (d, x_new, c)`` on the causal model ``model``."""
+    """``name(t, x, u, p, pre_d, pre_c, ticks, init) -> (d, x_new, c, terminate)`` on the causal model ``model``."""
     from .errors import StructuralError
     from .system import node_name
 
@@ -509,8 +529,8 @@ def discrete_update_function(model: Any, name: str) -> ca.Function:
                                   "event instant (an algebraic loop of discrete equations)")
     x_out = ca.vertcat(*x_new) if x_new else ca.MX(0, 1)
     return ca.Function(name, [model.t, model.x, model.u, model.p, pre_d, pre_c, ticks, init],
-                       [d_new, x_out, levels],
-                       ["t", "x", "u", "p", "pre_d", "pre_c", "ticks", "init"], ["d", "x_new", "c"])
+                       [d_new, x_out, levels, ca.vertcat(*[mx(f) for f, _ in ds.terminates]) if ds.terminates else ca.MX(0, 1)],
+                       ["t", "x", "u", "p", "pre_d", "pre_c", "ticks", "init"], ["d", "x_new", "c", "terminate"])
 
 
 def discrete_start_function(model: Any, name: str) -> ca.Function:

@@ -23,6 +23,7 @@
 #define NC1 (N_CONDITIONS > 0 ? N_CONDITIONS : 1)
 #define NCLK1 (N_CLOCKS > 0 ? N_CLOCKS : 1)
 #define NX1 (N_STATES > 0 ? N_STATES : 1)
+#define NT1 (N_TERMINATES > 0 ? N_TERMINATES : 1)
 /* Event iterations (pre := current) allowed at one instant before giving up. */
 #define MAX_EVENT_ITERATIONS 1000
 
@@ -108,6 +109,8 @@ typedef struct {
     double init_flag;
     int instant_open;
     int instant_states_changed;
+    double terminate_fired[NT1];
+    int terminated; /* a terminate() fired: the simulation is over */
 } Instance;
 
 static void log_message(Instance *c, fmi2Status status, const char *category, const char *text) {
@@ -255,8 +258,8 @@ static int call_update(Instance *c, double *d_new, double *x_new, double *c_now)
     double t = event_eval_time(c->time);
     const double *in[8] = {&t, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM],
                            c->pre_d, c->cond_pre, c->ticks, &c->init_flag};
-    double *out[3] = {d_new, x_new, c_now};
-    return call_fn(c, FN_UPDATE, in, 8, out, 3);
+    double *out[4] = {d_new, x_new, c_now, c->terminate_fired};
+    return call_fn(c, FN_UPDATE, in, 8, out, 4);
 }
 
 static double tick_time(int s, long k) { return CLOCK_START[s] + (double)k * CLOCK_INTERVAL[s]; }
@@ -301,6 +304,12 @@ static int discrete_iteration(Instance *c) {
         }
     }
     for (int k = 0; k < N_CONDITIONS; k++) c->cond_pre[k] = c_now[k];
+    for (int k = 0; k < N_TERMINATES; k++) {
+        if (c->terminate_fired[k] != 0.0 && !c->terminated) {
+            c->terminated = 1;
+            log_message(c, fmi2OK, "logAll", TERMINATE_MESSAGES[k]);
+        }
+    }
     c->values_dirty = 1;
     return changed;
 }
@@ -387,7 +396,7 @@ static int init_discrete(Instance *c) {
 /* A whole event instant (Co-Simulation): iterate until the discrete variables settle. */
 static int event_instant(Instance *c) {
     open_instant(c);
-    for (int it = 0;; it++) {
+    for (int it = 0; !c->terminated; it++) {
         if (it >= MAX_EVENT_ITERATIONS) {
             log_message(c, fmi2Error, "logStatusError", "the event iteration does not converge");
             return -1;
@@ -511,6 +520,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     c->init_flag = 0.0;
     c->instant_open = 0;
     c->instant_states_changed = 0;
+    c->terminated = 0;
     c->time = 0.0;
     c->h_next = 0.0;
     c->rtol = DEFAULT_TOLERANCE;
@@ -675,7 +685,8 @@ FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *
         c->mode = MODE_ERROR;
         return fmi2Error;
     }
-    info->newDiscreteStatesNeeded = r > 0 ? fmi2True : fmi2False;
+    info->newDiscreteStatesNeeded = r > 0 && !c->terminated ? fmi2True : fmi2False;
+    info->terminateSimulation = c->terminated ? fmi2True : fmi2False;
     info->valuesOfContinuousStatesChanged = c->instant_states_changed ? fmi2True : fmi2False;
     /* Time events: the integrator stops exactly where a relation of time switches. */
     for (int k = 0; k < N_TIME_EVENTS; k++) {
@@ -965,6 +976,13 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
                 log_message(c, fmi2OK, "logAll", msg);
             }
             if (event_instant(c) != 0) return cs_fail(c, "the event iteration failed");
+            if (c->terminated) {
+                /* terminate(): the step ends here (fmi2Discard, fmi2Terminated, fmi2LastSuccessfulTime = t). */
+                c->time = t;
+                c->values_dirty = 1;
+                c->h_next = h;
+                return fmi2Discard;
+            }
             for (int i = 0; i < N_STATES; i++) x[i] = c->v[i];
             if (cs_indicators(c, t, x, z0)) return cs_fail(c, "evaluating the event indicators failed");
             bracket = INFINITY;
@@ -1021,6 +1039,10 @@ FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicat
         log_message(c, fmi2Error, "logStatusError", "currentCommunicationPoint is not the time of the FMU");
         return fmi2Error;
     }
+    if (c->terminated) {
+        log_message(c, fmi2Warning, "logStatusError", "the model has terminated the simulation (terminate())");
+        return fmi2Discard;
+    }
     c->time = currentCommunicationPoint;
     c->mode = MODE_CONTINUOUS;
     return cs_integrate(c, currentCommunicationPoint + communicationStepSize);
@@ -1053,9 +1075,8 @@ FMI2_EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component comp, const fmi2Status
 }
 
 FMI2_EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Boolean *value) {
-    (void)comp;
     if (s != fmi2Terminated) return fmi2Discard;
-    *value = fmi2False; /* the FMU never asks to end the simulation */
+    *value = ((Instance *)comp)->terminated ? fmi2True : fmi2False; /* set by terminate() */
     return fmi2OK;
 }
 
