@@ -27,12 +27,15 @@ the same loop at every event inside ``fmi2DoStep``); sample ticks are time
 events (``nextEventTime``).  Relations that are when-conditions or discrete
 values are stored and change at events only; their event indicators carry a
 small hysteresis so that the located crossing lies past the switching point.
+``terminate("...")`` ends the run (``terminateSimulation`` in Model Exchange,
+``fmi2Discard`` with ``fmi2Terminated`` in Co-Simulation).
 
 Limits of the rumoca route, each refused with a clear error where it applies:
 no initial equations (use ``start`` + ``fixed=true``), no clocked synchronous
-equations (``Clock``, ``sample(x, clock)``, ``hold``) or ``terminate()`` (refused
-with the source line), no arrays or user functions; ``sample()`` start and
-interval are fixed at build time.  State selection is static.
+equations (``Clock``, ``sample(x, clock)``, ``hold``) or computed ``terminate()``
+messages (refused with the source line), no arrays or user functions;
+``sample()`` start and interval are fixed at build time (the parameters they
+name are constants of the FMU).  State selection is static.
 Relations are evaluated literally; they are reported as event indicators and
 time events so that the integrator restarts at each switch.  Error-level
 asserts are checked at initialisation and after every accepted step; a failure
