@@ -395,3 +395,16 @@ def test_reinit_of_a_variable_index_reduction_made_algebraic_is_refused_with_its
            "  when x1 > 0.3 then\n    reinit(v2, 0);\n  end when;\nend D;\n")
     with pytest.raises(UnsupportedModelError, match=r"reinit\(v2, \.\.\.\) at input\.mo:14 \('reinit\(v2, 0\);'\) of a variable that is not a state"):
         build_fmu_from_dae(load_dae_source(src, "D"), tmp_path)
+
+
+def test_model_names_do_not_clash_with_the_event_iteration_symbols(tmp_path: Path) -> None:
+    # The event iteration has symbols of its own (initial(), sample ticks, pre of conditions);
+    # parameters called init and ticks must keep their values: x = init * ticks * t = 6 t.
+    src = ("model InitName\n  parameter Real init = 2;\n  parameter Real ticks = 3;\n  Real x(start=0, fixed=true);\n"
+           "  Integer n(start=0);\nequation\n  der(x) = init*ticks;\n  when x > 1 then\n    n = pre(n) + 1;\n"
+           "  end when;\nend InitName;\n")
+    fmu = build_fmu_from_dae(load_dae_source(src, "InitName"), tmp_path)
+    res = simulate_fmu(fmu, 1.0, output_interval=0.01, outputs=["x", "n"], rtol=RTOL)
+    np.testing.assert_allclose(res["x"], 6.0 * res.time, rtol=1e-9, atol=1e-12)
+    # n counts the crossing of x = 1 at t = 1/6.
+    np.testing.assert_array_equal(res["n"], (res.time > 1.0 / 6.0).astype(float))

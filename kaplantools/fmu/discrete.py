@@ -326,9 +326,9 @@ def translate_discrete(dae: Any, spec: DiscreteSpec, expr: Callable[[int], ca.SX
     # A model without discrete behaviour keeps no condition values (its update function is trivial).
     conditions = dae.conditions if not spec.empty else []
     n_c = len(conditions)
-    pre_c = ca.SX.sym("pre_c", n_c) if n_c else ca.SX(0, 1)
-    ticks = ca.SX.sym("ticks", len(spec.clocks)) if spec.clocks else ca.SX(0, 1)
-    init = ca.SX.sym("init")
+    pre_c = ca.SX.sym("#pre_c", n_c) if n_c else ca.SX(0, 1)
+    ticks = ca.SX.sym("#ticks", len(spec.clocks)) if spec.clocks else ca.SX(0, 1)
+    init = ca.SX.sym("#init")  # "#": no clash with a Modelica name
 
     def level(k: int) -> ca.SX:
         cond = conditions[k]
