@@ -406,5 +406,6 @@ def test_model_names_do_not_clash_with_the_event_iteration_symbols(tmp_path: Pat
     fmu = build_fmu_from_dae(load_dae_source(src, "InitName"), tmp_path)
     res = simulate_fmu(fmu, 1.0, output_interval=0.01, outputs=["x", "n"], rtol=RTOL)
     np.testing.assert_allclose(res["x"], 6.0 * res.time, rtol=1e-9, atol=1e-12)
-    # n counts the crossing of x = 1 at t = 1/6.
-    np.testing.assert_array_equal(res["n"], (res.time > 1.0 / 6.0).astype(float))
+    # n counts the crossing of x = 1 at t = 1/6 (both limits are recorded at the event itself).
+    keep = np.abs(res.time - 1.0 / 6.0) > 1e-6
+    np.testing.assert_array_equal(res["n"][keep], (res.time[keep] > 1.0 / 6.0).astype(float))
