@@ -189,3 +189,30 @@ def test_binding_of_a_fixed_false_parameter_acts_as_an_initial_equation(tmp_path
     res = simulate_fmu(_build(source, "Bound", tmp_path), 1.0, output_interval=0.5, outputs=["x", "k"], rtol=RTOL)
     assert res["k"][0] == pytest.approx(6.0, rel=1e-12)
     assert res["x"][-1] == pytest.approx(np.exp(-6.0), rel=1e-6)
+
+
+def test_steady_start_with_a_discrete_input_and_a_later_when_step(tmp_path: Path) -> None:
+    # Initial equations and discrete behaviour together: der(x) = u - a*x with the steady
+    # start der(x) = 0 gives x(0) = u0/a = 1/2 = 0.5; the when-clause sets u = 3 at t = 1,
+    # after which x = 1.5 + (0.5 - 1.5)*exp(-a*(t - 1)) (closed form of the linear ODE).
+    source = """
+model InitDiscrete
+  parameter Real a = 2;
+  discrete Real u(start = 1, fixed = true);
+  Real x(start = 0);
+initial equation
+  der(x) = 0;
+equation
+  der(x) = u - a*x;
+  when time >= 1 then
+    u = 3;
+  end when;
+end InitDiscrete;
+"""
+    fmu = build_fmu_from_dae(load_dae_source(source, "InitDiscrete"), tmp_path)
+    res = simulate_fmu(fmu, 4.0, output_interval=0.01, outputs=["x", "u"], rtol=RTOL)
+    exact = np.where(res.time < 1.0, 0.5, 1.5 - np.exp(-2.0 * np.clip(res.time - 1.0, 0.0, None)))
+    # Output points at t = 1 itself may show either side of the event; compare away from it.
+    away = np.abs(res.time - 1.0) > 1e-9
+    assert _of_range(res["x"][away], exact[away]) <= 1e-6
+    assert res["u"][0] == 1.0 and res["u"][-1] == 3.0

@@ -39,10 +39,26 @@ does not converge (at build time for the defaults, in the FMU for other
 parameters) fails with the equation of the largest scaled residual
 (fmi2Error, :class:`FmuSimulationError` from :func:`simulate_fmu`).
 
-Limits of the rumoca route, each refused with a clear error where it applies:
-no ``when``/``reinit``,
-``pre`` or clocks; in functions no ``while``, ``break``, external functions or
-early ``return`` that rumoca cannot lower (named with their source line).  State selection is static.
+Discrete behaviour (:mod:`.discrete`): ``when``/``elsewhen`` with ``pre``,
+``reinit``, ``edge``, ``change``, ``initial()`` and ``sample(start, interval)``,
+discrete ``Real``/``Integer``/``Boolean`` variables.  Discrete variables sit
+after the inputs in the ``u`` vector of the generated functions; one generated
+function performs an event iteration, which the wrapper repeats until the
+discrete values settle (FMI 2.0 ``fmi2NewDiscreteStates`` in Model Exchange,
+the same loop at every event inside ``fmi2DoStep``); sample ticks are time
+events (``nextEventTime``).  Relations that are when-conditions or discrete
+values are stored and change at events only; their event indicators carry a
+small hysteresis so that the located crossing lies past the switching point.
+``terminate("...")`` ends the run (``terminateSimulation`` in Model Exchange,
+``fmi2Discard`` with ``fmi2Terminated`` in Co-Simulation).
+
+Limits of the rumoca route, each refused with a clear error (and the source
+line) where it applies: no clocked synchronous equations (``Clock``,
+``sample(x, clock)``, ``hold``) or computed ``terminate()`` messages; in
+functions no ``while``, ``break``, external functions or early ``return`` that
+rumoca cannot lower; no when-assignment or ``reinit`` of an array variable.
+``sample()`` start and interval are fixed at build time (the parameters they
+name are constants of the FMU).  State selection is static.
 Relations are evaluated literally; they are reported as event indicators and
 time events so that the integrator restarts at each switch.  Error-level
 asserts are checked at initialisation and after every accepted step; a failure

@@ -134,7 +134,7 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
 
     t = ca.MX.sym("t")
     x = ca.MX.sym("x", len(reduced.states))
-    inputs = system.input_symbols()
+    inputs = system.known_symbols()
     u = ca.MX.sym("u", len(inputs))
     p = ca.MX.sym("p", len(system.p_sym))
     known: dict[str, ca.MX] = {system.time.name(): t}
@@ -167,7 +167,8 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
             # loses digits that Householder QR on the numbers keeps.
             r0 = ca.substitute(r, z, ca.DM.zeros(z.shape))
             f = ca.Function(f"blk{b}", others, [jac, r0])
-            a_mx, b_mx = f(*[known[s.name()] for s in others])
+            # call() with a list: a Function without inputs called as f() would return a dict.
+            a_mx, b_mx = (ca.MX(m) for m in f.call([known[s.name()] for s in others]))
             res = ca.solve(a_mx, -b_mx, "qr")
         else:
             g = ca.Function(f"res{b}", [z, ca.vertcat(*others)], [r])
@@ -198,7 +199,7 @@ def check_solution(model: CausalModel, t: float, x: list[float], u: list[float],
     node_vals = [float(v) for v in ca.DM(f_vals(t, x, u, p)).full().ravel()]
     named = {system.node_sym[n].name(): v for n, v in zip(nodes, node_vals)}
     named[system.time.name()] = t
-    for k, (_, sym, _, _) in enumerate(system.input_symbols()):
+    for k, (_, sym, _, _) in enumerate(system.known_symbols()):
         named[sym.name()] = u[k]
     for k, i in enumerate(system.p_sym):
         named[system.p_sym[i].name()] = p[k]

@@ -8,6 +8,12 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
 * ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
+* ``<id>_update(t, x, u, p_all, pre_d, pre_c, ticks, init) -> (d, x_new, c, terminate)`` -- one event
+  iteration of the discrete equations (:mod:`.discrete`)
+* ``<id>_scales(t, x, u, p_all) -> s`` -- hysteresis scale of the event indicators of stored relations
+* ``<id>_dstart(p_all) -> d0`` -- start values of the discrete variables
+
+``u`` is the FMU inputs followed by the discrete variables.
 """
 from __future__ import annotations
 
@@ -18,6 +24,8 @@ from pathlib import Path
 import casadi as ca
 
 from .blt import CausalModel
+from .discrete import (RELATION_HYSTERESIS, discrete_start_function, discrete_start_values, discrete_update_function,
+                       indicator_hysteresis, indicator_scale_function)
 from .initialization import CONVERGENCE_TOLERANCE, initial_problem
 from .layout import FmuLayout
 
@@ -55,8 +63,11 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     events = model.substitute_mx(system.event_indicators)
     f_events = ca.Function(f"{prefix}_events", ins, [ca.vertcat(*events) if events else ca.MX(0, 1)],
                            ["t", "x", "u", "p"], ["z"])
+    f_update = discrete_update_function(model, f"{prefix}_update")
+    f_scales = indicator_scale_function(model, f"{prefix}_scales")
+    f_dstart = discrete_start_function(model, f"{prefix}_dstart")
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
-    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events)]
+    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_update, f_scales, f_dstart)]
 
 
 def _dense(f: ca.Function) -> ca.Function:
@@ -98,6 +109,8 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
             defaults[var.vr] = var.start
     for k, info in enumerate(system.parameters):
         defaults[layout.off_param + k] = info.default
+    for k, value in enumerate(discrete_start_values(system)):
+        defaults[layout.off_discrete + k] = value
 
     parts: list[str] = []
     starts = [0]
@@ -149,6 +162,22 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define FN_ASSERT {identifier}_assert",
         f"#define FN_EVENTS {identifier}_events",
         f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
+        f"#define FN_UPDATE {identifier}_update",
+        f"#define RELATION_HYSTERESIS {RELATION_HYSTERESIS!r}",
+        f"#define FN_SCALES {identifier}_scales",
+        f"#define FN_DSTART {identifier}_dstart",
+        f"#define N_SCALES {len(system.discrete.indicator_scales)}",
+        _c_array("int", "INDICATOR_CONDITION", [str(a) for a, _ in indicator_hysteresis(system.dae)]),
+        _c_array("double", "INDICATOR_SIGN", [repr(float(s)) for _, s in indicator_hysteresis(system.dae)]),
+        f"#define N_DISCRETE {layout.n_discrete}",
+        f"#define OFF_DISCRETE {layout.off_discrete}",
+        f"#define N_CONDITIONS {system.discrete.pre_c.numel()}",
+        f"#define N_CLOCKS {len(system.discrete.clocks)}",
+        f"#define N_TERMINATES {len(system.discrete.terminates)}",
+        f"static const char *TERMINATE_MESSAGES[{max(1, len(system.discrete.terminates))}] = "
+        f"{{{', '.join(_c_string(m) for _, m in system.discrete.terminates) or 'NULL'}}};",
+        _c_array("double", "CLOCK_START", [repr(float(c.start)) for c in system.discrete.clocks]),
+        _c_array("double", "CLOCK_INTERVAL", [repr(float(c.interval)) for c in system.discrete.clocks]),
         "typedef enum { PART_TEXT, PART_REAL, PART_INTEGER, PART_BOOLEAN } PartKind;",
         "typedef struct { PartKind kind; const char *text; int value_index; int digits; int min_length; int left_justified; } MessagePart;",
         _c_array("int", "INDEPENDENT", [str(k) for k in layout.independent]),

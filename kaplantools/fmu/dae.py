@@ -16,6 +16,7 @@ import casadi as ca
 import numpy as np
 
 from . import arrays
+from .discrete import DiscreteSpec, parse_discrete
 from .errors import FmuBuildError, UnsupportedModelError
 from .functions import FunctionInliner, SourceMap, explain_compile_error, library_sources
 
@@ -160,6 +161,8 @@ class FlatDae:
     sources: SourceMap = field(default_factory=SourceMap)
     # Residual nodes of the ``initial equation`` sections (lhs - rhs).
     initial_residuals: list[int] = field(default_factory=list)
+    # when/elsewhen assignments, reinit, sample clocks (see discrete.py).
+    discrete: DiscreteSpec = field(default_factory=DiscreteSpec)
 
     @classmethod
     def from_dict(cls, export: Mapping[str, Any], model: str) -> "FlatDae":
@@ -232,8 +235,7 @@ class FlatDae:
                 # AssertionLevel.warning: rumoca keeps the condition itself (not a guard).
                 spec = kind["warning"]
                 asserts.append(AssertSpec(guard=None, message=spec["message"], level="warning", condition=spec["condition"]))
-            else:
-                raise UnsupportedModelError(f"{model}: event action {kind!r} (when/reinit) is not supported")
+            # Other actions (reinit, ...) are read, or refused, by parse_discrete below.
         dae = cls(
             model=model,
             variables=variables,
@@ -253,6 +255,7 @@ class FlatDae:
         )
         dae.operand_offsets = _operand_offsets(dae.nodes)
         dae.subscript_offsets = _subscript_offsets(dae.nodes)
+        dae.discrete = parse_discrete(export, model, coordinates, dae.nodes)
         dae.roots = [r["root"]["relation"] for r in storage.get("roots", []) if "root" in r]
         for event in storage.get("time_events", []):
             if "instant" not in event:
@@ -325,10 +328,8 @@ def _raise_on_panic(error: BaseException, model: str) -> None:
 
 def _refuse_unsupported(storage: Mapping[str, Any], model: str) -> None:
     for key, what in [
-        ("discrete_real_equations", "when-equations"),
         ("model_event_transactions", "when-equations/reinit"),
         ("previous_values", "pre()"),
-        ("clocks", "clocked equations"),
         ("delays", "delay()"),
     ]:
         if storage.get(key):

@@ -38,6 +38,7 @@ import casadi as ca
 import numpy as np
 
 from .blt import CausalModel
+from .discrete import discrete_start_values
 from .errors import StructuralError
 from .system import Node, node_name
 
@@ -175,7 +176,7 @@ def initial_state_function(model: CausalModel, name: str) -> ca.Function:
 def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: list[int],
                      unknown_syms: list[ca.SX], equations: list[ca.SX]) -> tuple[ca.Function, ca.Function]:
     system = model.reduced.system
-    inputs = system.input_symbols()
+    inputs = system.known_symbols()  # FMU inputs, then the discrete variables
     u_syms = [s for _, s, _, _ in inputs]
     p_syms = list(system.p_sym.values())
     nx = len(model.reduced.states)
@@ -258,7 +259,8 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
 
 
 def _default_inputs(system) -> list[float]:
-    """Inputs at their start values (derivative inputs 0) at the default parameters."""
+    """Inputs at their start values (derivative inputs 0) at the default parameters, then the discrete starts."""
+
     p_syms = list(system.p_sym.values())
     values = [p.default for p in system.parameters]
     out = []
@@ -271,7 +273,7 @@ def _default_inputs(system) -> list[float]:
         rest = ca.symvar(e)
         e = ca.substitute([e], rest, [0.0] * len(rest))[0] if rest else e
         out.append(float(ca.evalf(e)))
-    return out
+    return out + discrete_start_values(system)
 
 
 def _system_text(reduced, e: int) -> str:
