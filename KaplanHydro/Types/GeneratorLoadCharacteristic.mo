@@ -5,5 +5,5 @@ type GeneratorLoadCharacteristic = enumeration(
   "Torque law of the generator load"
   annotation (Documentation(info="<html>
 <p>Choice of the load torque law of
-<a href=\"modelica://KaplanHydro.Components.GeneratorLoad\">GeneratorLoad</a>.</p>
+<a href=\"modelica://KaplanHydro.Components.Mechanics.GeneratorLoad\">GeneratorLoad</a>.</p>
 </html>"));
