@@ -71,8 +71,33 @@ def test_every_class_is_documented(cls: ModelicaClass) -> None:
     assert "Documentation(info=" in _text(cls), cls.name
 
 
-@pytest.mark.parametrize("cls", [c for c in CLASSES if c.simulatable_kind and ".Examples." not in c.name],
-                         ids=lambda c: c.name)
+_ALIAS = re.compile(r"^\s*within [\w.]+;\s*(?:model|block)\s+(?P<short>\w+)\s*=\s*(?P<target>[\w.]+)", re.MULTILINE)
+
+
+def _obsolete_alias_target(cls: ModelicaClass) -> str | None:
+    """The class an obsolete short-class alias (kept at a moved class's old path) names, else None."""
+    text = _text(cls)
+    match = _ALIAS.match(text)
+    return match.group("target") if match and "obsolete=" in text else None
+
+
+ALIASES = [c for c in CLASSES if _obsolete_alias_target(c) is not None]
+
+
+def test_moved_classes_keep_obsolete_aliases_at_their_old_paths() -> None:
+    names = {c.name for c in CLASSES}
+    moved = {"Dam", "Penstock", "WaterSource", "Tailwater", "WicketGate", "KaplanTurbine", "TurbineInertia",
+             "GeneratorLoad"}
+    assert {c.name for c in ALIASES} >= {f"KaplanHydro.Components.{n}" for n in moved}
+    for alias in ALIASES:
+        target = _obsolete_alias_target(alias)
+        assert target in names and target.rsplit(".", 1)[-1] == alias.name.rsplit(".", 1)[-1], alias.name
+
+
+# An obsolete alias is a short class definition: it inherits the icon and the parameter dialog
+# of the class it names (a short class definition is an extends), and declares nothing itself.
+@pytest.mark.parametrize("cls", [c for c in CLASSES if c.simulatable_kind and ".Examples." not in c.name
+                                 and c not in ALIASES], ids=lambda c: c.name)
 def test_every_component_and_block_has_an_icon_and_grouped_parameters(cls: ModelicaClass) -> None:
     text = _text(cls)
     assert "Icon(" in text, cls.name

@@ -23,6 +23,7 @@ model WaterHammer "Water hammer: reservoir, frictionless elastic pipe and a valv
     annotation (Placement(transformation(extent={{-70,0},{-50,20}})));
   KaplanHydro.Components.Waterway.ElasticPenstock penstock(
     N=20, L=L, A=A_pipe, a=a, Cf=0, H_a_start=H0, Q_start=v0*A_pipe)
+    "N = 20 (the benchmark case); the library default N = 40 is the grid study's choice"
     annotation (Placement(transformation(extent={{-30,-10},{-10,10}})));
   KaplanHydro.Components.Waterway.Valve valve(
     Q_nominal=v0*A_pipe, dp_nominal=environment.rho*environment.g*H0,

@@ -4,9 +4,9 @@ model ElasticPenstock
   import KaplanHydro.Types.PipeFriction;
   outer KaplanHydro.Environment environment "Gravity, water density and atmospheric pressure";
 
-  parameter Integer N(min=1) = 20 "Number of finite volumes (structural; default from the grid study)"
+  parameter Integer N(min=1) = 40 "Number of finite volumes (structural; default from the grid study)"
     annotation (Evaluate=true, Dialog(group="Discretisation"));
-  parameter Real damping(unit="1") = 0
+  parameter Real damping(unit="1") = 0.1
     "Bulk-viscosity damping of grid-scale waves, as a fraction of rho*a*dx (0: none)"
     annotation (Dialog(group="Discretisation"));
   parameter KaplanHydro.Units.Length L = 1000 "Length of the penstock (thesis table 3.2)"
@@ -46,8 +46,9 @@ model ElasticPenstock
     if wave_speed_from_walls then sqrt((K/environment.rho)/(1 + K*D/(E*e))) else a
     "Wave speed used (Korteweg formula or the parameter a)";
   final parameter KaplanHydro.Units.Length dx = L/N "Length of one segment";
-  final parameter KaplanHydro.Units.Volume V_cell = A*dx "Volume of one finite volume";
-  final parameter Real C_cell(unit="kg/Pa") = V_cell/a_wave^2 "Mass stored per pressure rise in one volume";
+  final parameter KaplanHydro.Units.Volume V_cell[N] = {if i < N then A*dx else A*dx/2 for i in 1:N}
+    "Volume i: centred on its pressure node at i*dx; the last one ends at port_b, half a cell";
+  final parameter Real C_cell[N](each unit="kg/Pa") = V_cell/a_wave^2 "Mass stored per pressure rise in volume i";
   final parameter KaplanHydro.Units.HydraulicResistance Cf_segment =
     if friction == PipeFriction.Coefficient then Cf/N
     else f_darcy*dx/D*environment.rho/(2*A^2)
@@ -107,9 +108,9 @@ equation
   p_prev[1] = port_a.p;
   for i in 1:N loop
     // Mass balance of volume i: water and wall store mass through the wave speed, dm = V/a^2*dp.
-    C_cell*der(p_elastic[i]) = environment.rho*(Q_segment[i] - Q_next[i]);
+    C_cell[i]*der(p_elastic[i]) = environment.rho*(Q_segment[i] - Q_next[i]);
     // Kelvin-Voigt-type bulk viscosity: a pressure proportional to the rate of compression.
-    p[i] = p_elastic[i] + mu_bulk*(Q_segment[i] - Q_next[i])/V_cell;
+    p[i] = p_elastic[i] + mu_bulk*(Q_segment[i] - Q_next[i])/V_cell[i];
     // Momentum balance of segment i (eq 3.9 for one segment), friction eq 3.7 per segment, gravity.
     environment.rho*dx/A*der(Q_segment[i]) = p_prev[i] - p[i] + dp_static_segment
       - Cf_segment*Q_segment[i]*abs(Q_segment[i]);
@@ -122,7 +123,7 @@ equation
   m_flow = port_a.m_flow;
   dp = port_a.p - port_b.p;
   v = Q/A;
-  m = sum(environment.rho*V_cell + C_cell*(p_elastic[i] - p_start[i]) for i in 1:N);
+  m = environment.rho*A*L + sum(C_cell[i]*(p_elastic[i] - p_start[i]) for i in 1:N);
 
   annotation (
     Icon(coordinateSystem(preserveAspectRatio=false, extent={{-100,-100},{100,100}}),
@@ -150,9 +151,9 @@ volume N is at port_b. Per segment and volume:</p>
 <li>Momentum (eq 3.9 applied to one segment, with gravity):
 &rho;&middot;dx/A&middot;dQ<sub>i</sub>/dt = p<sub>i&minus;1</sub> &minus; p<sub>i</sub> + &rho;g&middot;dz/N
 &minus; Cf<sub>seg</sub>&middot;Q<sub>i</sub>|Q<sub>i</sub>|.</li>
-<li>Mass: A&middot;dx/a<sup>2</sup>&middot;dp<sub>e,i</sub>/dt = &rho;(Q<sub>i</sub> &minus; Q<sub>i+1</sub>), the
+<li>Mass: V<sub>i</sub>/a<sup>2</sup>&middot;dp<sub>e,i</sub>/dt = &rho;(Q<sub>i</sub> &minus; Q<sub>i+1</sub>), the
 linear acoustic storage of water and wall; a is the wave speed.</li>
-<li>Damping (optional): p<sub>i</sub> = p<sub>e,i</sub> + &mu;&middot;(Q<sub>i</sub> &minus; Q<sub>i+1</sub>)/(A&middot;dx),
+<li>Damping (optional): p<sub>i</sub> = p<sub>e,i</sub> + &mu;&middot;(Q<sub>i</sub> &minus; Q<sub>i+1</sub>)/V<sub>i</sub>,
 &mu; = damping&middot;&rho;&middot;a&middot;dx.</li>
 </ul>
 <p>Wave speed: the parameter <code>a</code>, or with <code>wave_speed_from_walls = true</code> the Korteweg
@@ -161,15 +162,22 @@ Friction: the thesis's coefficient Cf of the whole pipe (eq 3.7, Cf/N per segmen
 with the factor f_darcy (f&middot;dx/D&middot;&rho;/(2A<sup>2</sup>) per segment). In steady flow the total
 drop is Cf&middot;Q|Q| &minus; &rho;g&middot;dz, the rigid penstock's when dz = 0.</p>
 <h4>Scheme and why</h4>
-<p>A staggered grid (pressures in volumes, flows between them: an LC ladder) with N inertances
-&rho;dx/A and N capacitances A&middot;dx/a<sup>2</sup>, so the pipe's total inertance &rho;L/A and
-water volume A&middot;L are exact for every N and the steady state is the rigid penstock's. It is
-non-dissipative, central and second order: a steep front stays steep (it is not smeared over many
-cells as by an upwind scheme), and without damping it is followed by bounded dispersive ripples at
-the grid's cut-off frequency 2a/dx, which never grow because the scheme conserves the discrete wave
-energy. The <code>damping</code> term is a bulk viscosity (as in a visco-elastic wall) that damps a
-wave of wavelength &lambda; at a rate growing with 1/&lambda;<sup>2</sup>: it removes the grid-scale
-ripples and leaves the long waves nearly untouched; README gives its effect on the Joukowsky peak.
+<p>A staggered grid (pressures in volumes, flows between them): pressure node i sits at x = i&middot;dx,
+segment i (inertance &rho;dx/A) joins node i&minus;1 to node i, and volume i is the pipe volume centred on
+its node, A&middot;dx, except the last, which ends at port_b and holds A&middot;dx/2. The half volume at
+port_a is at the boundary's pressure, so it stores nothing that the boundary does not already fix and is
+left out of the dynamics (its water is counted in <code>m</code>). The pipe's total inertance &rho;L/A is
+exact for every N, the steady state is the rigid penstock's, and the wave's travel time L/a is second-order
+accurate (a full last volume would lengthen the pipe acoustically by dx/2, a first-order error of
+1/(2N) in the period). The scheme is central and non-dissipative: a steep front stays steep (it is not
+smeared over many cells as by an upwind scheme) and is followed by dispersive ripples at the grid's
+cut-off frequency, which stay bounded because the scheme conserves the discrete wave energy but, with no
+damping at all, accumulate over many reflections (README: up to +15 % over the Joukowsky level after
+10 s at N = 20). The <code>damping</code> term is a bulk viscosity (a visco-elastic wall behaves so) that
+damps a wave of wavenumber k at the rate damping&middot;a&middot;dx&middot;k<sup>2</sup>/2: it removes the
+grid-scale ripples within a few cells and leaves the long waves nearly untouched, and it vanishes as the grid
+is refined (&mu; ~ dx). The default 0.1 damps the fundamental of a 600 m pipe at N = 20 by about
+1 %/s; README quantifies its effect on the Joukowsky peak and period.
 The grid puts the flow end at port_a and the pressure end at port_b: connect port_a to a pressure
 (reservoir, surge tank, a rigid pipe's outlet) and port_b to a flow device (valve, wicket gate,
 turbine); a valve can then close to zero flow.</p>
