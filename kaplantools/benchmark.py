@@ -9,7 +9,8 @@ Every figure is the median of ``repeats`` wall-clock measurements
 3. sweep throughput (runs/s) for 200 random cases on 1 core and on all cores,
    and the wall time of a 1000-case sweep on all cores;
 4. the time to build every example FMU;
-5. the FMU run time against the simulated horizon and the number of output points.
+5. the FMU run time against the simulated horizon and the number of output points;
+6. the waterway: WaterHammer (N = 20, 10 s) and GateStepElastic, FMU vs native.
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -33,6 +34,8 @@ from kaplantools.sweep.spec import random_cases
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
 DAM_LEVEL_CONTROL = "KaplanHydro.Examples.DamLevelControl"
+WATER_HAMMER = "KaplanHydro.Examples.WaterHammer"
+GATE_STEP_ELASTIC = "KaplanHydro.Examples.GateStepElastic"
 
 #: Parameter ranges of the throughput sweep: those of the CI robustness sweep (tests/test_sweep.py).
 SWEEP_RANGES: dict[str, list[float]] = {
@@ -49,6 +52,7 @@ TARGETS = {
     "dam_level_control_day_s": 0.050,  # one simulated day under 50 ms
     "sweep_1000_two_cores_s": 60.0,
     "build_all_s": 60.0,
+    "water_hammer_10s_fmu_s": 0.100,  # 10 s of the N = 20 water hammer under 100 ms
 }
 
 
@@ -56,7 +60,8 @@ NOTES = {
     "fmu": "per run, FMU unzipped once beforehand: reset, start values, initialization, simulation, outputs",
     "native": "per run: rumoca compile (a fresh session per run, as kaplantools.simulation.native requires) and simulation",
     "sweep": "whole sweep: worker start-up (spawn), unzipping per worker, all runs, rows back in order",
-    "build_all": "kaplantools.fmu.build.build_all of every example into the FMU directory",
+    "build_all": "kaplantools.fmu.build.build_fmu of every example that builds, one after the other; "
+                 "examples that do not build are listed with the error and left out of the time",
 }
 
 
@@ -102,22 +107,40 @@ def _fmu_path(fmu_dir: Path, model: str) -> Path:
 
 
 def bench_build_all(fmu_dir: Path, repeats: int) -> dict[str, Any]:
-    """Time :func:`kaplantools.fmu.build.build_all`; the last build is left in ``fmu_dir``."""
+    """Time building every example FMU into ``fmu_dir``; the last build is left there.
+
+    A first pass finds the examples that do not build (their error is recorded under ``failed``);
+    the timed passes build the others, so one unbuildable example does not hide the rest.
+    """
     try:
-        from kaplantools.fmu.build import build_all
+        from kaplantools.fmu.build import build_fmu
     except ImportError as error:
         return {"unavailable": f"FMU build route not importable: {error}"}
-    try:
-        timing = median_time(lambda: build_all(fmu_dir), repeats)
-    except Exception as error:  # any build failure is a result to report, not a crash
-        return {"unavailable": f"build_all failed: {type(error).__name__}: {error}"}
+    from kaplantools.library import example_models
+
+    models = example_models()
+    failed: dict[str, str] = {}
+    for model in models:
+        try:
+            build_fmu(model, fmu_dir)
+        except Exception as error:  # a build failure is a result to report, not a crash
+            failed[model] = f"{type(error).__name__}: {' '.join(str(error).split())}"
+    buildable = [m for m in models if m not in failed]
+    if not buildable:
+        return {"unavailable": "no example builds", "failed": failed}
+    timing = median_time(lambda: [build_fmu(m, fmu_dir) for m in buildable], repeats)
     timing["fmus"] = sorted(p.name for p in fmu_dir.glob("*.fmu"))
+    if failed:
+        timing["failed"] = failed
     return timing
 
 
 def bench_single_run(model: str, stop_time: float, interval: float, fmu_dir: Path, repeats: int,
-                     outputs: Sequence[str]) -> dict[str, Any]:
-    """FMU (unzipped once, then ``simulate_fmu`` per run) vs native (compile + simulate per run)."""
+                     outputs: Sequence[str], fmu_unavailable: str | None = None) -> dict[str, Any]:
+    """FMU (unzipped once, then ``simulate_fmu`` per run) vs native (compile + simulate per run).
+
+    ``fmu_unavailable`` (e.g. the build error) is reported instead of FMU figures.
+    """
     from kaplantools.simulation.native import compile_model, simulate_native
 
     result: dict[str, Any] = {"model": model, "stop_time": stop_time, "output_interval": interval}
@@ -127,8 +150,8 @@ def bench_single_run(model: str, stop_time: float, interval: float, fmu_dir: Pat
     except Exception as error:
         result["native"] = {"unavailable": f"{type(error).__name__}: {error}"}
     path = _fmu_path(fmu_dir, model)
-    if not path.is_file():
-        result["fmu"] = {"unavailable": f"no FMU at {path}"}
+    if fmu_unavailable is not None or not path.is_file():
+        result["fmu"] = {"unavailable": fmu_unavailable or f"no FMU at {path}"}
         return result
     with tempfile.TemporaryDirectory(prefix="kaplan-bench-") as tmp:
         # "fmu" is the sweep's default loop; "fmu_simulate_fmu" the same FMU through fmpy.simulate_fmu.
@@ -222,6 +245,13 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers], config.repeats)
     log("horizon and output-point scaling")
     results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
+    failed = results.get("build_all", {}).get("failed", {})
+    for key, model, stop, interval, outputs in (
+            ("water_hammer", WATER_HAMMER, 10.0, 0.005, ("penstock.p[20]", "valve.Q")),
+            ("gate_step_elastic", GATE_STEP_ELASTIC, 60.0, 0.02, ("penstock.Q", "penstockElastic.Q", "turbineElastic.w"))):
+        log(f"{short_name(model)} single run")
+        reason = f"FMU build failed: {failed[model]}" if model in failed else None
+        results[key] = bench_single_run(model, stop, interval, config.fmu_dir, config.repeats, outputs, reason)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -255,6 +285,7 @@ def targets_met(results: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         # Scaled to 1000 cases; measured on all usable cores, i.e. the 2-core goal only on a 2-core machine.
         "sweep_1000_two_cores_s": None if large_s is None else large_s * 1000 / large["cases"],
         "build_all_s": _median(results, "build_all", "median_s"),
+        "water_hammer_10s_fmu_s": _median(results, "water_hammer", "fmu", "median_s"),
     }
     out: dict[str, dict[str, Any]] = {}
     for key, goal in TARGETS.items():
@@ -277,7 +308,8 @@ def format_table(results: Mapping[str, Any]) -> str:
     lines = [f"machine: {m['cpu']}, {m['usable_cores']} usable cores ({m['logical_cores']} logical), "
              f"Python {m['python']}; median of {results['repeats']} repeats", ""]
     rows: list[tuple[str, str]] = []
-    for key, label in (("open_loop", "OpenLoopPlant 200000 s / 100 s"), ("dam_level_control", "DamLevelControl 86400 s / 100 s")):
+    for key, label in (("open_loop", "OpenLoopPlant 200000 s / 100 s"), ("dam_level_control", "DamLevelControl 86400 s / 100 s"),
+                       ("water_hammer", "WaterHammer N=20 10 s / 5 ms"), ("gate_step_elastic", "GateStepElastic 60 s / 20 ms")):
         sec = results.get(key, {})
         if "unavailable" in sec:
             rows.append((label, f"n/a ({sec['unavailable']})"))
@@ -308,6 +340,8 @@ def format_table(results: Mapping[str, Any]) -> str:
     if build is not None:
         rows.append(("build all example FMUs", "n/a (" + build["unavailable"] + ")" if "unavailable" in build
                      else f"{build['median_s']:.1f} s ({len(build['fmus'])} FMUs)"))
+        for model, error in build.get("failed", {}).items():
+            rows.append((f"  {short_name(model)} FMU", f"unavailable: {error[:120]}"))
     scaling = results.get("scaling", {})
     if "unavailable" in scaling:
         rows.append(("FMU run-time scaling", f"n/a ({scaling['unavailable']})"))

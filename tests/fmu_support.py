@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -19,8 +19,12 @@ EXAMPLES = example_models(LIBRARY_DIR)
 class BuiltFmus:
     directory: Path
     seconds: dict[str, float]
+    failures: dict[str, str] = field(default_factory=dict)
 
     def path(self, model: str) -> Path:
+        """The FMU of ``model``; the test fails with the build's error when that one model did not build."""
+        if model in self.failures:
+            pytest.fail(f"{model}: the FMU build failed: {self.failures[model]}")
         return self.directory / f"{short_name(model)}.fmu"
 
 
@@ -28,19 +32,27 @@ def built_fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
     """Build into the session's base temp dir; a second module finds them already there."""
     directory = tmp_path_factory.getbasetemp() / "example_fmus"
     marker = directory / "build_seconds.txt"
+    failed = directory / "build_failures.txt"
     if not marker.is_file():
         directory.mkdir(parents=True, exist_ok=True)
-        lines = []
+        lines, failures = [], []
         for model in EXAMPLES:
             t0 = time.perf_counter()
-            build_fmu(model, directory, tool="rumoca")
+            # One example that does not build fails its own tests, not every FMU test of the session.
+            try:
+                build_fmu(model, directory, tool="rumoca")
+            except Exception as error:  # noqa: BLE001  (any build error is reported by the tests that need it)
+                failures.append(f"{model}\t{type(error).__name__}: {' '.join(str(error).split())}")
+                continue
             lines.append(f"{model} {time.perf_counter() - t0:.6f}")
+        failed.write_text("".join(f"{line}\n" for line in failures))
         marker.write_text("\n".join(lines) + "\n")
     seconds = {}
-    for line in marker.read_text().splitlines():
+    for line in filter(None, marker.read_text().splitlines()):
         name, value = line.split()
         seconds[name] = float(value)
-    return BuiltFmus(directory, seconds)
+    failures_by_model = dict(line.split("\t", 1) for line in failed.read_text().splitlines()) if failed.is_file() else {}
+    return BuiltFmus(directory, seconds, failures_by_model)
 
 
 def experiment_stop_time(model: str) -> float:

@@ -41,26 +41,31 @@ model ElasticPenstock
   parameter KaplanHydro.Units.VolumeFlowRate Q_start = 200 "Initial volume flow rate, the same in every segment"
     annotation (Dialog(tab="Initialization"));
 
-  final parameter KaplanHydro.Units.Length D = sqrt(4*A/3.141592653589793) "Inner diameter of the pipe";
+  final parameter Integer n = max(N, 1) "Array size: N, or 1 so that N < 1 reaches the assert below"
+    annotation (Evaluate=true);
+  final parameter KaplanHydro.Units.Length D = sqrt(4*abs(A)/3.141592653589793) "Inner diameter of the pipe";
   final parameter KaplanHydro.Units.Velocity a_wave =
     if wave_speed_from_walls then sqrt((K/environment.rho)/(1 + K*D/(E*e))) else a
     "Wave speed used (Korteweg formula or the parameter a)";
-  final parameter KaplanHydro.Units.Length dx = L/N "Length of one segment";
-  final parameter KaplanHydro.Units.Volume V_cell[N] = {if i < N then A*dx else A*dx/2 for i in 1:N}
+  final parameter KaplanHydro.Units.Length dx = L/n "Length of one segment";
+  // Non-positive a or A are rejected by the asserts below; these keep the start values finite until then.
+  final parameter KaplanHydro.Units.Velocity a_eq = if a_wave > 0 then a_wave else 1 "Wave speed in the equations";
+  final parameter KaplanHydro.Units.Area A_eq = if A > 0 then A else 1 "Area in the equations";
+  final parameter KaplanHydro.Units.Volume V_cell[n] = {if i < n then A_eq*dx else A_eq*dx/2 for i in 1:n}
     "Volume i: centred on its pressure node at i*dx; the last one ends at port_b, half a cell";
-  final parameter Real C_cell[N](each unit="kg/Pa") = V_cell/a_wave^2 "Mass stored per pressure rise in volume i";
+  final parameter Real C_cell[n](each unit="kg/Pa") = V_cell/a_eq^2 "Mass stored per pressure rise in volume i";
   final parameter KaplanHydro.Units.HydraulicResistance Cf_segment =
-    if friction == PipeFriction.Coefficient then Cf/N
-    else f_darcy*dx/D*environment.rho/(2*A^2)
+    if friction == PipeFriction.Coefficient then Cf/n
+    else f_darcy*dx/sqrt(4*A_eq/3.141592653589793)*environment.rho/(2*A_eq^2)
     "Friction coefficient of one segment";
-  final parameter Real mu_bulk(unit="Pa.s") = damping*environment.rho*a_wave*dx
+  final parameter Real mu_bulk(unit="Pa.s") = damping*environment.rho*a_eq*dx
     "Bulk viscosity of the damping term";
-  final parameter KaplanHydro.Units.PressureDifference dp_static_segment = environment.rho*environment.g*dz/N
+  final parameter KaplanHydro.Units.PressureDifference dp_static_segment = environment.rho*environment.g*dz/n
     "Hydrostatic pressure gain along one segment";
   final parameter KaplanHydro.Units.Pressure p_a_start = environment.p_atm + environment.rho*environment.g*H_a_start
     "Pressure at port_a at the start";
-  final parameter KaplanHydro.Units.Pressure p_start[N] =
-    {p_a_start + i*(dp_static_segment - Cf_segment*Q_start*abs(Q_start)) for i in 1:N}
+  final parameter KaplanHydro.Units.Pressure p_start[n] =
+    {p_a_start + i*(dp_static_segment - Cf_segment*Q_start*abs(Q_start)) for i in 1:n}
     "Steady pressure profile at Q_start";
 
   KaplanHydro.Interfaces.FlowPort_a port_a "Inlet (upstream side), flow end of the grid"
@@ -68,11 +73,11 @@ model ElasticPenstock
   KaplanHydro.Interfaces.FlowPort_b port_b "Outlet (downstream side), pressure end of the grid"
     annotation (Placement(transformation(extent={{90,-10},{110,10}})));
 
-  KaplanHydro.Units.VolumeFlowRate Q_segment[N](each start=Q_start, each fixed=true)
+  KaplanHydro.Units.VolumeFlowRate Q_segment[n](each start=Q_start, each fixed=true)
     "Volume flow rate in segment i, from volume i-1 (port_a for i = 1) to volume i";
-  KaplanHydro.Units.Pressure p_elastic[N](start=p_start, each fixed=true)
+  KaplanHydro.Units.Pressure p_elastic[n](start=p_start, each fixed=true)
     "Elastic (stored) pressure of volume i";
-  KaplanHydro.Units.Pressure p[N] "Pressure in volume i (volume N is at port_b)";
+  KaplanHydro.Units.Pressure p[n] "Pressure in volume i (volume N is at port_b)";
   KaplanHydro.Units.VolumeFlowRate Q "Volume flow rate entering at port_a";
   KaplanHydro.Units.VolumeFlowRate Q_b "Volume flow rate leaving at port_b";
   KaplanHydro.Units.MassFlowRate m_flow "Mass flow rate entering at port_a";
@@ -81,49 +86,50 @@ model ElasticPenstock
   KaplanHydro.Units.Mass m "Water mass in the pipe (linear acoustic storage)";
 
 protected
-  KaplanHydro.Units.VolumeFlowRate Q_next[N] "Flow leaving volume i";
-  KaplanHydro.Units.Pressure p_prev[N] "Pressure upstream of segment i";
+  KaplanHydro.Units.VolumeFlowRate Q_next[n] "Flow leaving volume i";
+  KaplanHydro.Units.Pressure p_prev[n] "Pressure upstream of segment i";
 
 equation
   assert(N >= 1, "ElasticPenstock " + getInstanceName() + ": number of volumes N = " + String(N) + " must be at least 1");
   assert(L > 0, "ElasticPenstock " + getInstanceName() + ": length L = " + String(L) + " m must be positive");
   assert(A > 0, "ElasticPenstock " + getInstanceName() + ": cross-sectional area A = " + String(A) + " m2 must be positive");
-  assert(a_wave > 0, "ElasticPenstock " + getInstanceName() + ": wave speed a = " + String(a_wave) + " m/s must be positive");
+  assert(wave_speed_from_walls or a > 0,
+    "ElasticPenstock " + getInstanceName() + ": wave speed a = " + String(a) + " m/s must be positive");
   assert(K > 0 and E > 0 and e > 0,
     "ElasticPenstock " + getInstanceName() + ": moduli K, E and wall thickness e must be positive");
   assert(Cf >= 0 and f_darcy >= 0,
     "ElasticPenstock " + getInstanceName() + ": friction coefficients Cf and f_darcy must not be negative");
   assert(damping >= 0, "ElasticPenstock " + getInstanceName() + ": damping = " + String(damping) + " must not be negative");
-  for i in 1:N loop
+  for i in 1:n loop
     assert(p[i] > p_vapour, "ElasticPenstock " + getInstanceName() + ": pressure " + String(p[i]) + " Pa in volume "
-      + String(i) + " of " + String(N) + " fell below the vapour pressure " + String(p_vapour)
+      + String(i) + " of " + String(n) + " fell below the vapour pressure " + String(p_vapour)
       + " Pa: column separation, which the model does not describe");
   end for;
 
-  for i in 1:N - 1 loop
+  for i in 1:n - 1 loop
     Q_next[i] = Q_segment[i + 1];
     p_prev[i + 1] = p[i];
   end for;
-  Q_next[N] = Q_b;
+  Q_next[n] = Q_b;
   p_prev[1] = port_a.p;
-  for i in 1:N loop
+  for i in 1:n loop
     // Mass balance of volume i: water and wall store mass through the wave speed, dm = V/a^2*dp.
     C_cell[i]*der(p_elastic[i]) = environment.rho*(Q_segment[i] - Q_next[i]);
     // Kelvin-Voigt-type bulk viscosity: a pressure proportional to the rate of compression.
     p[i] = p_elastic[i] + mu_bulk*(Q_segment[i] - Q_next[i])/V_cell[i];
     // Momentum balance of segment i (eq 3.9 for one segment), friction eq 3.7 per segment, gravity.
-    environment.rho*dx/A*der(Q_segment[i]) = p_prev[i] - p[i] + dp_static_segment
+    environment.rho*dx/A_eq*der(Q_segment[i]) = p_prev[i] - p[i] + dp_static_segment
       - Cf_segment*Q_segment[i]*abs(Q_segment[i]);
   end for;
 
   port_a.m_flow = environment.rho*Q_segment[1];
   port_b.m_flow = -environment.rho*Q_b;
-  port_b.p = p[N];
+  port_b.p = p[n];
   Q = Q_segment[1];
   m_flow = port_a.m_flow;
   dp = port_a.p - port_b.p;
-  v = Q/A;
-  m = environment.rho*A*L + sum(C_cell[i]*(p_elastic[i] - p_start[i]) for i in 1:N);
+  v = Q/A_eq;
+  m = environment.rho*A_eq*L + sum(C_cell[i]*(p_elastic[i] - p_start[i]) for i in 1:n);
 
   annotation (
     Icon(coordinateSystem(preserveAspectRatio=false, extent={{-100,-100},{100,100}}),
