@@ -116,6 +116,13 @@ def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: 
     # The control test benches are built into (and reused from) the FMU folder given to reproduce.
     assert sorted(p.name.split("_")[0] for p in (fmu_dir / "control").glob("*.fmu")) == \
         ["DamLevelControl"] * 3 + ["GateStepResponse"]
+    # The waterway chapter (native simulator): its figures and every closed-form check within tolerance.
+    assert "# Elastic waterway: water hammer, surge tank, rigid against elastic" in text
+    for name in ("waterway_hammer", "waterway_surge", "waterway_rigid_elastic"):
+        assert (out / f"{name}.png").stat().st_size > 10_000
+        assert f"({name}.png)" in text
+    assert data["waterway_simulator"] == "native"
+    assert len(data["waterway"]["checks"]) == 6 and all(c["passed"] for c in data["waterway"]["checks"])
     design = data["control"]["design"]
     assert design["thesis_model_design"]["K"] == pytest.approx(7.4, rel=0.01)  # thesis section 4.2.3
     assert design["thesis_model_design"]["Ti_s"] == pytest.approx(1467.7, rel=0.01)

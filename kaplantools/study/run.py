@@ -12,6 +12,7 @@ from kaplantools.control.simulation import Backend
 from kaplantools.study.experiments import EXPERIMENTS, run_experiments
 from kaplantools.study.report import plot_experiment, write_report, write_results_json
 from kaplantools.simulation.simulators import fmu_simulator, native_simulator
+from kaplantools.study.waterway import run_waterway_study, waterway_markdown, waterway_numbers, write_waterway_figures
 
 PREAMBLE = (
     "Every experiment is a parameter variant of `KaplanHydro.Examples.OpenLoopPlant` "
@@ -23,14 +24,15 @@ PREAMBLE = (
 
 
 def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
-              progress: Callable[[str], None] | None = None) -> Path:
+              progress: Callable[[str], None] | None = None, waterway_simulator: str = "native") -> Path:
     """Run every experiment and write ``out_dir``/{fig_*.png, results.json, report.md}.
 
     Everything is simulated before anything is written, and the files are written to
     a staging folder first, so a failed run leaves ``out_dir`` as it was.
     """
-    if simulator not in ("fmu", "native"):
-        raise ValueError(f"unknown simulator {simulator!r}: use 'fmu' or 'native'")
+    for chosen in (simulator, waterway_simulator):
+        if chosen not in ("fmu", "native"):
+            raise ValueError(f"unknown simulator {chosen!r}: use 'fmu' or 'native'")
     started = time.perf_counter()
     run = fmu_simulator(fmu_dir) if simulator == "fmu" else native_simulator
     results = run_experiments(run, progress=progress)
@@ -39,6 +41,11 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         progress("[4.2] identifying the level loop, designing the PI, running the closed loop")
     control_study = run_design_study(backend=Backend(simulator), fmu_dir=fmu_dir / "control")
     control_numbers = control_study.to_dict()
+    if progress is not None:
+        progress(f"[waterway] water hammer, surge tank, rigid against elastic ({waterway_simulator})")
+    # Native by default: the FMU route compiles the elastic penstock's arrays only from the compiler work on.
+    waterway = run_waterway_study(fmu_simulator(fmu_dir / "waterway") if waterway_simulator == "fmu"
+                                  else native_simulator)
     elapsed = time.perf_counter() - started
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -46,11 +53,14 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         staging = Path(staging_name)
         figures = {exp.key: plot_experiment(exp, results[exp.key], staging) for exp in EXPERIMENTS}
         control_figures = write_figures(control_study, staging)
+        waterway_figures = write_waterway_figures(waterway, staging)
         write_results_json(results, claims, staging / "results.json",
-                           {"control": control_numbers, "simulator": simulator, "wall_time_s": elapsed})
+                           {"control": control_numbers, "waterway": waterway_numbers(waterway),
+                            "simulator": simulator, "waterway_simulator": waterway_simulator, "wall_time_s": elapsed})
         backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
         write_report(results, claims, figures, staging / "report.md", PREAMBLE + f" Simulated with {backend}.",
-                     appendix=control_markdown(control_numbers, control_figures))
+                     appendix=control_markdown(control_numbers, control_figures) + "\n\n"
+                     + waterway_markdown(waterway, waterway_figures))
         for produced in sorted(staging.iterdir()):
             produced.replace(out_dir / produced.name)
     if progress is not None:
