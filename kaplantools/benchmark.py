@@ -298,7 +298,7 @@ def targets_met(results: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
 
 def _fmt_time(section: Mapping[str, Any]) -> str:
     if "unavailable" in section:
-        return f"n/a ({section['unavailable']})"
+        return f"unavailable: {section['unavailable']}"
     return f"{section['median_s'] * 1000:.1f} ms"
 
 
