@@ -291,3 +291,67 @@ def test_too_few_volumes_is_refused_naming_the_pipe() -> None:
     source = "model NoVolumes\n  extends KaplanHydro.Examples.WaterHammer(penstock(N=0));\nend NoVolumes;\n"
     with pytest.raises(NativeSimulationError, match="ElasticPenstock NoVolumes.penstock: number of volumes N = 0"):
         _run(source, "NoVolumes", 1.0, 0.1, [])
+
+
+CLOSURE_LAWS = """
+model ClosureLaws "Three valves on one reservoir, each with its own opening law"
+  inner KaplanHydro.Environment environment;
+  KaplanHydro.Components.Waterway.Dam dam(A=1e12, h_start=10);
+  KaplanHydro.Components.Waterway.Valve cosine(Q_nominal=1, dp_nominal=98000,
+    law=KaplanHydro.Types.ValveClosure.Cosine, t_start=1, T_c=4);
+  KaplanHydro.Components.Waterway.Valve twoStage(Q_nominal=1, dp_nominal=98000,
+    law=KaplanHydro.Types.ValveClosure.TwoStage, t_start=1, T_c=4, T_break=1, tau_break=0.2);
+  KaplanHydro.Components.Waterway.Valve driven(Q_nominal=1, dp_nominal=98000,
+    law=KaplanHydro.Types.ValveClosure.Input);
+  KaplanHydro.Control.Ramp opening(height=-0.5, duration=2, offset=1, startTime=1);
+  KaplanHydro.Components.Waterway.Tailwater tail;
+equation
+  connect(dam.port_b, cosine.port_a); connect(cosine.port_b, tail.port);
+  connect(dam.port_b, twoStage.port_a); connect(twoStage.port_b, tail.port);
+  connect(dam.port_b, driven.port_a); connect(driven.port_b, tail.port);
+  connect(opening.y, driven.opening_in);
+end ClosureLaws;
+"""
+
+
+def test_closure_laws_follow_their_definitions() -> None:
+    """At dp = dp_nominal the flow equals tau*Q_nominal, so Q(t) is the opening law itself:
+    cosine tau = (1 + cos(pi*s))/2; two-stage 1 -> 0.2 linearly in 1 s, then -> 0 at 4 s; input: a ramp 1 -> 0.5 in 2 s."""
+    run = _run(CLOSURE_LAWS, "ClosureLaws", 6.0, 0.25, ["cosine.Q", "twoStage.Q", "driven.Q"], rtol=1e-9)
+    s = np.clip((run.time - 1.0) / 4.0, 0.0, 1.0)
+    np.testing.assert_allclose(run["cosine.Q"], 0.5 * (1 + np.cos(np.pi * s)), atol=1e-6)
+    since = np.clip(run.time - 1.0, 0.0, 4.0)
+    two_stage = np.where(since < 1.0, 1.0 - 0.8 * since, 0.2 - 0.2 * (since - 1.0) / 3.0)
+    np.testing.assert_allclose(run["twoStage.Q"], two_stage, atol=1e-6)
+    np.testing.assert_allclose(run["driven.Q"], 1.0 - 0.5 * np.clip((run.time - 1.0) / 2.0, 0.0, 1.0), atol=1e-6)
+
+
+DARCY_AND_ELEVATION = """
+model DarcyAndElevation "A Darcy pipe in steady flow and a closed pipe falling by dz"
+  inner KaplanHydro.Environment environment;
+  KaplanHydro.Components.Waterway.Dam damD(A=1e12, h_start=100);
+  KaplanHydro.Components.Waterway.ElasticPenstock darcy(N=10, L=600, A=1, a=1000, H_a_start=100, Q_start=1.9,
+    friction=KaplanHydro.Types.PipeFriction.Darcy, f_darcy=0.02);
+  KaplanHydro.Components.Waterway.Valve valveD(Q_nominal=2, dp_nominal=0.5e6, t_start=1e6);
+  KaplanHydro.Components.Waterway.Tailwater tailD;
+  KaplanHydro.Components.Waterway.Dam damZ(A=1e12, h_start=20);
+  KaplanHydro.Components.Waterway.ElasticPenstock falling(N=10, L=600, A=1, a=1000, dz=150, H_a_start=20, Q_start=0);
+  KaplanHydro.Components.Waterway.Valve shut(Q_nominal=2, dp_nominal=0.5e6, tau_start=0, tau_end=0);
+  KaplanHydro.Components.Waterway.Tailwater tailZ;
+equation
+  connect(damD.port_b, darcy.port_a); connect(darcy.port_b, valveD.port_a); connect(valveD.port_b, tailD.port);
+  connect(damZ.port_b, falling.port_a); connect(falling.port_b, shut.port_a); connect(shut.port_b, tailZ.port);
+end DarcyAndElevation;
+"""
+
+
+def test_darcy_friction_and_elevation_drop() -> None:
+    """Darcy-Weisbach: rho*g*H = (f*L/D*rho/(2*A^2) + dp0/Q0^2)*Q^2 with D = sqrt(4A/pi) in steady flow;
+    hydrostatics: a closed pipe falling by dz = 150 m has p_b - p_a = rho*g*dz."""
+    run = _run(DARCY_AND_ELEVATION, "DarcyAndElevation", 30.0, 1.0,
+               ["darcy.Q_b", "falling.dp"], rtol=1e-10)
+    diameter = math.sqrt(4 / math.pi)
+    k_pipe = 0.02 * 600 / diameter * RHO / 2
+    q = math.sqrt(RHO * G * 100 / (k_pipe + 0.5e6 / 4))
+    assert run["darcy.Q_b"][-1] == pytest.approx(q, rel=1e-6)
+    assert -run["falling.dp"][-1] == pytest.approx(RHO * G * 150, rel=1e-9)

@@ -48,7 +48,8 @@ equation
   assert(T_c > 0, "Valve: closure time T_c = " + String(T_c) + " s must be positive");
   assert(law <> ValveClosure.TwoStage or (T_break > 0 and T_break < T_c),
     "Valve: fast-stage duration T_break = " + String(T_break) + " s must lie in (0, T_c)");
-  assert(tau >= 0 and tau <= 1, "Valve: opening tau = " + String(tau) + " lies outside [0, 1]");
+  // The tolerance admits the round-off of the laws at their end points, not a real excursion.
+  assert(tau >= -1e-9 and tau <= 1 + 1e-9, "Valve: opening tau = " + String(tau) + " lies outside [0, 1]");
 
   s = min(1, max(0, (time - t_start)/T_c));
   connect(opening_in, opening_command);
@@ -58,7 +59,7 @@ equation
     opening_command = tau_end + (tau_start - tau_end)*0.5*(1 + cos(3.141592653589793*s));
   elseif law == ValveClosure.TwoStage then
     opening_command = if s*T_c < T_break then tau_start + (tau_break - tau_start)*s*T_c/T_break
-      else tau_break + (tau_end - tau_break)*(s*T_c - T_break)/(T_c - T_break);
+      else tau_end + (tau_break - tau_end)*(T_c - s*T_c)/(T_c - T_break);
   end if;
   tau = opening_command;
 
