@@ -178,12 +178,14 @@ accurate (a full last volume would lengthen the pipe acoustically by dx/2, a fir
 1/(2N) in the period). The scheme is central and non-dissipative: a steep front stays steep (it is not
 smeared over many cells as by an upwind scheme) and is followed by dispersive ripples at the grid's
 cut-off frequency, which stay bounded because the scheme conserves the discrete wave energy but, with no
-damping at all, accumulate over many reflections (README: up to +15 % over the Joukowsky level after
+damping at all, accumulate over many reflections (README: up to +18 % over the Joukowsky level within
 10 s at N = 20). The <code>damping</code> term is a bulk viscosity (a visco-elastic wall behaves so) that
 damps a wave of wavenumber k at the rate damping&middot;a&middot;dx&middot;k<sup>2</sup>/2: it removes the
 grid-scale ripples within a few cells and leaves the long waves nearly untouched, and it vanishes as the grid
-is refined (&mu; ~ dx). The default 0.1 damps the fundamental of a 600 m pipe at N = 20 by about
-1 %/s; README quantifies its effect on the Joukowsky peak and period.
+is refined (&mu; ~ dx). The default 0.1 damps the fundamental (period 4L/a) of a 600 m pipe with
+a = 1000 m/s by 1.0 %/s at N = 20 and 0.5 %/s at N = 40 (measured; the rate above gives 1.03 and
+0.51 %/s): set damping = 0 for long undamped studies on a fine grid. README quantifies its effect on the
+Joukowsky and Michaud peaks.
 The grid puts the flow end at port_a and the pressure end at port_b: connect port_a to a pressure
 (reservoir, surge tank, a rigid pipe's outlet) and port_b to a flow device (valve, wicket gate,
 turbine); a valve can then close to zero flow.</p>
