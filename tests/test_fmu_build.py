@@ -21,6 +21,22 @@ from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.paths import LIBRARY_PACKAGE, REPO_ROOT
 
 COMPARED = ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in"]
+# The waterway examples have no turbine (or a second, elastic plant): their own key variables.
+COMPARED_BY_MODEL = {
+    "KaplanHydro.Examples.WaterHammer": ["dam.h", "penstock.p[20]", "penstock.Q", "valve.Q"],
+    # The mass oscillation (the penstock's pressure waves ride on it; test_waterway.py checks those).
+    "KaplanHydro.Examples.SurgeTankOscillation": ["surgeTank.h", "tunnel.Q", "valve.Q"],
+    "KaplanHydro.Examples.GateStepElastic": COMPARED + ["penstockElastic.Q", "penstockElastic.p[20]", "turbineElastic.w"],
+}
+# Pressure waves have steep fronts where a solver's local error at rtol 1e-6 is a
+# visible share of the signal: both simulators run these examples at a tight tolerance.
+# The tunnel flow of the surge-tank example oscillates through zero, where a deviation
+# relative to the value itself is meaningless: it is measured against the signal's range.
+RANGE_MEASURED = {"KaplanHydro.Examples.SurgeTankOscillation"}
+RTOL_BY_MODEL = {
+    "KaplanHydro.Examples.WaterHammer": 1e-9,
+    "KaplanHydro.Examples.GateStepElastic": 1e-9,
+}
 # Top-level inputs cannot be driven in rumoca's native simulator; this example is
 # OpenLoopPlant with its set-points as inputs, so it is compared with OpenLoopPlant.
 NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant"}
@@ -104,17 +120,21 @@ def test_dependent_parameters_are_calculated(fmus: BuiltFmus) -> None:
     assert by_name["h_op"].causality == "parameter"
 
 
-def _native(model: str, stop_time: float, points: int):
+def _native(model: str, stop_time: float, points: int, rtol: float | None = None):
     compiled = rumoca.Session().load(str(LIBRARY_PACKAGE), model=NATIVE_TWIN.get(model, model))
-    return compiled.simulate(t=(0.0, stop_time), dt=stop_time / points)
+    if rtol is None:
+        return compiled.simulate(t=(0.0, stop_time), dt=stop_time / points)
+    return compiled.simulate(t=(0.0, stop_time), dt=stop_time / points, config=rumoca.SimConfig(rtol=rtol, atol=rtol))
 
 
 @pytest.mark.parametrize("model", EXAMPLES)
 def test_fmu_trajectories_match_native_simulation(fmus: BuiltFmus, model: str) -> None:
     stop_time = experiment_stop_time(model)
     points = 200
-    fmu = simulate_fmu(fmus.path(model), stop_time, output_interval=stop_time / points, outputs=COMPARED, rtol=1e-6)
-    native = _native(model, stop_time, points)
+    compared = COMPARED_BY_MODEL.get(model, COMPARED)
+    rtol = RTOL_BY_MODEL.get(model)
+    fmu = simulate_fmu(fmus.path(model), stop_time, output_interval=stop_time / points, outputs=compared, rtol=rtol or 1e-6)
+    native = _native(model, stop_time, points, rtol)
     t_native = np.asarray(native.time)
     # At an event both simulators record the left and the right limit at (almost)
     # the same time; there the value is ambiguous, so only regular points are compared.
@@ -122,11 +142,15 @@ def test_fmu_trajectories_match_native_simulation(fmus: BuiltFmus, model: str) -
     near_fmu = np.isclose(t_native[:, None], fmu.time[None, :], rtol=0, atol=1e-6 * stop_time).sum(axis=1) > 1
     keep = ~(near | near_fmu)
     assert keep.sum() >= 50
-    for name in COMPARED:
+    for name in compared:
         ref = np.asarray(native[name])[keep]
         got = np.interp(t_native[keep], fmu.time, fmu[name])
         floor = 1e-6 * np.max(np.abs(ref))
         err = np.abs(got - ref)
+        if model in RANGE_MEASURED:
+            deviation = np.max(err) / np.ptp(ref)
+            assert deviation <= 1e-4, f"{model} {name}: max deviation {deviation:.2e} of the range"
+            continue
         assert np.all(err <= 1e-4 * np.abs(ref) + floor), (
             f"{model} {name}: max relative deviation {np.max(err / (np.abs(ref) + floor)):.2e}"
         )
