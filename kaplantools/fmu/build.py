@@ -4,7 +4,8 @@ Route "rumoca": rumoca 0.10.2 flattens the model, this package translates
 the DAE to CasADi, reduces the index (Pantelides + dummy derivatives),
 causalises it, generates C with CasADi, compiles it with an FMI wrapper and
 zips the FMU.  Co-Simulation integrates the same equations inside the FMU with
-an adaptive Dormand-Prince 5(4) method (wrapper.c).  Route "omc" delegates to OpenModelica when it is installed.
+an adaptive Dormand-Prince 5(4) method or, for stiff models, the Rosenbrock
+method RODAS3 with the exact Jacobian (wrapper.c, rosenbrock.c).  Route "omc" delegates to OpenModelica when it is installed.
 """
 from __future__ import annotations
 
@@ -29,6 +30,7 @@ from .errors import FmuBuildError
 from ..library import example_models, experiment_annotation, short_name
 from .index_reduction import ReducedSystem, reduce_index
 from .initialization import initial_state_function
+from .jacobian import dependencies
 from .layout import make_layout
 from .model_description import model_description_xml
 from .omc import build_with_omc, omc_available
@@ -95,7 +97,8 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
         if proc.returncode != 0:
             raise FmuBuildError(f"compiling {identifier} failed:\n{proc.stderr}")
         md = model_description_xml(layout, identifier, guid, experiment=experiment,
-                                   description=f"{dae.model} (index-reduced, {len(reduced.states)} states)")
+                                   description=f"{dae.model} (index-reduced, {len(reduced.states)} states)",
+                                   dependencies=dependencies(causal, layout))
         (work / "modelDescription.xml").write_text(md)
         fmu = out_dir / f"{identifier}.fmu"
         # Unique per build so that concurrent builds of one model cannot mix files.

@@ -18,9 +18,11 @@ import casadi as ca
 
 from .blt import CausalModel
 from .initialization import initial_state_function
+from .jacobian import jacobian_functions
 from .layout import FmuLayout
 
 WRAPPER_TEMPLATE = Path(__file__).with_name("wrapper.c")
+STIFF_TEMPLATE = Path(__file__).with_name("rosenbrock.c")
 
 
 @dataclass(frozen=True)
@@ -55,7 +57,8 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     f_events = ca.Function(f"{prefix}_events", ins, [ca.vertcat(*events) if events else ca.MX(0, 1)],
                            ["t", "x", "u", "p"], ["z"])
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
-    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events)]
+    f_jac, f_dd = jacobian_functions(model, layout, prefix)
+    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_jac, f_dd)]
 
 
 def _dense(f: ca.Function) -> ca.Function:
@@ -146,6 +149,8 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define FN_EVAL {identifier}_eval",
         f"#define FN_ASSERT {identifier}_assert",
         f"#define FN_EVENTS {identifier}_events",
+        f"#define FN_JAC {identifier}_jac",
+        f"#define FN_DD {identifier}_dd",
         f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
         "typedef enum { PART_TEXT, PART_REAL, PART_INTEGER, PART_BOOLEAN } PartKind;",
         "typedef struct { PartKind kind; const char *text; int value_index; int digits; int min_length; int left_justified; } MessagePart;",
@@ -163,6 +168,9 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     data_h.write_text("\n".join(header))
     wrapper = out_dir / "fmi2_wrapper.c"
     wrapper.write_text(WRAPPER_TEMPLATE.read_text())
+    # Included by the wrapper, not compiled on its own.
+    stiff = out_dir / STIFF_TEMPLATE.name
+    stiff.write_text(STIFF_TEMPLATE.read_text())
     casadi_c = out_dir / casadi_name
     casadi_h = out_dir / f"{identifier}_casadi.h"
-    return GeneratedSources(files=[wrapper, data_h, casadi_c, casadi_h], c_files=[wrapper, casadi_c])
+    return GeneratedSources(files=[wrapper, stiff, data_h, casadi_c, casadi_h], c_files=[wrapper, casadi_c])

@@ -9,8 +9,14 @@ from .layout import FmuLayout, ScalarVariable
 LOG_CATEGORIES = {
     "logStatusError": "Errors of the FMI interface",
     "logAssert": "Failed Modelica assertions (error level) and assertion warnings",
+    "logStatistics": "Co-Simulation integrator: switches between the methods and, at fmi2Terminate, step and evaluation counts",
     "logAll": "All messages",
 }
+
+#: Co-Simulation option after the model's variables (wrapper.c VR_CS_INTEGRATOR = N_VALUES).
+CS_INTEGRATOR_NAME = "_cs_integrator"
+CS_INTEGRATOR_DESCRIPTION = ("Co-Simulation integrator: 0 automatic (explicit Dormand-Prince 5(4), RODAS3 once "
+                             "the model is found stiff), 1 explicit only, 2 implicit RODAS3 only; unused in Model Exchange")
 
 
 def _fmt(value: float, ftype: str) -> str:
@@ -22,7 +28,9 @@ def _fmt(value: float, ftype: str) -> str:
 
 
 def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, description: str = "",
-                          experiment: dict[str, float] | None = None) -> str:
+                          experiment: dict[str, float] | None = None,
+                          dependencies: dict[int, list[int]] | None = None) -> str:
+    """``dependencies``: value reference of each output and derivative -> the states and inputs it depends on."""
     root = ET.Element(
         "fmiModelDescription",
         {
@@ -47,11 +55,11 @@ def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, d
             "canNotUseMemoryManagementFunctions": "true",
             "canGetAndSetFMUstate": "false",
             "canSerializeFMUstate": "false",
-            "providesDirectionalDerivative": "false",
+            "providesDirectionalDerivative": "true",
         },
     )
     # Co-Simulation: the same binary integrates the model itself (adaptive
-    # Dormand-Prince 5(4), wrapper.c), so any communication step size works.
+    # Dormand-Prince 5(4) or RODAS3, wrapper.c), so any communication step size works.
     ET.SubElement(
         root,
         "CoSimulation",
@@ -66,7 +74,7 @@ def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, d
             "canNotUseMemoryManagementFunctions": "true",
             "canGetAndSetFMUstate": "false",
             "canSerializeFMUstate": "false",
-            "providesDirectionalDerivative": "false",
+            "providesDirectionalDerivative": "true",
         },
     )
     units = sorted({v.unit for v in layout.variables if v.unit})
@@ -82,20 +90,27 @@ def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, d
         ET.SubElement(root, "DefaultExperiment", {keys[k]: repr(float(v)) for k, v in experiment.items() if k in keys})
     model_vars = ET.SubElement(root, "ModelVariables")
     index_of: dict[int, int] = {}
-    for position, var in enumerate(layout.variables, start=1):
+    for position, var in enumerate([*layout.variables, cs_integrator_variable(layout)], start=1):
         index_of[var.vr] = position
         model_vars.append(_scalar_variable(var, index_of))
+
+    def unknown(parent: ET.Element, v: ScalarVariable) -> None:
+        attrs = {"index": str(index_of[v.vr])}
+        if dependencies is not None and v.vr in dependencies:
+            attrs["dependencies"] = " ".join(str(index_of[k]) for k in sorted(dependencies[v.vr], key=index_of.get))
+        ET.SubElement(parent, "Unknown", attrs)
+
     structure = ET.SubElement(root, "ModelStructure")
     outputs = [v for v in layout.variables if v.causality == "output"]
     if outputs:
         out_el = ET.SubElement(structure, "Outputs")
         for v in outputs:
-            ET.SubElement(out_el, "Unknown", {"index": str(index_of[v.vr])})
+            unknown(out_el, v)
     derivatives = [v for v in layout.variables if v.derivative_of is not None]
     if derivatives:
         der_el = ET.SubElement(structure, "Derivatives")
         for v in derivatives:
-            ET.SubElement(der_el, "Unknown", {"index": str(index_of[v.vr])})
+            unknown(der_el, v)
     initial = sorted(
         {index_of[v.vr] for v in outputs if v.initial in ("approx", "calculated")}
         | {index_of[v.vr] for v in layout.variables if v.causality == "calculatedParameter"}
@@ -107,6 +122,11 @@ def model_description_xml(layout: FmuLayout, model_identifier: str, guid: str, d
             ET.SubElement(init_el, "Unknown", {"index": str(i)})
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def cs_integrator_variable(layout: FmuLayout) -> ScalarVariable:
+    return ScalarVariable(layout.n_values, CS_INTEGRATOR_NAME, "Integer", "parameter", "fixed", "exact", 0.0,
+                          None, CS_INTEGRATOR_DESCRIPTION)
 
 
 def _scalar_variable(var: ScalarVariable, index_of: dict[int, int]) -> ET.Element:

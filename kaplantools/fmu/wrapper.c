@@ -1,7 +1,8 @@
 /* FMI 2.0 Model Exchange and Co-Simulation wrapper around CasADi-generated
  * model functions.  Co-Simulation integrates the Model Exchange equations with
- * an embedded Runge-Kutta method (Dormand-Prince 5(4)) with error control,
- * time events and state-event location (see fmi2DoStep).
+ * an embedded Runge-Kutta method (Dormand-Prince 5(4)) or, for stiff models,
+ * the Rosenbrock method RODAS3 (rosenbrock.c), with error control, time events
+ * and state-event location (see fmi2DoStep).
  *
  * model_data.h (generated per model) defines the sizes, the value-reference
  * layout, default values, message tables and includes the CasADi header.
@@ -67,6 +68,10 @@ typedef struct {
 
 typedef enum { MODE_INSTANTIATED, MODE_INIT, MODE_EVENT, MODE_CONTINUOUS, MODE_TERMINATED, MODE_ERROR } Mode;
 
+/* Integer parameter of Co-Simulation after the model's own values: which integrator fmi2DoStep uses. */
+#define VR_CS_INTEGRATOR N_VALUES
+enum { CS_AUTO = 0, CS_EXPLICIT = 1, CS_IMPLICIT = 2 };
+
 typedef struct {
     char *name;
     fmi2CallbackLogger logger;
@@ -74,7 +79,7 @@ typedef struct {
     int logging;
     Mode mode;
     double time;
-    double v[N_VALUES > 0 ? N_VALUES : 1];
+    double v[N_VALUES + 1]; /* the last one: VR_CS_INTEGRATOR */
     int state_given[N_STATES > 0 ? N_STATES : 1];
     int params_dirty;
     int values_dirty;
@@ -91,7 +96,15 @@ typedef struct {
     double rtol;      /* relative tolerance of the internal integrator */
     double h_next;    /* proposed internal step size, 0: choose one */
     double scratch_other[N_OTHER > 0 ? N_OTHER : 1];
+    int cs_implicit;  /* the integrator in use: 0 explicit, 1 Rosenbrock */
+    int stiff_count;  /* consecutive evidence for switching (auto mode) */
+    int calm_count;
+    void *ros_work;   /* RosenbrockWork */
+    /* Statistics since instantiation or reset, logged by fmi2Terminate (category logStatistics). */
+    long n_steps, n_rejected, n_rhs, n_jac, n_lu, n_switches;
 } Instance;
+
+static size_t ros_work_size(void); /* rosenbrock.c */
 
 static void log_message(Instance *c, fmi2Status status, const char *category, const char *text) {
     char buf[2048];
@@ -247,6 +260,8 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     c->iw = (casadi_int *)calloc(MAX_IW + 1, sizeof(casadi_int));
     c->w = (casadi_real *)calloc(MAX_W + 1, sizeof(casadi_real));
     for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
+    c->v[VR_CS_INTEGRATOR] = CS_AUTO;
+    c->ros_work = calloc(1, ros_work_size());
     c->params_dirty = 1;
     c->values_dirty = 1;
     return c;
@@ -259,6 +274,7 @@ FMI2_EXPORT void fmi2FreeInstance(fmi2Component comp) {
     free(c->res);
     free(c->iw);
     free(c->w);
+    free(c->ros_work);
     free(c->name);
     free(c);
 }
@@ -290,13 +306,25 @@ FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
 }
 
 FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component comp) {
-    ((Instance *)comp)->mode = MODE_TERMINATED;
+    Instance *c = (Instance *)comp;
+    if (c->logging && c->type == fmi2CoSimulation) {
+        char msg[256];
+        snprintf(msg, sizeof msg,
+                 "integrator statistics: steps=%ld rejected=%ld rhs=%ld jacobians=%ld lu=%ld switches=%ld final=%s",
+                 c->n_steps, c->n_rejected, c->n_rhs, c->n_jac, c->n_lu, c->n_switches,
+                 c->cs_implicit ? "implicit" : "explicit");
+        log_message(c, fmi2OK, "logStatistics", msg);
+    }
+    c->mode = MODE_TERMINATED;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     Instance *c = (Instance *)comp;
     for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
+    c->v[VR_CS_INTEGRATOR] = CS_AUTO;
+    c->cs_implicit = c->stiff_count = c->calm_count = 0;
+    c->n_steps = c->n_rejected = c->n_rhs = c->n_jac = c->n_lu = c->n_switches = 0;
     for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
     for (int a = 0; a < N_ASSERTS; a++) c->warned[a] = 0;
     c->time = 0.0;
@@ -309,7 +337,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
 }
 
 static fmi2Status check_vr(Instance *c, fmi2ValueReference vr) {
-    if (vr >= (fmi2ValueReference)N_VALUES) {
+    if (vr > (fmi2ValueReference)VR_CS_INTEGRATOR) {
         log_message(c, fmi2Error, "logStatusError", "unknown value reference");
         return fmi2Error;
     }
@@ -359,6 +387,17 @@ FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReferenc
 
 static fmi2Status set_value(Instance *c, fmi2ValueReference vr, double value) {
     if (check_vr(c, vr) != fmi2OK) return fmi2Error;
+    if (vr == VR_CS_INTEGRATOR) {
+        if (value != CS_AUTO && value != CS_EXPLICIT && value != CS_IMPLICIT) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "_cs_integrator = %g: use 0 (automatic), 1 (explicit) or 2 (implicit)", value);
+            log_message(c, fmi2Error, "logStatusError", msg);
+            return fmi2Error;
+        }
+        c->v[vr] = value;
+        c->cs_implicit = value == CS_IMPLICIT;
+        return fmi2OK;
+    }
     c->v[vr] = value;
     if (vr < (fmi2ValueReference)N_STATES) c->state_given[vr] = 1;
     if (vr >= (fmi2ValueReference)OFF_PARAM && vr < (fmi2ValueReference)OFF_OTHER) c->params_dirty = 1;
@@ -430,14 +469,40 @@ FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byt
 FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueReference u[], size_t nu,
                                                     const fmi2ValueReference z[], size_t nz, const fmi2Real du[],
                                                     fmi2Real dz[]) {
-    (void)u;
-    (void)nu;
-    (void)z;
-    (void)nz;
-    (void)du;
-    (void)dz;
-    log_message((Instance *)comp, fmi2Error, "logStatusError", "directional derivatives are not provided");
-    return fmi2Error;
+    /* Forward product of the CasADi-generated FN_DD: the knowns must be states or
+     * inputs, the unknowns state derivatives or other computed variables (outputs). */
+    Instance *c = (Instance *)comp;
+    double seed_x[N_STATES > 0 ? N_STATES : 1] = {0}, seed_u[N_INPUTS > 0 ? N_INPUTS : 1] = {0};
+    double d_der[N_STATES > 0 ? N_STATES : 1], d_other[N_OTHER > 0 ? N_OTHER : 1];
+    for (size_t i = 0; i < nu; i++) {
+        if (u[i] < (fmi2ValueReference)N_STATES) {
+            seed_x[u[i]] += du[i];
+        } else if (u[i] >= (fmi2ValueReference)OFF_INPUT && u[i] < (fmi2ValueReference)(OFF_INPUT + N_INPUTS)) {
+            seed_u[u[i] - OFF_INPUT] += du[i];
+        } else {
+            char msg[160];
+            snprintf(msg, sizeof msg, "directional derivative: known value reference %u is not a state or an input", u[i]);
+            log_message(c, fmi2Error, "logStatusError", msg);
+            return fmi2Error;
+        }
+    }
+    for (size_t i = 0; i < nz; i++) {
+        if (z[i] < (fmi2ValueReference)OFF_DER || z[i] >= (fmi2ValueReference)N_VALUES ||
+            (z[i] >= (fmi2ValueReference)OFF_INPUT && z[i] < (fmi2ValueReference)OFF_OTHER)) {
+            char msg[160];
+            snprintf(msg, sizeof msg,
+                     "directional derivative: unknown value reference %u is not a state derivative or a computed variable", z[i]);
+            log_message(c, fmi2Error, "logStatusError", msg);
+            return fmi2Error;
+        }
+    }
+    if (update_parameters(c) != fmi2OK) return fmi2Error;
+    const double *in[6] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM], seed_x, seed_u};
+    double *out[2] = {d_der, d_other};
+    if (call_fn(c, FN_DD, in, 6, out, 2)) return fmi2Error;
+    for (size_t i = 0; i < nz; i++)
+        dz[i] = z[i] < (fmi2ValueReference)OFF_INPUT ? d_der[z[i] - OFF_DER] : d_other[z[i] - OFF_OTHER];
+    return fmi2OK;
 }
 
 /* ---------------------------------------------------------- model exchange */
@@ -579,6 +644,7 @@ static double event_time_tol(double t) { return 1e-12 * fmax(1.0, fabs(t)); }
 static int cs_rhs(Instance *c, double t, const double *x, double *dx) {
     const double *in[4] = {&t, x, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
     double *out[2] = {dx, c->scratch_other};
+    c->n_rhs++;
     if (call_fn(c, FN_EVAL, in, 4, out, 2)) return 1;
     for (int k = 0; k < N_STATES; k++)
         if (!isfinite(dx[k])) return 1;
@@ -612,6 +678,28 @@ static double error_scale(Instance *c, double x0, double x1) {
     return c->rtol * (nominal + fmax(fabs(x0), fabs(x1)));
 }
 
+#include "rosenbrock.c"
+
+/* Automatic choice (VR_CS_INTEGRATOR = 0): start explicit; switch to RODAS3 after
+ * STIFF_STEPS accepted steps on which Hairer's stiffness estimate h*|lambda| of
+ * Dormand-Prince exceeds 3.25 (its stability boundary on the real axis is about
+ * 3.3); switch back after STIFF_STEPS accepted implicit steps at which
+ * h*min(|J|_1, |J|_inf), a bound of h times every eigenvalue, is below 2, i.e.
+ * where the explicit method would be stable at the step the error allows. */
+#define STIFF_STEPS 15
+#define NONSTIFF_RESET 6
+
+static void cs_switch(Instance *c, int implicit, double t) {
+    c->cs_implicit = implicit;
+    c->stiff_count = c->calm_count = 0;
+    c->n_switches++;
+    if (c->logging) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "switched to the %s integrator at t = %.17g", implicit ? "implicit" : "explicit", t);
+        log_message(c, fmi2OK, "logStatistics", msg);
+    }
+}
+
 static fmi2Status cs_fail(Instance *c, const char *message) {
     log_message(c, fmi2Error, "logStatusError", message);
     c->mode = MODE_ERROR;
@@ -619,7 +707,9 @@ static fmi2Status cs_fail(Instance *c, const char *message) {
 }
 
 static fmi2Status cs_integrate(Instance *c, double t_end) {
-    double x[NX], xs[NX], x1[NX], k[RK_STAGES][NX], z0[NZ], z1[NZ];
+    double x[NX], xs[NX], xs6[NX], x1[NX], k[RK_STAGES][NX], z0[NZ], z1[NZ];
+    const int method = (int)c->v[VR_CS_INTEGRATOR];
+    if (method != CS_AUTO) c->cs_implicit = method == CS_IMPLICIT;
     double t = c->time;
     fmi2Status status = fmi2OK;
     if (update_parameters(c) != fmi2OK) return cs_fail(c, "evaluating the parameters failed");
@@ -667,33 +757,46 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
         if (h_try < 1e-15 * fmax(1.0, fabs(t)) && !forced && t1 != t_stop)
             return cs_fail(c, "internal step size too small");
 
-        /* One Dormand-Prince step. */
+        const int implicit = c->cs_implicit;
         int failed = 0;
-        for (int s = 1; s < RK_STAGES && !failed; s++) {
-            for (int i = 0; i < N_STATES; i++) {
-                double sum = 0.0;
-                for (int j = 0; j < s; j++) sum += RK_A[s][j] * k[j][i];
-                xs[i] = x[i] + h_try * sum;
+        double err = 0.0, rho = 0.0;
+        if (implicit) {
+            /* One RODAS3 step; just after a time event the relations of time take their new values. */
+            failed = ros_step(c, is_time_event(t) ? nextafter(t, INFINITY) : t, t1, x, h_try, x1, &err, &rho);
+        } else {
+            /* One Dormand-Prince step. */
+            for (int s = 1; s < RK_STAGES && !failed; s++) {
+                for (int i = 0; i < N_STATES; i++) {
+                    double sum = 0.0;
+                    for (int j = 0; j < s; j++) sum += RK_A[s][j] * k[j][i];
+                    xs[i] = x[i] + h_try * sum;
+                }
+                if (s == RK_STAGES - 2)
+                    for (int i = 0; i < N_STATES; i++) xs6[i] = xs[i];
+                if (s == RK_STAGES - 1)
+                    for (int i = 0; i < N_STATES; i++) x1[i] = xs[i];
+                failed = cs_rhs(c, s == RK_STAGES - 1 ? t1 : t + RK_C[s] * h_try, xs, k[s]);
             }
-            if (s == RK_STAGES - 1)
-                for (int i = 0; i < N_STATES; i++) x1[i] = xs[i];
-            failed = cs_rhs(c, s == RK_STAGES - 1 ? t1 : t + RK_C[s] * h_try, xs, k[s]);
+            if (!failed)
+                for (int i = 0; i < N_STATES; i++) {
+                    double e = 0.0;
+                    for (int s = 0; s < RK_STAGES; s++) e += RK_E[s] * k[s][i];
+                    err = fmax(err, fabs(h_try * e) / error_scale(c, x[i], x1[i]));
+                }
         }
+        /* Step-size exponent: -1/(q+1) with q the order of the embedded solution. */
+        const double expo = implicit ? -1.0 / 3.0 : -0.2;
         if (failed) {
             /* A trial point outside the model's domain: retry with a smaller step. */
             if (forced) return cs_fail(c, "state derivative is not finite");
+            c->n_rejected++;
             h = 0.25 * h_try;
             continue;
         }
-        double err = 0.0;
-        for (int i = 0; i < N_STATES; i++) {
-            double e = 0.0;
-            for (int s = 0; s < RK_STAGES; s++) e += RK_E[s] * k[s][i];
-            err = fmax(err, fabs(h_try * e) / error_scale(c, x[i], x1[i]));
-        }
         if (!isfinite(err)) err = 1e10;
         if (err > 1.0 && !forced) {
-            h = h_try * fmax(0.2, 0.9 * pow(err, -0.2));
+            c->n_rejected++;
+            h = h_try * fmax(0.2, 0.9 * pow(err, expo));
             continue;
         }
         if (cs_indicators(c, t1, x1, z1)) return cs_fail(c, "evaluating the event indicators failed");
@@ -704,18 +807,41 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
             if (z1[m] == 0.0) touched = 1;
         }
         if (crossed && !forced) {
+            c->n_rejected++;
             bracket = t1; /* reject: the crossing lies in (t, t1] */
             continue;
         }
         /* Accept. */
-        double fac = err > 0.0 ? fmin(5.0, fmax(0.2, 0.9 * pow(err, -0.2))) : 5.0;
+        c->n_steps++;
+        double fac = err > 0.0 ? fmin(5.0, fmax(0.2, 0.9 * pow(err, expo))) : 5.0;
         double h_new = h_try * fac;
         h = clipped ? fmax(h, h_new) : h_new;
+        if (method == CS_AUTO && !implicit) {
+            double num = 0.0, den = 0.0;
+            for (int i = 0; i < N_STATES; i++) {
+                double dk = k[RK_STAGES - 1][i] - k[RK_STAGES - 2][i], dx = x1[i] - xs6[i];
+                num += dk * dk;
+                den += dx * dx;
+            }
+            if (den > 0.0 && h_try * sqrt(num / den) > 3.25) {
+                c->calm_count = 0;
+                if (++c->stiff_count >= STIFF_STEPS) cs_switch(c, 1, t1);
+            } else if (++c->calm_count >= NONSTIFF_RESET) {
+                c->stiff_count = 0;
+            }
+        } else if (method == CS_AUTO) {
+            if (h * rho < 2.0) {
+                if (++c->calm_count >= STIFF_STEPS) cs_switch(c, 0, t1);
+            } else {
+                c->calm_count = 0;
+            }
+        }
         t = t1;
         for (int i = 0; i < N_STATES; i++) {
             x[i] = x1[i];
             k[0][i] = k[RK_STAGES - 1][i]; /* first same as last */
         }
+        if (implicit && !c->cs_implicit) fresh = 1; /* back to explicit: k[0] = f(t, x) is needed */
         for (int m = 0; m < N_EVENT_INDICATORS; m++) z0[m] = z1[m];
         c->time = t;
         for (int i = 0; i < N_STATES; i++) c->v[i] = x[i];
