@@ -466,10 +466,11 @@ FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byt
     log_message((Instance *)comp, fmi2Error, "logStatusError", "FMU state handling is not supported");
     return fmi2Error;
 }
-FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueReference u[], size_t nu,
-                                                    const fmi2ValueReference z[], size_t nz, const fmi2Real du[],
+FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueReference z[], size_t nz,
+                                                    const fmi2ValueReference u[], size_t nu, const fmi2Real du[],
                                                     fmi2Real dz[]) {
-    /* Forward product of the CasADi-generated FN_DD: the knowns must be states or
+    /* dz = (d z / d u) du for the unknowns z and the knowns u (FMI 2.0 argument order:
+     * unknowns first).  Forward product of the CasADi-generated FN_DD: the knowns must be states or
      * inputs, the unknowns state derivatives or other computed variables (outputs). */
     Instance *c = (Instance *)comp;
     double seed_x[N_STATES > 0 ? N_STATES : 1] = {0}, seed_u[N_INPUTS > 0 ? N_INPUTS : 1] = {0};

@@ -1,0 +1,241 @@
+"""Stiff Co-Simulation (RODAS3 with the exact Jacobian) and fmi2GetDirectionalDerivative.
+
+The stiff model tests/models/StiffServoReservoir.mo is linear with a sinusoidal
+input, so its reference is the closed form x(t) = e^{At}(x0 - xp(0)) + xp(t),
+xp(t) = Im[(i w I - A)^-1 B e^{i w t}] (matrix exponential by scipy), independent
+of the FMU code; rumoca's native simulator is a second reference.  Directional
+derivatives are checked against central differences through the FMU's own
+fmi2GetDerivatives / fmi2GetReal (fmpy's low-level API).
+"""
+from __future__ import annotations
+
+import ctypes
+import re
+import shutil
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import fmpy
+import numpy as np
+import pytest
+import rumoca
+import scipy.linalg
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import calloc, free
+from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.validation import validate_fmu
+
+from fmu_support import BuiltFmus, EXAMPLES, built_fmus
+from kaplantools.fmu.build import build_fmu_from_dae
+from kaplantools.fmu.dae import load_dae_source
+
+MODEL_FILE = Path(__file__).resolve().parent / "models" / "StiffServoReservoir.mo"
+T_SERVO, T_RES, PERIOD, H_START, STOP = 0.1, 36000.0, 21600.0, 0.5, 86400.0
+TOLERANCE = 1e-8  # experiment(Tolerance=1e-8) of the model: the FMU's default relative tolerance
+INTERVAL = 432.0
+AUTO, EXPLICIT, IMPLICIT = 0, 1, 2
+
+
+@pytest.fixture(scope="module")
+def stiff_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    dae = load_dae_source(MODEL_FILE.read_text(), "StiffServoReservoir")
+    return build_fmu_from_dae(dae, tmp_path_factory.mktemp("stiff"), experiment={"StopTime": STOP, "Tolerance": TOLERANCE})
+
+
+@pytest.fixture(scope="session")
+def fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
+    return built_fmus(tmp_path_factory)
+
+
+def closed_form(t: np.ndarray) -> dict[str, np.ndarray]:
+    w = 2 * np.pi / PERIOD
+    a = np.array([[-1 / T_SERVO, 0.0], [1 / T_RES, -1 / T_RES]])
+    b = np.array([1 / T_SERVO, 0.0])
+    amp = np.linalg.solve(1j * w * np.eye(2) - a, b)
+    xp = lambda s: np.imag(amp * np.exp(1j * w * s))  # noqa: E731
+    x0 = np.array([0.0, H_START]) - xp(0.0)
+    x = np.array([scipy.linalg.expm(a * s) @ x0 + xp(s) for s in t])
+    return {"y": x[:, 0], "h": x[:, 1]}
+
+
+def cosimulate(path: Path, integrator: int, stop_time: float = STOP) -> tuple[Any, dict[str, int]]:
+    messages: list[tuple[str, str]] = []
+    res = fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=stop_time, output_interval=INTERVAL,
+                            output=["y", "h"], start_values={"_cs_integrator": integrator}, debug_logging=True,
+                            logger=lambda env, inst, status, cat, msg: messages.append((cat.decode(), msg.decode())))
+    stats = [m for c, m in messages if c == "logStatistics" and m.startswith("integrator statistics")]
+    assert len(stats) == 1, messages
+    counts = {k: int(v) for k, v in re.findall(r"(\w+)=(\d+)", stats[0])}
+    counts["switched_to_implicit"] = sum(m.startswith("switched to the implicit") for c, m in messages if c == "logStatistics")
+    return res, counts
+
+
+def range_error(got: np.ndarray, ref: np.ndarray) -> float:
+    return float(np.max(np.abs(got - ref)) / np.ptp(ref))
+
+
+@pytest.mark.parametrize("integrator", [AUTO, EXPLICIT, IMPLICIT], ids=["auto", "explicit", "implicit"])
+def test_stiff_model_matches_the_closed_form_with_each_integrator(stiff_fmu: Path, integrator: int) -> None:
+    res, counts = cosimulate(stiff_fmu, integrator)
+    ref = closed_form(np.asarray(res["time"]))
+    for name in ("y", "h"):
+        assert range_error(np.asarray(res[name]), ref[name]) < 1e-6, (name, counts)
+    if integrator == IMPLICIT:
+        assert counts["jacobians"] >= counts["steps"] > 0 and counts["switches"] == 0
+    if integrator == EXPLICIT:
+        assert counts["jacobians"] == 0 and counts["switches"] == 0
+
+
+def test_explicit_and_implicit_cosimulation_agree(stiff_fmu: Path) -> None:
+    explicit, _ = cosimulate(stiff_fmu, EXPLICIT)
+    implicit, _ = cosimulate(stiff_fmu, IMPLICIT)
+    for name in ("y", "h"):
+        assert range_error(np.asarray(implicit[name]), np.asarray(explicit[name])) < 1e-6
+
+
+def test_automatic_choice_detects_the_stiff_servo(stiff_fmu: Path) -> None:
+    # The servo's eigenvalue -1/T_servo bounds Dormand-Prince to h < ~3.3 T_servo over the
+    # whole day, RODAS3 is not bounded: the switch must come early and save most steps.
+    _, explicit = cosimulate(stiff_fmu, EXPLICIT)
+    _, auto = cosimulate(stiff_fmu, AUTO)
+    assert auto["switched_to_implicit"] == 1
+    assert explicit["steps"] > STOP / (3.3 * T_SERVO) * 0.9
+    assert auto["steps"] < explicit["steps"] / 10
+    assert auto["rhs"] < explicit["rhs"] / 10
+
+
+def test_stiff_model_matches_native_simulation(stiff_fmu: Path) -> None:
+    native = rumoca.Session().loads(MODEL_FILE.read_text(), model="StiffServoReservoir").simulate(t=(0.0, STOP), dt=INTERVAL)
+    res, _ = cosimulate(stiff_fmu, AUTO)
+    t = np.asarray(native.time)
+    for name in ("y", "h"):
+        got = np.interp(t, np.asarray(res["time"]), np.asarray(res[name]))
+        # rumoca's own default tolerance bounds this comparison, not the FMU's.
+        assert range_error(got, np.asarray(native[name])) < 1e-4, name
+
+
+def test_invalid_integrator_choice_is_refused(stiff_fmu: Path) -> None:
+    messages: list[str] = []
+    with pytest.raises(Exception):
+        fmpy.simulate_fmu(str(stiff_fmu), fmi_type="CoSimulation", stop_time=10.0, start_values={"_cs_integrator": 3},
+                          logger=lambda env, inst, status, cat, msg: messages.append(msg.decode()))
+    assert any("_cs_integrator = 3" in m for m in messages)
+
+
+# ---------------------------------------------------------------- directional derivatives
+
+
+def _structure(path: Path) -> tuple[dict[int, str], dict[str, list[str] | None]]:
+    """Variable names by index, and the declared dependencies of each output and derivative."""
+    with zipfile.ZipFile(path) as zf:
+        root = ET.fromstring(zf.read("modelDescription.xml"))
+    names = {i: v.get("name") for i, v in enumerate(root.find("ModelVariables"), start=1)}
+    deps: dict[str, list[str] | None] = {}
+    for section in ("Outputs", "Derivatives"):
+        el = root.find(f"ModelStructure/{section}")
+        for unknown in [] if el is None else el:
+            d = unknown.get("dependencies")
+            deps[names[int(unknown.get("index"))]] = None if d is None else [names[int(k)] for k in d.split()]
+    return names, deps
+
+
+def _instantiate(path: Path, unzipped: Path, kind: str) -> Any:
+    md = read_model_description(str(path))
+    if kind == "ModelExchange":
+        fmu = FMU2Model(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier=md.modelExchange.modelIdentifier,
+                        instanceName="dd")
+    else:
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier=md.coSimulation.modelIdentifier,
+                        instanceName="dd")
+    # Own callbacks: fmpy's default ones forward to the logger of its last simulate_fmu call.
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(lambda env, inst, status, cat, msg: None)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    fmu.instantiate(callbacks=callbacks)
+    fmu._test_callbacks = callbacks  # kept alive as long as the instance
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    return md, fmu
+
+
+@pytest.mark.parametrize("kind", ["ModelExchange", "CoSimulation"])
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_path: Path, model: str, kind: str) -> None:
+    path = fmus.path(model)
+    md = read_model_description(str(path))
+    assert md.modelExchange.providesDirectionalDerivative and md.coSimulation.providesDirectionalDerivative
+    _, deps = _structure(path)
+    states = [d.variable.derivative for d in md.derivatives]
+    inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    unknowns = [d.variable for d in md.derivatives] + [o.variable for o in md.outputs]
+    unzipped = Path(extract(str(path), unzipdir=str(tmp_path / "fmu")))
+    md, fmu = _instantiate(path, unzipped, kind)
+    try:
+        if kind == "CoSimulation":
+            fmu.doStep(0.0, 100.0)  # away from the start point, at a state the integrator reached
+        else:
+            fmu.newDiscreteStates()
+            fmu.enterContinuousTimeMode()
+        knowns = states + inputs
+        nx = len(states)
+        x = np.array(fmu.getReal([v.valueReference for v in knowns]))
+        unknown_vrs = [v.valueReference for v in unknowns]
+        output_vrs = unknown_vrs[nx:]
+
+        def evaluate(values: np.ndarray) -> np.ndarray:
+            # Model Exchange: states through fmi2SetContinuousStates, derivatives through
+            # fmi2GetDerivatives.  Co-Simulation has neither; its fmi2SetReal accepts states.
+            if kind == "ModelExchange":
+                fmu.setContinuousStates((ctypes.c_double * nx)(*values[:nx]), nx)
+                if len(knowns) > nx:
+                    fmu.setReal([v.valueReference for v in knowns[nx:]], list(values[nx:]))
+                dx = (ctypes.c_double * nx)()
+                fmu.getDerivatives(dx, nx)
+                return np.concatenate([np.array(dx), np.array(fmu.getReal(output_vrs)) if output_vrs else []])
+            fmu.setReal([v.valueReference for v in knowns], list(values))
+            return np.array(fmu.getReal(unknown_vrs))
+
+        for j, known in enumerate(knowns):
+            exact = np.array(fmu.getDirectionalDerivative(unknown_vrs, [known.valueReference], [1.0]))
+            step = 1e-5 * max(abs(x[j]), 1.0)
+            up, down = x.copy(), x.copy()
+            up[j] += step
+            down[j] -= step
+            central = (evaluate(up) - evaluate(down)) / (2 * step)
+            evaluate(x)
+            # 1e-6 relative; entries below 1e-6 of the column's largest are compared to that instead
+            # (central differences carry a rounding error ~1e-16 |f| / step).
+            floor = 1e-6 * np.max(np.abs(exact))
+            for i, unknown in enumerate(unknowns):
+                assert abs(exact[i] - central[i]) <= 1e-6 * max(abs(exact[i]), floor), (
+                    f"{model} d {unknown.name} / d {known.name}: {exact[i]!r} vs central {central[i]!r}")
+                # ModelStructure is consistent: a non-zero derivative is a declared dependency.
+                declared = deps[unknown.name]
+                if exact[i] != 0.0 and declared is not None:
+                    assert known.name in declared, f"{model}: {unknown.name} depends on {known.name}"
+        # Linearity of the product in the seed, two knowns at once.
+        if len(knowns) >= 2:
+            both = fmu.getDirectionalDerivative(unknown_vrs, [knowns[0].valueReference, knowns[1].valueReference], [2.0, -3.0])
+            one = np.array(fmu.getDirectionalDerivative(unknown_vrs, [knowns[0].valueReference], [1.0]))
+            two = np.array(fmu.getDirectionalDerivative(unknown_vrs, [knowns[1].valueReference], [1.0]))
+            np.testing.assert_allclose(both, 2 * one - 3 * two, rtol=1e-12, atol=1e-300)
+        # A parameter is no known of fmi2GetDirectionalDerivative here: refused, not answered wrongly.
+        parameter = next(v for v in md.modelVariables if v.causality == "parameter")
+        with pytest.raises(Exception):
+            fmu.getDirectionalDerivative(unknown_vrs, [parameter.valueReference], [1.0])
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+        shutil.rmtree(unzipped, ignore_errors=True)
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_fmus_with_directional_derivatives_pass_fmpy_validation(fmus: BuiltFmus, model: str) -> None:
+    assert validate_fmu(str(fmus.path(model))) == []
+    _, deps = _structure(fmus.path(model))
+    assert deps and all(d is not None for d in deps.values())
