@@ -9,7 +9,9 @@ Every figure is the median of ``repeats`` wall-clock measurements
 3. sweep throughput (runs/s) for 200 random cases on 1 core and on all cores,
    and the wall time of a 1000-case sweep on all cores;
 4. the time to build every example FMU;
-5. the FMU run time against the simulated horizon and the number of output points.
+5. the FMU run time against the simulated horizon and the number of output points;
+6. Co-Simulation with the explicit and the implicit integrator on a stiff test
+   model and on OpenLoopPlant (:mod:`kaplantools.cosim_benchmark`).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -222,6 +224,9 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers], config.repeats)
     log("horizon and output-point scaling")
     results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
+    from kaplantools.cosim_benchmark import bench_cosim_integrators
+
+    results["cosim_integrators"] = bench_cosim_integrators(config.fmu_dir, config.repeats, log)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -317,6 +322,10 @@ def format_table(results: Mapping[str, Any]) -> str:
     for row in scaling.get("vs_output_points", []):
         rows.append((f"FMU run, {row['output_points']} output points ({row['stop_time']:.0f} s)",
                      f"{row['median_s'] * 1000:.1f} ms"))
+    if "cosim_integrators" in results:
+        from kaplantools.cosim_benchmark import format_cosim_rows
+
+        rows += format_cosim_rows(results["cosim_integrators"])
     width = max(len(r[0]) for r in rows)
     lines += [f"{name:<{width}}  {value}" for name, value in rows]
     lines.append("")

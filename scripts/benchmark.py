@@ -24,7 +24,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--large-sweep-cases", type=int, default=1000)
     p.add_argument("--workers", type=int, default=default_workers(), help="workers of the 'all cores' sweeps")
     p.add_argument("--no-build", action="store_true", help="reuse the FMUs in --fmu-dir instead of building them")
+    p.add_argument("--cosim-only", action="store_true",
+                   help="only the Co-Simulation integrator comparison (needs OpenLoopPlant.fmu in --fmu-dir)")
     args = p.parse_args(argv)
+    if args.cosim_only:
+        return _cosim_only(args)
     config = BenchmarkConfig(fmu_dir=args.fmu_dir, repeats=args.repeats, sweep_cases=args.sweep_cases,
                              large_sweep_cases=args.large_sweep_cases, build=not args.no_build,
                              workers=args.workers)
@@ -32,6 +36,22 @@ def main(argv: list[str] | None = None) -> int:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
     print(format_table(results))
+    print(f"\nwritten {args.out}")
+    return 0
+
+
+def _cosim_only(args: argparse.Namespace) -> int:
+    from kaplantools.benchmark import machine_info
+    from kaplantools.cosim_benchmark import bench_cosim_integrators, format_cosim_rows
+
+    log = lambda msg: print(f"benchmark: {msg} ...", file=sys.stderr, flush=True)  # noqa: E731
+    results = {"machine": machine_info(), "repeats": args.repeats,
+               "cosim_integrators": bench_cosim_integrators(args.fmu_dir, args.repeats, log)}
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
+    rows = format_cosim_rows(results["cosim_integrators"])
+    width = max(len(r[0]) for r in rows)
+    print("\n".join(f"{name:<{width}}  {value}" for name, value in rows))
     print(f"\nwritten {args.out}")
     return 0
 

@@ -239,3 +239,54 @@ def test_fmus_with_directional_derivatives_pass_fmpy_validation(fmus: BuiltFmus,
     assert validate_fmu(str(fmus.path(model))) == []
     _, deps = _structure(fmus.path(model))
     assert deps and all(d is not None for d in deps.values())
+
+
+def test_automatic_choice_returns_to_the_explicit_method_when_the_stiffness_ends(tmp_path: Path) -> None:
+    # tests/models/StiffThenSlow.mo: servo time constant 0.1 s before t = 2000 s, 2000 s after.
+    source = (MODEL_FILE.parent / "StiffThenSlow.mo").read_text()
+    path = build_fmu_from_dae(load_dae_source(source, "StiffThenSlow"), tmp_path,
+                              experiment={"StopTime": 20000.0, "Tolerance": 1e-8})
+    runs = {}
+    for integrator in (AUTO, EXPLICIT, IMPLICIT):
+        messages: list[tuple[str, str]] = []
+        res = fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=20000.0, output_interval=100.0,
+                                output=["y", "h"], start_values={"_cs_integrator": integrator}, debug_logging=True,
+                                logger=lambda env, inst, status, cat, msg: messages.append((cat.decode(), msg.decode())))
+        runs[integrator] = (res, [m for c, m in messages if c == "logStatistics"])
+    switches = [m for m in runs[AUTO][1] if m.startswith("switched")]
+    assert len(switches) == 2, runs[AUTO][1]
+    to_implicit, to_explicit = (float(m.rsplit("=", 1)[1]) for m in switches)
+    assert switches[0].startswith("switched to the implicit") and to_implicit < 100.0
+    assert switches[1].startswith("switched to the explicit") and to_explicit > 2000.0
+    for integrator in (AUTO, IMPLICIT):
+        for name in ("y", "h"):
+            assert range_error(np.asarray(runs[integrator][0][name]), np.asarray(runs[EXPLICIT][0][name])) < 1e-6
+
+
+CS_EXAMPLES = ["KaplanHydro.Examples.OpenLoopPlant", "KaplanHydro.Examples.DamLevelControl",
+               "KaplanHydro.Examples.GateStepResponse"]
+
+
+@pytest.mark.parametrize("integrator", [EXPLICIT, IMPLICIT], ids=["explicit", "implicit"])
+@pytest.mark.parametrize("model", CS_EXAMPLES)
+def test_each_integrator_matches_model_exchange_on_the_examples(fmus: BuiltFmus, model: str, integrator: int) -> None:
+    # The tolerance of test_fmu_cosim.py (1e-4 relative, floor 1e-6 of the magnitude) for each
+    # integrator forced, against the same FMU as Model Exchange with CVode at rtol 1e-6.
+    from kaplantools.fmu.simulate import simulate_fmu
+
+    from fmu_support import experiment_stop_time
+
+    names = ["dam.h", "penstock.Q", "turbine.M_in"]
+    stop_time = experiment_stop_time(model)
+    path = fmus.path(model)
+    cs = fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=stop_time, output_interval=100.0,
+                           output=names, start_values={"_cs_integrator": integrator})
+    me = simulate_fmu(path, stop_time, output_interval=100.0, outputs=names, rtol=1e-6)
+    t = np.asarray(cs["time"])
+    # At an event both limits are recorded; compare at the regular points only.
+    keep = np.isclose(t[:, None], me.time[None, :], rtol=0, atol=1e-6 * stop_time).sum(axis=1) == 1
+    assert keep.sum() >= len(t) - 2
+    for name in names:
+        ref = np.interp(t[keep], me.time, me[name])
+        err = np.abs(np.asarray(cs[name])[keep] - ref)
+        assert np.all(err <= 1e-4 * np.abs(ref) + 1e-6 * np.max(np.abs(ref))), (model, name, float(np.max(err / np.abs(ref))))

@@ -81,7 +81,8 @@ static void ros_solve(const double *lu, const int *piv, int n, double *b) {
 }
 
 /* One RODAS3 step from (t, x) of size h; t0 is where the first stage is
- * evaluated (just after t at a time event), t1 = t + h exactly.  Writes the
+ * evaluated (just after t at a time event), t1 where stages 3 and 4 are (t + h,
+ * or just before it when t + h is a time event).  Writes the
  * new state x1, the weighted error norm (as the explicit method's) and
  * rho = min(|J|_1, |J|_inf), an upper bound of the spectral radius of J used to
  * decide when the explicit method would be stable again.  0 on success. */

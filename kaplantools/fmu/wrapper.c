@@ -686,7 +686,8 @@ static double error_scale(Instance *c, double x0, double x1) {
  * Dormand-Prince exceeds 3.25 (its stability boundary on the real axis is about
  * 3.3); switch back after STIFF_STEPS accepted implicit steps at which
  * h*min(|J|_1, |J|_inf), a bound of h times every eigenvalue, is below 2, i.e.
- * where the explicit method would be stable at the step the error allows. */
+ * where the explicit method would be stable at the step the error allows.  Only
+ * steps of the size the error control chose count. */
 #define STIFF_STEPS 15
 #define NONSTIFF_RESET 6
 
@@ -759,11 +760,13 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
             return cs_fail(c, "internal step size too small");
 
         const int implicit = c->cs_implicit;
+        /* A step that ends on a time event sees the relations of time before it (left limit). */
+        const double t1_eval = is_time_event(t1) ? nextafter(t1, -INFINITY) : t1;
         int failed = 0;
         double err = 0.0, rho = 0.0;
         if (implicit) {
             /* One RODAS3 step; just after a time event the relations of time take their new values. */
-            failed = ros_step(c, is_time_event(t) ? nextafter(t, INFINITY) : t, t1, x, h_try, x1, &err, &rho);
+            failed = ros_step(c, is_time_event(t) ? nextafter(t, INFINITY) : t, t1_eval, x, h_try, x1, &err, &rho);
         } else {
             /* One Dormand-Prince step. */
             for (int s = 1; s < RK_STAGES && !failed; s++) {
@@ -776,7 +779,7 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
                     for (int i = 0; i < N_STATES; i++) xs6[i] = xs[i];
                 if (s == RK_STAGES - 1)
                     for (int i = 0; i < N_STATES; i++) x1[i] = xs[i];
-                failed = cs_rhs(c, s == RK_STAGES - 1 ? t1 : t + RK_C[s] * h_try, xs, k[s]);
+                failed = cs_rhs(c, RK_C[s] == 1.0 ? t1_eval : t + RK_C[s] * h_try, xs, k[s]);
             }
             if (!failed)
                 for (int i = 0; i < N_STATES; i++) {
@@ -817,7 +820,12 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
         double fac = err > 0.0 ? fmin(5.0, fmax(0.2, 0.9 * pow(err, expo))) : 5.0;
         double h_new = h_try * fac;
         h = clipped ? fmax(h, h_new) : h_new;
-        if (method == CS_AUTO && !implicit) {
+        /* Steps cut short by a communication point, a time event or event location say
+         * nothing about the step size the error allows: they do not count as evidence. */
+        const int representative = !clipped && !forced && bracket == INFINITY;
+        if (method == CS_AUTO && !representative) {
+            /* no evidence either way */
+        } else if (method == CS_AUTO && !implicit) {
             double num = 0.0, den = 0.0;
             for (int i = 0; i < N_STATES; i++) {
                 double dk = k[RK_STAGES - 1][i] - k[RK_STAGES - 2][i], dx = x1[i] - xs6[i];
