@@ -99,9 +99,11 @@ def bench_cosim_integrators(fmu_dir: Path, repeats: int, log: Callable[[str], No
         else:
             log("co-simulation integrators: StiffServoReservoir")
             out["stiff"] = bench_case(CosimCase("StiffServoReservoir", stiff, 86400.0, 432.0, ("y", "h")), repeats)
-    log("co-simulation integrators: OpenLoopPlant")
-    out["open_loop"] = bench_case(CosimCase("OpenLoopPlant", fmu_dir / "OpenLoopPlant.fmu", 200000.0, 100.0,
-                                            ("dam.h", "penstock.Q", "turbine.M_in")), repeats)
+    # At 100 s communication steps the steps are mostly set by the caller; at 5000 s by the integrator.
+    for key, interval in (("open_loop", 100.0), ("open_loop_coarse", 5000.0)):
+        log(f"co-simulation integrators: OpenLoopPlant, {interval:g} s communication steps")
+        out[key] = bench_case(CosimCase("OpenLoopPlant", fmu_dir / "OpenLoopPlant.fmu", 200000.0, interval,
+                                        ("dam.h", "penstock.Q", "turbine.M_in")), repeats)
     return out
 
 

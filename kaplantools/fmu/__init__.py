@@ -9,11 +9,19 @@ from ``start``/``fixed``; :mod:`.codegen` generates C with CasADi;
 :mod:`.layout` and :mod:`.model_description` describe the FMI interface;
 ``wrapper.c`` is the FMI 2.0 C layer; :mod:`.build` compiles and zips.
 One binary serves both interfaces: for Co-Simulation, ``fmi2DoStep``
-integrates the same equations with an adaptive Dormand-Prince 5(4) method
-(relative tolerance from ``fmi2SetupExperiment``, else the model's
-``experiment(Tolerance=...)``), lands exactly on time events, locates state
-events by bisection and checks the asserts after every accepted step; inputs
-hold their values over a communication step.
+integrates the same equations (relative tolerance from ``fmi2SetupExperiment``,
+else the model's ``experiment(Tolerance=...)``), lands exactly on time events,
+locates state events by bisection and checks the asserts after every accepted
+step; inputs hold their values over a communication step.  The Integer
+parameter ``_cs_integrator`` picks the method: 1 adaptive Dormand-Prince 5(4),
+2 the Rosenbrock method RODAS3 (``rosenbrock.c``; L-stable, order 3, with the
+exact Jacobian from :mod:`.jacobian`), 0 (default) automatic: explicit until
+Hairer's stiffness test fires on 15 steps, implicit until a bound of h times the
+Jacobian's spectral radius stays below 2 for 15 steps.  Switches and, at
+``fmi2Terminate``, step and evaluation counts are logged (``logStatistics``).
+``fmi2GetDirectionalDerivative`` (both interfaces) gives CasADi's forward
+products of the derivatives and computed variables with respect to states and
+inputs; ``ModelStructure`` lists the structural dependencies.
 With ``tool="omc"`` (or ``"auto"`` when ``omc`` is on PATH) :mod:`.omc` runs
 OpenModelica on a generated ``.mos`` script instead.
 
