@@ -723,6 +723,8 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
     long steps = 0;
     while (t < t_end) {
         if (++steps > MAX_INTERNAL_STEPS) return cs_fail(c, "too many internal integration steps");
+        /* RODAS3 evaluates f(t, x) itself; it needs k[0] only for a first step size. */
+        if (fresh && c->cs_implicit && h > 0.0) fresh = 0;
         if (fresh) {
             /* Just after a time event the relations of time take their new values. */
             double t_eval = is_time_event(t) ? nextafter(t, INFINITY) : t;
