@@ -290,3 +290,30 @@ def test_each_integrator_matches_model_exchange_on_the_examples(fmus: BuiltFmus,
         ref = np.interp(t[keep], me.time, me[name])
         err = np.abs(np.asarray(cs[name])[keep] - ref)
         assert np.all(err <= 1e-4 * np.abs(ref) + 1e-6 * np.max(np.abs(ref))), (model, name, float(np.max(err / np.abs(ref))))
+
+
+@pytest.mark.parametrize("integrator", [EXPLICIT, IMPLICIT], ids=["explicit", "implicit"])
+def test_each_integrator_lands_on_time_events_and_stops_at_the_located_assert(fmus: BuiltFmus, integrator: int) -> None:
+    # GateStepResponse.mo: the gate steps at startTime = 50000 s, a time event; communication
+    # points at multiples of 333 s never coincide with it.
+    messages: list[tuple[int, str, str]] = []
+
+    def logger(env: Any, inst: Any, status: int, cat: bytes, msg: bytes) -> None:
+        messages.append((int(status), cat.decode(), msg.decode()))
+
+    fmpy.simulate_fmu(str(fmus.path("KaplanHydro.Examples.GateStepResponse")), fmi_type="CoSimulation",
+                      stop_time=100000.0, output_interval=333.0, output=["dam.h"], debug_logging=True, logger=logger,
+                      start_values={"_cs_integrator": integrator})
+    assert [m for s, c, m in messages if c == "logAll" and s == 0] == ["time event at t = 50000"]
+    # Without inflow the reservoir of OpenLoopPlant drains; Dam.mo asserts h > 0 and dam.h is an
+    # event indicator, so the crossing is located and the assert fires just past it.
+    messages.clear()
+    with pytest.raises(Exception):
+        fmpy.simulate_fmu(str(fmus.path("KaplanHydro.Examples.OpenLoopPlant")), fmi_type="CoSimulation",
+                          stop_time=200000.0, output_interval=100.0, output=["dam.h"], logger=logger,
+                          start_values={"source.Q_fixed": 0.0, "_cs_integrator": integrator})
+    asserts = [m for s, c, m in messages if c == "logAssert" and s == 3]
+    assert len(asserts) == 1
+    match = re.fullmatch(r"Dam: the reservoir has run dry \(level h = (\S+) m\)", asserts[0])
+    assert match, asserts[0]
+    assert -1e-6 < float(match.group(1)) <= 0.0
