@@ -50,14 +50,18 @@ def fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
     return built_fmus(tmp_path_factory)
 
 
-def closed_form(t: np.ndarray) -> dict[str, np.ndarray]:
+def linear_closed_form(a: np.ndarray, b: np.ndarray, x_start: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """x' = a x + b sin(w t), x(0) = x_start, with w = 2 pi / PERIOD; one row per time."""
     w = 2 * np.pi / PERIOD
-    a = np.array([[-1 / T_SERVO, 0.0], [1 / T_RES, -1 / T_RES]])
-    b = np.array([1 / T_SERVO, 0.0])
-    amp = np.linalg.solve(1j * w * np.eye(2) - a, b)
+    amp = np.linalg.solve(1j * w * np.eye(len(b)) - a, b)
     xp = lambda s: np.imag(amp * np.exp(1j * w * s))  # noqa: E731
-    x0 = np.array([0.0, H_START]) - xp(0.0)
-    x = np.array([scipy.linalg.expm(a * s) @ x0 + xp(s) for s in t])
+    x0 = x_start - xp(0.0)
+    return np.array([scipy.linalg.expm(a * s) @ x0 + xp(s) for s in t])
+
+
+def closed_form(t: np.ndarray) -> dict[str, np.ndarray]:
+    a = np.array([[-1 / T_SERVO, 0.0], [1 / T_RES, -1 / T_RES]])
+    x = linear_closed_form(a, np.array([1 / T_SERVO, 0.0]), np.array([0.0, H_START]), t)
     return {"y": x[:, 0], "h": x[:, 1]}
 
 
@@ -317,3 +321,23 @@ def test_each_integrator_lands_on_time_events_and_stops_at_the_located_assert(fm
     match = re.fullmatch(r"Dam: the reservoir has run dry \(level h = (\S+) m\)", asserts[0])
     assert match, asserts[0]
     assert -1e-6 < float(match.group(1)) <= 0.0
+
+
+@pytest.mark.parametrize("integrator", [AUTO, EXPLICIT, IMPLICIT], ids=["auto", "explicit", "implicit"])
+def test_fast_oscillation_next_to_a_slow_reservoir_matches_the_closed_form(tmp_path: Path, integrator: int) -> None:
+    # tests/models/StiffOscillatorReservoir.mo: q'' = w^2 (sin(2 pi t / P) - q) - 2 zeta w q',
+    # w = 2 pi 2 Hz, zeta = 0.2; T_res h' = q - h.
+    w, zeta = 2 * np.pi * 2.0, 0.2
+    source = (MODEL_FILE.parent / "StiffOscillatorReservoir.mo").read_text()
+    path = build_fmu_from_dae(load_dae_source(source, "StiffOscillatorReservoir"), tmp_path,
+                              experiment={"StopTime": STOP, "Tolerance": TOLERANCE})
+    messages: list[tuple[str, str]] = []
+    res = fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=STOP, output_interval=INTERVAL,
+                            output=["q", "h"], start_values={"_cs_integrator": integrator}, debug_logging=True,
+                            logger=lambda env, inst, status, cat, msg: messages.append((cat.decode(), msg.decode())))
+    a = np.array([[0.0, 1.0, 0.0], [-w * w, -2 * zeta * w, 0.0], [1 / T_RES, 0.0, -1 / T_RES]])
+    x = linear_closed_form(a, np.array([0.0, w * w, 0.0]), np.array([0.0, 0.0, H_START]), np.asarray(res["time"]))
+    assert range_error(np.asarray(res["q"]), x[:, 0]) < 1e-6
+    assert range_error(np.asarray(res["h"]), x[:, 2]) < 1e-6
+    stats = [m for c, m in messages if c == "logStatistics"]
+    assert any(m.startswith("switched to the implicit") for m in stats) == (integrator == AUTO), stats
