@@ -91,11 +91,7 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
         compiler = shutil.which("cc") or shutil.which("gcc")
         if compiler is None:
             raise FmuBuildError("no C compiler (cc) on PATH")
-        cmd = [compiler, "-shared", "-fPIC", "-O2", "-o", str(binary), *map(str, sources.c_files),
-               f"-I{work / 'sources'}", "-lm"]
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise FmuBuildError(f"compiling {identifier} failed:\n{proc.stderr}")
+        _compile(compiler, sources.c_files, work / "sources", binary, identifier)
         md = model_description_xml(layout, identifier, guid, experiment=experiment,
                                    description=f"{dae.model} (index-reduced, {len(reduced.states)} states)",
                                    dependencies=dependencies(causal, layout))
@@ -110,6 +106,28 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
                 zf.write(f, f"sources/{f.name}")
         tmp_fmu.replace(fmu)
     return fmu
+
+
+def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path, identifier: str) -> None:
+    """Compile the C files in parallel (the generated derivatives take the longest), then link."""
+    objects = [binary.parent / f"{c.stem}.o" for c in c_files]
+    procs = [subprocess.Popen([compiler, "-c", "-fPIC", "-O2", "-o", str(o), str(c), f"-I{include}"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for c, o in zip(c_files, objects)]
+    errors = []
+    for proc in procs:
+        _, err = proc.communicate()
+        if proc.returncode != 0:
+            errors.append(err)
+    if not errors:
+        link = subprocess.run([compiler, "-shared", "-o", str(binary), *map(str, objects), "-lm"],
+                              capture_output=True, text=True)
+        if link.returncode != 0:
+            errors.append(link.stderr)
+    for o in objects:
+        o.unlink(missing_ok=True)
+    if errors:
+        raise FmuBuildError(f"compiling {identifier} failed:\n" + "\n".join(errors))
 
 
 def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[float]]:

@@ -86,11 +86,15 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     """Sources of the FMU; ``tolerance`` is the Co-Simulation integrator's default relative tolerance."""
     out_dir.mkdir(parents=True, exist_ok=True)
     functions = model_functions(model, layout, identifier)
+    # The derivatives (:mod:`.jacobian`) go to a file of their own so that the two compile in parallel.
     casadi_name = f"{identifier}_casadi.c"
-    gen = ca.CodeGenerator(casadi_name, {"with_header": True, "casadi_real": "double"})
-    for f in functions:
-        gen.add(f)
-    gen.generate(str(out_dir) + "/")
+    deriv_name = f"{identifier}_casadi_deriv.c"
+    n_base = len(functions) - 2
+    for name, group in ((casadi_name, functions[:n_base]), (deriv_name, functions[n_base:])):
+        gen = ca.CodeGenerator(name, {"with_header": True, "casadi_real": "double"})
+        for f in group:
+            gen.add(f)
+        gen.generate(str(out_dir) + "/")
 
     system = model.reduced.system
     defaults = [0.0] * layout.n_values
@@ -125,6 +129,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         "#ifndef MODEL_DATA_H",
         "#define MODEL_DATA_H",
         f'#include "{identifier}_casadi.h"',
+        f'#include "{identifier}_casadi_deriv.h"',
         f"#define MODEL_GUID {_c_string(guid)}",
         f"#define MODEL_IDENTIFIER_STRING {_c_string(identifier)}",
         f"#define DEFAULT_TOLERANCE {float(tolerance)!r}",
@@ -173,4 +178,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     stiff.write_text(STIFF_TEMPLATE.read_text())
     casadi_c = out_dir / casadi_name
     casadi_h = out_dir / f"{identifier}_casadi.h"
-    return GeneratedSources(files=[wrapper, stiff, data_h, casadi_c, casadi_h], c_files=[wrapper, casadi_c])
+    deriv_c = out_dir / deriv_name
+    deriv_h = out_dir / f"{identifier}_casadi_deriv.h"
+    return GeneratedSources(files=[wrapper, stiff, data_h, casadi_c, casadi_h, deriv_c, deriv_h],
+                            c_files=[wrapper, casadi_c, deriv_c])
