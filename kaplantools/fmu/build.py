@@ -5,7 +5,7 @@ the DAE to CasADi, reduces the index (Pantelides + dummy derivatives),
 causalises it, generates C with CasADi, compiles it with an FMI wrapper and
 zips the FMU.  Co-Simulation integrates the same equations inside the FMU with
 an adaptive Dormand-Prince 5(4) method or, for stiff models, the Rosenbrock
-method RODAS3 with the exact Jacobian (wrapper.c, rosenbrock.c).  Route "omc" delegates to OpenModelica when it is installed.
+method RODAS3 with the exact Jacobian (wrapper.c, rosenbrock.inc).  Route "omc" delegates to OpenModelica when it is installed.
 """
 from __future__ import annotations
 

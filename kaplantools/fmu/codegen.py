@@ -22,7 +22,7 @@ from .jacobian import jacobian_functions
 from .layout import FmuLayout
 
 WRAPPER_TEMPLATE = Path(__file__).with_name("wrapper.c")
-STIFF_TEMPLATE = Path(__file__).with_name("rosenbrock.c")
+STIFF_TEMPLATE = Path(__file__).with_name("rosenbrock.inc")
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 /* FMI 2.0 Model Exchange and Co-Simulation wrapper around CasADi-generated
  * model functions.  Co-Simulation integrates the Model Exchange equations with
  * an embedded Runge-Kutta method (Dormand-Prince 5(4)) or, for stiff models,
- * the Rosenbrock method RODAS3 (rosenbrock.c), with error control, time events
+ * the Rosenbrock method RODAS3 (rosenbrock.inc), with error control, time events
  * and state-event location (see fmi2DoStep).
  *
  * model_data.h (generated per model) defines the sizes, the value-reference
@@ -104,7 +104,7 @@ typedef struct {
     long n_steps, n_rejected, n_rhs, n_jac, n_lu, n_switches;
 } Instance;
 
-static size_t ros_work_size(void); /* rosenbrock.c */
+static size_t ros_work_size(void); /* rosenbrock.inc */
 
 static void log_message(Instance *c, fmi2Status status, const char *category, const char *text) {
     char buf[2048];
@@ -679,7 +679,7 @@ static double error_scale(Instance *c, double x0, double x1) {
     return c->rtol * (nominal + fmax(fabs(x0), fabs(x1)));
 }
 
-#include "rosenbrock.c"
+#include "rosenbrock.inc"
 
 /* Automatic choice (VR_CS_INTEGRATOR = 0): start explicit; switch to RODAS3 after
  * STIFF_STEPS accepted steps on which Hairer's stiffness estimate h*|lambda| of
