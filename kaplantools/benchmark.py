@@ -11,6 +11,8 @@ Every figure is the median of ``repeats`` wall-clock measurements
 4. the time to build every example FMU;
 5. the FMU run time against the simulated horizon and the number of output points;
 6. the waterway: WaterHammer (N = 20, 10 s) and GateStepElastic, FMU vs native.
+7. Co-Simulation with the explicit and the implicit integrator on a stiff test
+   model and on OpenLoopPlant (:mod:`kaplantools.cosim_benchmark`).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -52,6 +54,7 @@ TARGETS = {
     "dam_level_control_day_s": 0.050,  # one simulated day under 50 ms
     "sweep_1000_two_cores_s": 60.0,
     "build_all_s": 60.0,
+    "build_one_max_s": 10.0,  # the slowest single example FMU build
     "water_hammer_10s_fmu_s": 0.100,  # 10 s of the N = 20 water hammer under 100 ms
 }
 
@@ -120,9 +123,12 @@ def bench_build_all(fmu_dir: Path, repeats: int) -> dict[str, Any]:
 
     models = example_models()
     failed: dict[str, str] = {}
+    seconds: dict[str, float] = {}
     for model in models:
         try:
+            started = time.perf_counter()
             build_fmu(model, fmu_dir)
+            seconds[model] = time.perf_counter() - started
         except Exception as error:  # a build failure is a result to report, not a crash
             failed[model] = f"{type(error).__name__}: {' '.join(str(error).split())}"
     buildable = [m for m in models if m not in failed]
@@ -130,6 +136,7 @@ def bench_build_all(fmu_dir: Path, repeats: int) -> dict[str, Any]:
         return {"unavailable": "no example builds", "failed": failed}
     timing = median_time(lambda: [build_fmu(m, fmu_dir) for m in buildable], repeats)
     timing["fmus"] = sorted(p.name for p in fmu_dir.glob("*.fmu"))
+    timing["first_build_s"] = seconds  # one build each, the first pass
     if failed:
         timing["failed"] = failed
     return timing
@@ -252,6 +259,10 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
         log(f"{short_name(model)} single run")
         reason = f"FMU build failed: {failed[model]}" if model in failed else None
         results[key] = bench_single_run(model, stop, interval, config.fmu_dir, config.repeats, outputs, reason)
+
+    from kaplantools.cosim_benchmark import bench_cosim_integrators
+
+    results["cosim_integrators"] = bench_cosim_integrators(config.fmu_dir, config.repeats, log)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -285,6 +296,7 @@ def targets_met(results: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         # Scaled to 1000 cases; measured on all usable cores, i.e. the 2-core goal only on a 2-core machine.
         "sweep_1000_two_cores_s": None if large_s is None else large_s * 1000 / large["cases"],
         "build_all_s": _median(results, "build_all", "median_s"),
+        "build_one_max_s": max(results.get("build_all", {}).get("first_build_s", {}).values(), default=None),
         "water_hammer_10s_fmu_s": _median(results, "water_hammer", "fmu", "median_s"),
     }
     out: dict[str, dict[str, Any]] = {}
@@ -351,6 +363,10 @@ def format_table(results: Mapping[str, Any]) -> str:
     for row in scaling.get("vs_output_points", []):
         rows.append((f"FMU run, {row['output_points']} output points ({row['stop_time']:.0f} s)",
                      f"{row['median_s'] * 1000:.1f} ms"))
+    if "cosim_integrators" in results:
+        from kaplantools.cosim_benchmark import format_cosim_rows
+
+        rows += format_cosim_rows(results["cosim_integrators"])
     width = max(len(r[0]) for r in rows)
     lines += [f"{name:<{width}}  {value}" for name, value in rows]
     lines.append("")

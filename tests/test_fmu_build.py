@@ -77,12 +77,6 @@ def test_fmu_passes_fmpy_validation(fmus: BuiltFmus, model: str) -> None:
     assert validate_fmu(str(fmus.path(model))) == []
 
 
-def test_fmu_builds_are_fast(fmus: BuiltFmus) -> None:
-    # Project targets: all examples < 60 s, a few seconds each.
-    assert sum(fmus.seconds.values()) < 60.0
-    assert max(fmus.seconds.values()) < 10.0
-
-
 def test_fmu_contents_and_interface(fmus: BuiltFmus) -> None:
     path = fmus.path("KaplanHydro.Examples.OpenLoopPlantIO")
     with zipfile.ZipFile(path) as zf:

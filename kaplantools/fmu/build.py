@@ -4,7 +4,8 @@ Route "rumoca": rumoca 0.10.2 flattens the model, this package translates
 the DAE to CasADi, reduces the index (Pantelides + dummy derivatives),
 causalises it, generates C with CasADi, compiles it with an FMI wrapper and
 zips the FMU.  Co-Simulation integrates the same equations inside the FMU with
-an adaptive Dormand-Prince 5(4) method (wrapper.c).  Route "omc" delegates to OpenModelica when it is installed.
+an adaptive Dormand-Prince 5(4) method or, for stiff models, the Rosenbrock
+method RODAS3 with the exact Jacobian (wrapper.c, rosenbrock.inc).  Route "omc" delegates to OpenModelica when it is installed.
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ from .errors import FmuBuildError
 from ..library import example_models, experiment_annotation, short_name
 from .index_reduction import ReducedSystem, reduce_index
 from .initialization import CONVERGENCE_TOLERANCE, InitializationError, initial_problem
+from .jacobian import dependencies
 from .layout import make_layout
 from .model_description import model_description_xml
 from .omc import build_with_omc, omc_available
@@ -90,13 +92,10 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
         compiler = shutil.which("cc") or shutil.which("gcc")
         if compiler is None:
             raise FmuBuildError("no C compiler (cc) on PATH")
-        cmd = [compiler, "-shared", "-fPIC", "-O2", "-o", str(binary), *map(str, sources.c_files),
-               f"-I{work / 'sources'}", "-lm"]
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise FmuBuildError(f"compiling {identifier} failed:\n{proc.stderr}")
+        _compile(compiler, sources.c_files, work / "sources", binary, identifier)
         md = model_description_xml(layout, identifier, guid, experiment=experiment,
-                                   description=f"{dae.model} (index-reduced, {len(reduced.states)} states)")
+                                   description=f"{dae.model} (index-reduced, {len(reduced.states)} states)",
+                                   dependencies=dependencies(causal, layout))
         (work / "modelDescription.xml").write_text(md)
         fmu = out_dir / f"{identifier}.fmu"
         # Unique per build so that concurrent builds of one model cannot mix files.
@@ -108,6 +107,28 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
                 zf.write(f, f"sources/{f.name}")
         tmp_fmu.replace(fmu)
     return fmu
+
+
+def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path, identifier: str) -> None:
+    """Compile the C files in parallel (the generated derivatives take the longest), then link."""
+    objects = [binary.parent / f"{c.stem}.o" for c in c_files]
+    procs = [subprocess.Popen([compiler, "-c", "-fPIC", "-O2", "-o", str(o), str(c), f"-I{include}"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for c, o in zip(c_files, objects)]
+    errors = []
+    for proc in procs:
+        _, err = proc.communicate()
+        if proc.returncode != 0:
+            errors.append(err)
+    if not errors:
+        link = subprocess.run([compiler, "-shared", "-o", str(binary), *map(str, objects), "-lm"],
+                              capture_output=True, text=True)
+        if link.returncode != 0:
+            errors.append(link.stderr)
+    for o in objects:
+        o.unlink(missing_ok=True)
+    if errors:
+        raise FmuBuildError(f"compiling {identifier} failed:\n" + "\n".join(errors))
 
 
 def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[float]]:

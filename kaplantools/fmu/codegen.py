@@ -27,9 +27,11 @@ from .blt import CausalModel
 from .discrete import (RELATION_HYSTERESIS, discrete_start_function, discrete_start_values, discrete_update_function,
                        indicator_hysteresis, indicator_scale_function)
 from .initialization import CONVERGENCE_TOLERANCE, initial_problem
+from .jacobian import jacobian_functions
 from .layout import FmuLayout
 
 WRAPPER_TEMPLATE = Path(__file__).with_name("wrapper.c")
+STIFF_TEMPLATE = Path(__file__).with_name("rosenbrock.inc")
 
 
 @dataclass(frozen=True)
@@ -67,7 +69,9 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     f_scales = indicator_scale_function(model, f"{prefix}_scales")
     f_dstart = discrete_start_function(model, f"{prefix}_dstart")
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
-    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_update, f_scales, f_dstart)]
+    f_jac, f_dd = jacobian_functions(model, layout, prefix)
+    # The derivatives last: write_sources puts them in a C file of their own.
+    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_update, f_scales, f_dstart, f_jac, f_dd)]
 
 
 def _dense(f: ca.Function) -> ca.Function:
@@ -95,11 +99,15 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     """Sources of the FMU; ``tolerance`` is the Co-Simulation integrator's default relative tolerance."""
     out_dir.mkdir(parents=True, exist_ok=True)
     functions = model_functions(model, layout, identifier)
+    # The derivatives (:mod:`.jacobian`) go to a file of their own so that the two compile in parallel.
     casadi_name = f"{identifier}_casadi.c"
-    gen = ca.CodeGenerator(casadi_name, {"with_header": True, "casadi_real": "double"})
-    for f in functions:
-        gen.add(f)
-    gen.generate(str(out_dir) + "/")
+    deriv_name = f"{identifier}_casadi_deriv.c"
+    n_base = len(functions) - 2
+    for name, group in ((casadi_name, functions[:n_base]), (deriv_name, functions[n_base:])):
+        gen = ca.CodeGenerator(name, {"with_header": True, "casadi_real": "double"})
+        for f in group:
+            gen.add(f)
+        gen.generate(str(out_dir) + "/")
 
     system = model.reduced.system
     init = initial_problem(model, f"{identifier}_start", warn=False)
@@ -137,6 +145,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         "#ifndef MODEL_DATA_H",
         "#define MODEL_DATA_H",
         f'#include "{identifier}_casadi.h"',
+        f'#include "{identifier}_casadi_deriv.h"',
         f"#define MODEL_GUID {_c_string(guid)}",
         f"#define MODEL_IDENTIFIER_STRING {_c_string(identifier)}",
         f"#define DEFAULT_TOLERANCE {float(tolerance)!r}",
@@ -161,6 +170,8 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define FN_EVAL {identifier}_eval",
         f"#define FN_ASSERT {identifier}_assert",
         f"#define FN_EVENTS {identifier}_events",
+        f"#define FN_JAC {identifier}_jac",
+        f"#define FN_DD {identifier}_dd",
         f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
         f"#define FN_UPDATE {identifier}_update",
         f"#define RELATION_HYSTERESIS {RELATION_HYSTERESIS!r}",
@@ -199,6 +210,12 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     data_h.write_text("\n".join(header))
     wrapper = out_dir / "fmi2_wrapper.c"
     wrapper.write_text(WRAPPER_TEMPLATE.read_text())
+    # Included by the wrapper, not compiled on its own.
+    stiff = out_dir / STIFF_TEMPLATE.name
+    stiff.write_text(STIFF_TEMPLATE.read_text())
     casadi_c = out_dir / casadi_name
     casadi_h = out_dir / f"{identifier}_casadi.h"
-    return GeneratedSources(files=[wrapper, data_h, casadi_c, casadi_h], c_files=[wrapper, casadi_c])
+    deriv_c = out_dir / deriv_name
+    deriv_h = out_dir / f"{identifier}_casadi_deriv.h"
+    return GeneratedSources(files=[wrapper, stiff, data_h, casadi_c, casadi_h, deriv_c, deriv_h],
+                            c_files=[wrapper, casadi_c, deriv_c])
