@@ -51,7 +51,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=default_workers(), help="worker processes (default: all cores)")
     p.add_argument("--backend", choices=("fmu", "native"), default="fmu")
     p.add_argument("--driver", choices=DRIVERS, default="lean",
-                   help="FMU simulation loop: the package's lean loop or fmpy.simulate_fmu (same results)")
+                   help="FMU simulation loop: the package's lean Python loop, fmpy.simulate_fmu, or the compiled "
+                        "loop (a chunk of cases per call in C, about 6x faster); all give the same rows")
     p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
     p.add_argument("--out", type=output_file(".csv"), help="CSV file (default results/sweep_<Model>.csv)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

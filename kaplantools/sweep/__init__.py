@@ -2,7 +2,7 @@
 
 Pipeline: :mod:`.spec` (cases from a grid, random ranges or a JSON spec) → :mod:`.runners`
 (a back end per worker: FMU or native; summaries) with :mod:`.fmu_driver` (the lean FMI 2.0 ME loop)
-→ :mod:`.engine` (process pool, failures as rows) → :mod:`.output` (CSV, progress, failure counts).
+or :mod:`.compiled` (the same loop in C, a chunk of cases per call) → :mod:`.engine` (process pool, failures as rows) → :mod:`.output` (CSV, progress, failure counts).
 
 The names below are imported from their modules on first use, so that importing one
 module of this package does not load the others."""
@@ -21,6 +21,7 @@ _EXPORTS: dict[str, str] = {
     "DRIVERS": ".runners",
     "FmuRunner": ".runners",
     "NativeRunner": ".runners",
+    "CompiledRunner": ".compiled",
     "summarise": ".runners",
     "OK": ".engine",
     "FAILED": ".engine",

@@ -64,6 +64,28 @@ def run_case(runner: CaseRunner, index: int, case: Case, outputs: Sequence[str],
     return CaseRow(index, dict(case), OK, "", results)
 
 
+def run_chunk_rows(runner: CaseRunner, chunk: Sequence[tuple[int, Case]], outputs: Sequence[str],
+                   stop_time: float) -> list[CaseRow]:
+    """Rows of ``(index, case)`` pairs: case by case, or in one call where the runner takes a whole chunk.
+
+    A runner with ``summarise_cases(cases)`` (the compiled loop) returns per case either the
+    summary row or the failure reason; its outputs and horizon are those it was built with.
+    """
+    batch = getattr(runner, "summarise_cases", None)
+    if batch is None:
+        return [run_case(runner, i, case, outputs, stop_time) for i, case in chunk]
+    try:
+        outcomes = batch([case for _, case in chunk])
+    except Exception as error:  # as in run_case: a back-end bug costs rows, not the sweep
+        return [CaseRow(i, dict(case), FAILED, f"{type(error).__name__}: {error}") for i, case in chunk]
+    return [CaseRow(i, dict(case), OK, "", outcome) if isinstance(outcome, dict)
+            else CaseRow(i, dict(case), FAILED, outcome) for (i, case), outcome in zip(chunk, outcomes)]
+
+
+#: Cases per call of a chunk-taking runner in a serial sweep; progress is reported in between.
+SERIAL_BLOCK = 64
+
+
 # One runner per worker process: the pool's initializer can only hand state to later
 # tasks of the same process through a module attribute.
 _worker_state: dict[str, object] = {}
@@ -86,8 +108,7 @@ def _init_worker(factory: RunnerFactory, workdir: Path) -> None:
 def _run_chunk(chunk: Sequence[tuple[int, Case]], outputs: Sequence[str], stop_time: float) -> list[CaseRow]:
     if "setup_error" in _worker_state:
         raise SweepSetupError(str(_worker_state["setup_error"]))
-    runner = _worker_state["runner"]
-    return [run_case(runner, i, case, outputs, stop_time) for i, case in chunk]  # type: ignore[arg-type]
+    return run_chunk_rows(_worker_state["runner"], chunk, outputs, stop_time)  # type: ignore[arg-type]
 
 
 def _chunks(cases: Sequence[Case], size: int) -> Iterator[list[tuple[int, Case]]]:
@@ -135,12 +156,14 @@ def _run_serial(factory: RunnerFactory, cases: Sequence[Case], outputs: Sequence
         raise SweepSetupError(f"{type(error).__name__}: {error}") from error
     rows: list[CaseRow] = []
     failed = 0
+    block = SERIAL_BLOCK if hasattr(runner, "summarise_cases") else 1
     try:
-        for i, case in enumerate(cases):
-            rows.append(run_case(runner, i, case, outputs, stop_time))
-            failed += not rows[-1].ok
+        for chunk in _chunks(cases, block):
+            chunk_rows = run_chunk_rows(runner, chunk, outputs, stop_time)
+            rows.extend(chunk_rows)
+            failed += sum(not row.ok for row in chunk_rows)
             if progress:
-                progress(i + 1, len(cases), failed)
+                progress(len(rows), len(cases), failed)
     finally:
         close = getattr(runner, "close", None)
         if close is not None:

@@ -17,8 +17,9 @@ import numpy as np
 
 from kaplantools.simulation.trajectories import Trajectories
 
-#: FMU simulation loops: this package's lean loop (see sweep_fmu_driver) or fmpy.simulate_fmu.
-DRIVERS: tuple[str, ...] = ("lean", "fmpy")
+#: FMU simulation loops: this package's lean Python loop (see .fmu_driver), fmpy.simulate_fmu, or the
+#: compiled loop (see .compiled), which runs a whole chunk of cases in C.
+DRIVERS: tuple[str, ...] = ("lean", "fmpy", "compiled")
 
 #: Statistics kept per output, in CSV column order.
 STATISTICS: tuple[str, ...] = ("initial", "final", "min", "max", "integral")
@@ -152,6 +153,12 @@ class FmuRunner:
             raise KeyError(f"{fmu_path.name}: no variable(s) {missing} in the model description")
         self._messages: list[tuple[int, str]] = []
         self._instance = None
+        self._compiled = None
+        if driver == "compiled":
+            from kaplantools.sweep.compiled import CompiledRunner
+
+            self._compiled = CompiledRunner(fmu_path, workdir, stop_time, output_interval, outputs,
+                                            relative_tolerance)
 
     def _log(self, _env: object, _instance: object, status: int, _category: object, message: object) -> None:
         # fmpy has already formatted the FMU's printf-style message.
@@ -183,6 +190,8 @@ class FmuRunner:
         unknown = [n for n in parameters if n not in self._known]
         if unknown:
             raise CaseFailure(f"no variable(s) {unknown} in the FMU")
+        if self._compiled is not None:
+            return self._compiled.run(parameters)
         self._messages.clear()
         try:
             if self._driver == "lean":
@@ -213,6 +222,8 @@ class FmuRunner:
 
     def close(self) -> None:
         self._discard_instance()
+        if self._compiled is not None:
+            self._compiled.close()
 
 
 def _failure_message(messages: Sequence[tuple[int, str]], error: BaseException) -> str:
@@ -239,7 +250,13 @@ class FmuRunnerFactory:
     relative_tolerance: float | None = None
     driver: str = "lean"
 
-    def create(self, workdir: Path) -> FmuRunner:
+    def create(self, workdir: Path) -> CaseRunner:
+        if self.driver == "compiled":
+            # Its own runner type: the engine hands it whole chunks (summarise_cases), not single cases.
+            from kaplantools.sweep.compiled import CompiledRunner
+
+            return CompiledRunner(self.fmu_path, workdir, self.stop_time, self.output_interval, self.outputs,
+                                  self.relative_tolerance)
         return FmuRunner(self.fmu_path, workdir, self.stop_time, self.output_interval,
                          self.outputs, self.relative_tolerance, self.driver)
 
