@@ -143,6 +143,17 @@ static fmi2Status update_values(Instance *c) {
     return fmi2OK;
 }
 
+/* The derivatives alone, for the integrator's right-hand-side calls: the other variables are not
+ * written (the generated code skips what only they need) and stay to be computed on the next read. */
+static fmi2Status update_derivatives(Instance *c) {
+    if (update_parameters(c) != fmi2OK) return fmi2Error;
+    if (!c->values_dirty) return fmi2OK;
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    double *out[2] = {&c->v[OFF_DER], NULL};
+    if (call_fn(c, FN_EVAL, in, 4, out, 2)) return fmi2Error;
+    return fmi2OK;
+}
+
 static void format_part(const MessagePart *part, const double *values, char *out, size_t size) {
     char num[256];
     double value = part->value_index >= 0 ? values[part->value_index] : 0.0;
@@ -503,7 +514,7 @@ FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Rea
 FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], size_t nx) {
     Instance *c = (Instance *)comp;
     if (nx != (size_t)N_STATES) return fmi2Error;
-    if (update_values(c) != fmi2OK) return fmi2Error;
+    if (update_derivatives(c) != fmi2OK) return fmi2Error;
     for (size_t k = 0; k < nx; k++) {
         dx[k] = c->v[OFF_DER + k];
         if (!isfinite(dx[k])) {
