@@ -9,7 +9,9 @@ Every figure is the median of ``repeats`` wall-clock measurements
 3. sweep throughput (runs/s) for 200 random cases on 1 core and on all cores,
    and the wall time of a 1000-case sweep on all cores;
 4. the time to build every example FMU;
-5. the FMU run time against the simulated horizon and the number of output points.
+5. the FMU run time against the simulated horizon and the number of output points;
+6. the 1000-case sweep with the lean Python loop and the compiled loop on 1 and 2 workers,
+   the speed-up, and the floor (RHS evaluations x cost per evaluation, measured from C).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -49,6 +51,7 @@ TARGETS = {
     "dam_level_control_day_s": 0.050,  # one simulated day under 50 ms
     "sweep_1000_two_cores_s": 60.0,
     "build_all_s": 60.0,
+    "compiled_speedup_1000": 10.0,  # compiled loop at least 10x the lean loop's runs/s
 }
 
 
@@ -57,7 +60,12 @@ NOTES = {
     "native": "per run: rumoca compile (a fresh session per run, as kaplantools.simulation.native requires) and simulation",
     "sweep": "whole sweep: worker start-up (spawn), unzipping per worker, all runs, rows back in order",
     "build_all": "kaplantools.fmu.build.build_all of every example into the FMU directory",
+    "loops": "1000-case OpenLoopPlant sweep (200 000 s, 200 output points), lean vs compiled loop, pool included",
 }
+
+#: Sections of run_benchmarks, in the order they run.
+SECTIONS: tuple[str, ...] = ("build_all", "open_loop", "dam_level_control", "sweep", "pool_startup",
+                             "sweep_large", "scaling", "loops")
 
 
 @dataclass(frozen=True)
@@ -69,6 +77,8 @@ class BenchmarkConfig:
     build: bool = True
     """Build all example FMUs into ``fmu_dir`` (and time it); False reuses what is there."""
     workers: int = field(default_factory=default_workers)
+    sections: tuple[str, ...] = SECTIONS
+    """The sections to run (all by default)."""
 
 
 def median_time(fn: Callable[[], object], repeats: int) -> dict[str, Any]:
@@ -205,23 +215,40 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     results: dict[str, Any] = {"machine": machine_info(), "repeats": config.repeats, "targets": TARGETS,
                                "notes": NOTES}
     config.fmu_dir.mkdir(parents=True, exist_ok=True)
-    if config.build:
+    unknown = set(config.sections) - set(SECTIONS)
+    if unknown:
+        raise ValueError(f"unknown benchmark section(s) {sorted(unknown)}; known are {list(SECTIONS)}")
+    wanted = set(config.sections)
+    if config.build and "build_all" in wanted:
         log("building all example FMUs")
         results["build_all"] = bench_build_all(config.fmu_dir, config.repeats)
-    log("OpenLoopPlant single run")
-    results["open_loop"] = bench_single_run(OPEN_LOOP, 200000.0, 100.0, config.fmu_dir, config.repeats,
-                                            ("dam.h", "penstock.Q", "turbine.M_in"))
-    log("DamLevelControl single run")
-    results["dam_level_control"] = _bench_dam_level_control(config)
-    log(f"sweep throughput, {config.sweep_cases} cases")
+    if "open_loop" in wanted:
+        log("OpenLoopPlant single run")
+        results["open_loop"] = bench_single_run(OPEN_LOOP, 200000.0, 100.0, config.fmu_dir, config.repeats,
+                                                ("dam.h", "penstock.Q", "turbine.M_in"))
+    if "dam_level_control" in wanted:
+        log("DamLevelControl single run")
+        results["dam_level_control"] = _bench_dam_level_control(config)
     worker_counts = sorted({1, config.workers})
-    results["sweep"] = bench_sweep(config.fmu_dir, config.sweep_cases, worker_counts, config.repeats)
-    log("worker pool start-up")
-    results["pool_startup"] = bench_pool_startup(config.fmu_dir, config.workers, config.repeats)
-    log(f"sweep of {config.large_sweep_cases} cases on {config.workers} workers")
-    results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers], config.repeats)
-    log("horizon and output-point scaling")
-    results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
+    if "sweep" in wanted:
+        log(f"sweep throughput, {config.sweep_cases} cases")
+        results["sweep"] = bench_sweep(config.fmu_dir, config.sweep_cases, worker_counts, config.repeats)
+    if "pool_startup" in wanted:
+        log("worker pool start-up")
+        results["pool_startup"] = bench_pool_startup(config.fmu_dir, config.workers, config.repeats)
+    if "sweep_large" in wanted:
+        log(f"sweep of {config.large_sweep_cases} cases on {config.workers} workers")
+        results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers],
+                                             config.repeats)
+    if "scaling" in wanted:
+        log("horizon and output-point scaling")
+        results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
+    if "loops" in wanted:
+        from kaplantools.sweep.throughput import bench_loops
+
+        log(f"lean vs compiled loop, {config.large_sweep_cases} cases on {worker_counts} workers")
+        results["loops"] = bench_loops(_fmu_path(config.fmu_dir, OPEN_LOOP), config.large_sweep_cases,
+                                       sorted({1, 2, config.workers}), config.repeats, SWEEP_RANGES)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -255,11 +282,12 @@ def targets_met(results: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         # Scaled to 1000 cases; measured on all usable cores, i.e. the 2-core goal only on a 2-core machine.
         "sweep_1000_two_cores_s": None if large_s is None else large_s * 1000 / large["cases"],
         "build_all_s": _median(results, "build_all", "median_s"),
+        "compiled_speedup_1000": _median(results, "loops", "speedup", f"workers_{workers}"),
     }
     out: dict[str, dict[str, Any]] = {}
     for key, goal in TARGETS.items():
         value = measured[key]
-        higher_is_better = key == "fmu_speedup_open_loop"
+        higher_is_better = key in ("fmu_speedup_open_loop", "compiled_speedup_1000")
         met = None if value is None else (value >= goal if higher_is_better else value <= goal)
         out[key] = {"goal": goal, "measured": value, "met": met}
     return out
@@ -278,7 +306,9 @@ def format_table(results: Mapping[str, Any]) -> str:
              f"Python {m['python']}; median of {results['repeats']} repeats", ""]
     rows: list[tuple[str, str]] = []
     for key, label in (("open_loop", "OpenLoopPlant 200000 s / 100 s"), ("dam_level_control", "DamLevelControl 86400 s / 100 s")):
-        sec = results.get(key, {})
+        if key not in results:  # a section not run
+            continue
+        sec = results[key]
         if "unavailable" in sec:
             rows.append((label, f"n/a ({sec['unavailable']})"))
             continue
@@ -292,7 +322,9 @@ def format_table(results: Mapping[str, Any]) -> str:
             rows.append((f"{label}: native / FMU (lean; simulate_fmu)",
                          f"{sec['speedup']:.1f}x; {sec['speedup_simulate_fmu']:.1f}x"))
     for key in ("sweep", "sweep_large"):
-        sec = results.get(key, {})
+        if key not in results:
+            continue
+        sec = results[key]
         if "unavailable" in sec:
             rows.append((key, f"n/a ({sec['unavailable']})"))
             continue
@@ -317,6 +349,10 @@ def format_table(results: Mapping[str, Any]) -> str:
     for row in scaling.get("vs_output_points", []):
         rows.append((f"FMU run, {row['output_points']} output points ({row['stop_time']:.0f} s)",
                      f"{row['median_s'] * 1000:.1f} ms"))
+    if "loops" in results:
+        from kaplantools.sweep.throughput import format_rows
+
+        rows += format_rows(results["loops"])
     width = max(len(r[0]) for r in rows)
     lines += [f"{name:<{width}}  {value}" for name, value in rows]
     lines.append("")

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from kaplantools.cli import output_file
-from kaplantools.benchmark import BenchmarkConfig, format_table, run_benchmarks
+from kaplantools.benchmark import SECTIONS, BenchmarkConfig, format_table, run_benchmarks
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
 from kaplantools.sweep.engine import default_workers
 
@@ -26,10 +26,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--large-sweep-cases", type=int, default=1000)
     p.add_argument("--workers", type=int, default=default_workers(), help="workers of the 'all cores' sweeps")
     p.add_argument("--no-build", action="store_true", help="reuse the FMUs in --fmu-dir instead of building them")
+    p.add_argument("--section", action="append", choices=SECTIONS, metavar="NAME",
+                   help=f"run only this section (repeatable; default all: {', '.join(SECTIONS)})")
     args = p.parse_args(argv)
     config = BenchmarkConfig(fmu_dir=args.fmu_dir, repeats=args.repeats, sweep_cases=args.sweep_cases,
                              large_sweep_cases=args.large_sweep_cases, build=not args.no_build,
-                             workers=args.workers)
+                             workers=args.workers, sections=tuple(args.section or SECTIONS))
     results = run_benchmarks(config, log=lambda msg: print(f"benchmark: {msg} ...", file=sys.stderr, flush=True))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import math
 import os
 import shutil
 import subprocess
@@ -133,7 +134,8 @@ def _load(library: Path) -> ctypes.CDLL:
     lib.ks_close.restype = None
     lib.ks_run_chunk.argtypes = [c_void_p, c_int, c_int, POINTER(_Chunk)]
     lib.ks_run_chunk.restype = c_int
-    lib.ks_time_calls.argtypes = [c_void_p, c_int, c_int, c_long, c_double, POINTER(c_double), POINTER(c_double)]
+    lib.ks_time_calls.argtypes = [c_void_p, c_int, c_int, c_long, c_double, POINTER(c_uint), c_int,
+                                  POINTER(c_double), POINTER(c_double), POINTER(c_double)]
     lib.ks_time_calls.restype = c_int
     return lib
 
@@ -290,13 +292,23 @@ class CompiledRunner:
         assert samples is not None
         return Trajectories(self._grid.copy(), {n: samples[0, :, i].copy() for i, n in enumerate(self._outputs)})
 
-    def time_calls(self, calls: int = 20000) -> dict[str, float]:
-        """Cost per call measured in C at the default initial point [s]: right-hand side and event indicators."""
-        rhs, roots = c_double(), c_double()
-        if self._lib.ks_time_calls(self._driver, self._nx, self._nz, calls, self._stop_time,
-                                   ctypes.byref(rhs), ctypes.byref(roots)) != 0:
-            raise CompiledLoopError("timing the FMU calls failed (initialization at the defaults failed)")
-        return {"rhs_s": rhs.value, "event_indicators_s": roots.value, "calls": calls}
+    def time_calls(self, calls: int = 20000, repeats: int = 5) -> dict[str, float]:
+        """Cost per call measured in C at the default initial point [s], the least of ``repeats``.
+
+        ``rhs_s``: set time, set states, get derivatives (one CVODE right-hand side);
+        ``event_indicators_s``: the same with the event indicators; ``outputs_s``: the same with
+        a read of this runner's outputs, which evaluates every variable.
+        """
+        best = {"rhs_s": math.inf, "event_indicators_s": math.inf, "outputs_s": math.inf}
+        for _ in range(repeats):
+            rhs, roots, outs = c_double(), c_double(), c_double()
+            if self._lib.ks_time_calls(self._driver, self._nx, self._nz, calls, self._stop_time,
+                                       _ptr(self._out_refs, c_uint), len(self._out_refs),
+                                       ctypes.byref(rhs), ctypes.byref(roots), ctypes.byref(outs)) != 0:
+                raise CompiledLoopError("timing the FMU calls failed (initialization at the defaults failed)")
+            for key, value in (("rhs_s", rhs), ("event_indicators_s", roots), ("outputs_s", outs)):
+                best[key] = min(best[key], value.value)
+        return {**best, "calls": calls, "repeats": repeats}
 
     def close(self) -> None:
         if self._driver:

@@ -607,9 +607,11 @@ int ks_run_chunk(Driver *d, int nx, int nz, Chunk *ch) {
     return 0;
 }
 
-/* Mean wall-clock cost [s] of one right-hand side (set time, set states, get derivatives) and of
- * one evaluation of the event indicators, at the FMU's default initial point, over n calls each. */
-int ks_time_calls(Driver *d, int nx, int nz, long n, double stop_time, double *rhs_s, double *roots_s) {
+/* Mean wall-clock cost [s] of one right-hand side (set time, set states, get derivatives), of one
+ * evaluation of the event indicators and of one read of the outputs (every variable evaluated), at
+ * the FMU's default initial point, over n calls each. */
+int ks_time_calls(Driver *d, int nx, int nz, long n, double stop_time, const unsigned *out_refs, int n_out,
+                  double *rhs_s, double *roots_s, double *outputs_s) {
     d->n_logs = 0;
     if (!d->comp) d->comp = d->f.instantiate(d->identifier, 0, d->guid, d->resource, &d->callbacks, 0, 0);
     else d->f.reset(d->comp);
@@ -640,6 +642,16 @@ int ks_time_calls(Driver *d, int nx, int nz, long n, double stop_time, double *r
         sink += nz ? z[0] : 0.0;
     }
     *roots_s = nz ? (now() - t0) / (double)n : 0.0;
+    double y[256];
+    if (n_out > 256) n_out = 256;
+    t0 = now();
+    for (long k = 0; k < n; k++) {
+        d->f.set_time(d->comp, 1e-3 * (double)(k % 1000));
+        d->f.set_continuous_states(d->comp, x, nx);
+        d->f.get_real(d->comp, out_refs, n_out, y);
+        sink += y[0];
+    }
+    *outputs_s = (now() - t0) / (double)n;
     d->f.terminate(d->comp);
     (void)sink;
     return 0;
