@@ -152,3 +152,14 @@ def test_the_library_is_compiled_once_into_its_cache(tmp_path):
     first = build_library(tmp_path)
     stamp = first.stat().st_mtime_ns
     assert build_library(tmp_path) == first and first.stat().st_mtime_ns == stamp
+
+
+def test_two_runners_in_one_folder_keep_their_own_binaries(fmu_dir, tmp_path):
+    # Unzipping the second over the first's loaded binary would rewrite it in place (a crash).
+    first = CompiledRunner(fmu_dir / "OpenLoopPlant.fmu", tmp_path, 1000.0, 100.0, OUTPUTS, RTOL)
+    before = first.summarise_cases([{}])
+    second = CompiledRunner(fmu_dir / "OpenLoopPlant.fmu", tmp_path, 1000.0, 100.0, OUTPUTS, RTOL)
+    assert first.summarise_cases([{}]) == before == second.summarise_cases([{}])
+    first.close()
+    assert second.summarise_cases([{}]) == before
+    second.close()

@@ -169,7 +169,10 @@ class CompiledRunner:
 
         if not fmu_path.is_file():
             raise FileNotFoundError(f"no FMU at {fmu_path}")
-        unzipdir = Path(extract(str(fmu_path), unzipdir=str(workdir / fmu_path.stem)))
+        # A folder of its own: extracting over a binary that another runner has loaded would
+        # rewrite the mapped library under it.
+        workdir.mkdir(parents=True, exist_ok=True)
+        unzipdir = Path(extract(str(fmu_path), unzipdir=tempfile.mkdtemp(prefix=f"{fmu_path.stem}-", dir=workdir)))
         md = read_model_description(str(unzipdir))
         if md.modelExchange is None:
             raise ValueError(f"{fmu_path.name} is not a Model Exchange FMU")
