@@ -163,3 +163,60 @@ def test_two_runners_in_one_folder_keep_their_own_binaries(fmu_dir, tmp_path):
     first.close()
     assert second.summarise_cases([{}]) == before
     second.close()
+
+
+SWITCH_MODEL = """package EventTest
+  model Switch
+    parameter Real x_switch = 2.5;
+    Real x(start = 0, fixed = true);
+    Real z(start = 0, fixed = true);
+    Real y;
+  equation
+    der(x) = 1;
+    y = if x > x_switch then 1 else 0;
+    der(z) = y;
+  end Switch;
+end EventTest;
+"""
+
+
+def test_a_state_event_is_located_and_handled_as_in_the_lean_loop(tmp_path):
+    # The plant's relations never switch in the sweep ranges, so a small model does: x = t and
+    # der(z) = (x > x_switch), closed form z(t) = max(0, t - x_switch), one state event at x = x_switch.
+    from kaplantools.fmu.build import build_fmu_from_dae
+    from kaplantools.fmu.dae import load_dae
+
+    package = tmp_path / "EventTest" / "package.mo"
+    package.parent.mkdir()
+    package.write_text(SWITCH_MODEL, encoding="utf-8")
+    fmu = build_fmu_from_dae(load_dae(package, "EventTest.Switch"), tmp_path / "fmu", identifier="Switch")
+    lean = FmuRunner(fmu, tmp_path / "lean", 10.0, 1.0, ("z", "y"), None, "lean")
+    compiled = CompiledRunner(fmu, tmp_path / "compiled", 10.0, 1.0, ("z", "y"), None)
+    for x_switch in (2.5, 4.2):
+        a, b = lean.run({"x_switch": x_switch}), compiled.run({"x_switch": x_switch})
+        for name in ("z", "y"):
+            assert np.array_equal(a.values[name], b.values[name]), (x_switch, name)
+        # Within 10x the default tolerance (1e-5) of the closed form; the event moves z only by its location.
+        assert b.values["z"] == pytest.approx(np.maximum(0.0, b.time - x_switch), abs=1e-4)
+    assert compiled.counts[4] == 2  # one state event per run
+    lean.close()
+    compiled.close()
+
+
+def test_cli_driver_compiled_writes_the_lean_loops_csv(fmu_dir, tmp_path):
+    import subprocess
+    import sys
+
+    from kaplantools.paths import REPO_ROOT
+
+    texts = {}
+    for driver in ("lean", "compiled"):
+        out = tmp_path / f"{driver}.csv"
+        done = subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "sweep.py"), "--model", "OpenLoopPlant",
+                               "--stop-time", "2000", "--interval", "100", "--grid", "dam.A=1e5,-1,2e5",
+                               "--fmu-dir", str(fmu_dir), "--workers", "1", "--driver", driver, "--quiet",
+                               "--out", str(out)], capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        texts[driver] = out.read_text(encoding="utf-8")
+    assert texts["compiled"] == texts["lean"]
+    assert "Dam: surface area A = -1 m2 must be positive" in texts["compiled"]
