@@ -170,26 +170,35 @@ SWITCH_MODEL = """package EventTest
     parameter Real x_switch = 2.5;
     Real x(start = 0, fixed = true);
     Real z(start = 0, fixed = true);
+    parameter Real c = 100 "w turns NaN once x > c";
     Real y;
+    Real w;
   equation
     der(x) = 1;
     y = if x > x_switch then 1 else 0;
     der(z) = y;
+    w = sqrt(c - x);
   end Switch;
 end EventTest;
 """
 
 
-def test_a_state_event_is_located_and_handled_as_in_the_lean_loop(tmp_path):
-    # The plant's relations never switch in the sweep ranges, so a small model does: x = t and
-    # der(z) = (x > x_switch), closed form z(t) = max(0, t - x_switch), one state event at x = x_switch.
+@pytest.fixture(scope="module")
+def switch_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
     from kaplantools.fmu.build import build_fmu_from_dae
     from kaplantools.fmu.dae import load_dae
 
-    package = tmp_path / "EventTest" / "package.mo"
+    folder = tmp_path_factory.mktemp("switch")
+    package = folder / "EventTest" / "package.mo"
     package.parent.mkdir()
     package.write_text(SWITCH_MODEL, encoding="utf-8")
-    fmu = build_fmu_from_dae(load_dae(package, "EventTest.Switch"), tmp_path / "fmu", identifier="Switch")
+    return build_fmu_from_dae(load_dae(package, "EventTest.Switch"), folder / "fmu", identifier="Switch")
+
+
+def test_a_state_event_is_located_and_handled_as_in_the_lean_loop(switch_fmu, tmp_path):
+    # The plant's relations never switch in the sweep ranges, so a small model does: x = t and
+    # der(z) = (x > x_switch), closed form z(t) = max(0, t - x_switch), one state event at x = x_switch.
+    fmu = switch_fmu
     lean = FmuRunner(fmu, tmp_path / "lean", 10.0, 1.0, ("z", "y"), None, "lean")
     compiled = CompiledRunner(fmu, tmp_path / "compiled", 10.0, 1.0, ("z", "y"), None)
     for x_switch in (2.5, 4.2):
@@ -220,3 +229,16 @@ def test_cli_driver_compiled_writes_the_lean_loops_csv(fmu_dir, tmp_path):
         texts[driver] = out.read_text(encoding="utf-8")
     assert texts["compiled"] == texts["lean"]
     assert "Dam: surface area A = -1 m2 must be positive" in texts["compiled"]
+
+
+def test_a_non_finite_output_is_the_lean_loops_failed_row(switch_fmu):
+    # w = sqrt(c - t) is NaN from t > c on while the states stay finite: with c = 0.5 the first
+    # non-finite output point is t = 1 s.
+    from kaplantools.sweep.runners import FmuRunnerFactory
+
+    cases = [{"c": 0.5}, {}]
+    rows = {driver: run_cases(FmuRunnerFactory(switch_fmu, 10.0, 1.0, ("z", "w"), None, driver), cases,
+                              ("z", "w"), 10.0) for driver in ("lean", "compiled")}
+    assert rows["compiled"][0].error == "non-finite result (w = nan at t = 1 s)"
+    assert rows["compiled"][1].ok
+    assert rows["compiled"] == rows["lean"]
