@@ -13,6 +13,8 @@ Every figure is the median of ``repeats`` wall-clock measurements
 6. the waterway: WaterHammer (N = 20, 10 s) and GateStepElastic, FMU vs native.
 7. Co-Simulation with the explicit and the implicit integrator on a stiff test
    model and on OpenLoopPlant (:mod:`kaplantools.cosim_benchmark`).
+8. the 1000-case sweep with the lean Python loop and the compiled loop on 1 and 2 workers,
+   the speed-up, and the floor (RHS evaluations x cost per evaluation, measured from C).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -56,6 +58,7 @@ TARGETS = {
     "build_all_s": 60.0,
     "build_one_max_s": 10.0,  # the slowest single example FMU build
     "water_hammer_10s_fmu_s": 0.100,  # 10 s of the N = 20 water hammer under 100 ms
+    "compiled_speedup_1000": 10.0,  # compiled loop at least 10x the lean loop's runs/s
 }
 
 
@@ -65,7 +68,12 @@ NOTES = {
     "sweep": "whole sweep: worker start-up (spawn), unzipping per worker, all runs, rows back in order",
     "build_all": "kaplantools.fmu.build.build_fmu of every example that builds, one after the other; "
                  "examples that do not build are listed with the error and left out of the time",
+    "loops": "1000-case OpenLoopPlant sweep (200 000 s, 200 output points), lean vs compiled loop, pool included",
 }
+
+#: Sections of run_benchmarks, in the order they run.
+SECTIONS: tuple[str, ...] = ("build_all", "open_loop", "dam_level_control", "sweep", "pool_startup",
+                             "sweep_large", "scaling", "loops", "waterway", "cosim_integrators")
 
 
 @dataclass(frozen=True)
@@ -77,6 +85,8 @@ class BenchmarkConfig:
     build: bool = True
     """Build all example FMUs into ``fmu_dir`` (and time it); False reuses what is there."""
     workers: int = field(default_factory=default_workers)
+    sections: tuple[str, ...] = SECTIONS
+    """The sections to run (all by default)."""
 
 
 def median_time(fn: Callable[[], object], repeats: int) -> dict[str, Any]:
@@ -235,34 +245,52 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     results: dict[str, Any] = {"machine": machine_info(), "repeats": config.repeats, "targets": TARGETS,
                                "notes": NOTES}
     config.fmu_dir.mkdir(parents=True, exist_ok=True)
-    if config.build:
+    unknown = set(config.sections) - set(SECTIONS)
+    if unknown:
+        raise ValueError(f"unknown benchmark section(s) {sorted(unknown)}; known are {list(SECTIONS)}")
+    wanted = set(config.sections)
+    if config.build and "build_all" in wanted:
         log("building all example FMUs")
         results["build_all"] = bench_build_all(config.fmu_dir, config.repeats)
-    log("OpenLoopPlant single run")
-    results["open_loop"] = bench_single_run(OPEN_LOOP, 200000.0, 100.0, config.fmu_dir, config.repeats,
-                                            ("dam.h", "penstock.Q", "turbine.M_in"))
-    log("DamLevelControl single run")
-    results["dam_level_control"] = _bench_dam_level_control(config)
-    log(f"sweep throughput, {config.sweep_cases} cases")
+    if "open_loop" in wanted:
+        log("OpenLoopPlant single run")
+        results["open_loop"] = bench_single_run(OPEN_LOOP, 200000.0, 100.0, config.fmu_dir, config.repeats,
+                                                ("dam.h", "penstock.Q", "turbine.M_in"))
+    if "dam_level_control" in wanted:
+        log("DamLevelControl single run")
+        results["dam_level_control"] = _bench_dam_level_control(config)
     worker_counts = sorted({1, config.workers})
-    results["sweep"] = bench_sweep(config.fmu_dir, config.sweep_cases, worker_counts, config.repeats)
-    log("worker pool start-up")
-    results["pool_startup"] = bench_pool_startup(config.fmu_dir, config.workers, config.repeats)
-    log(f"sweep of {config.large_sweep_cases} cases on {config.workers} workers")
-    results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers], config.repeats)
-    log("horizon and output-point scaling")
-    results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
-    failed = results.get("build_all", {}).get("failed", {})
-    for key, model, stop, interval, outputs in (
-            ("water_hammer", WATER_HAMMER, 10.0, 0.005, ("penstock.p[20]", "valve.Q")),
-            ("gate_step_elastic", GATE_STEP_ELASTIC, 60.0, 0.02, ("penstock.Q", "penstockElastic.Q", "turbineElastic.w"))):
-        log(f"{short_name(model)} single run")
-        reason = f"FMU build failed: {failed[model]}" if model in failed else None
-        results[key] = bench_single_run(model, stop, interval, config.fmu_dir, config.repeats, outputs, reason)
+    if "sweep" in wanted:
+        log(f"sweep throughput, {config.sweep_cases} cases")
+        results["sweep"] = bench_sweep(config.fmu_dir, config.sweep_cases, worker_counts, config.repeats)
+    if "pool_startup" in wanted:
+        log("worker pool start-up")
+        results["pool_startup"] = bench_pool_startup(config.fmu_dir, config.workers, config.repeats)
+    if "sweep_large" in wanted:
+        log(f"sweep of {config.large_sweep_cases} cases on {config.workers} workers")
+        results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers],
+                                             config.repeats)
+    if "scaling" in wanted:
+        log("horizon and output-point scaling")
+        results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
+    if "loops" in wanted:
+        from kaplantools.sweep.throughput import bench_loops
 
-    from kaplantools.cosim_benchmark import bench_cosim_integrators
+        log(f"lean vs compiled loop, {config.large_sweep_cases} cases on {worker_counts} workers")
+        results["loops"] = bench_loops(_fmu_path(config.fmu_dir, OPEN_LOOP), config.large_sweep_cases,
+                                       sorted({1, 2, config.workers}), config.repeats, SWEEP_RANGES)
+    if "waterway" in wanted:
+        failed = results.get("build_all", {}).get("failed", {})
+        for key, model, stop, interval, outputs in (
+                ("water_hammer", WATER_HAMMER, 10.0, 0.005, ("penstock.p[20]", "valve.Q")),
+                ("gate_step_elastic", GATE_STEP_ELASTIC, 60.0, 0.02, ("penstock.Q", "penstockElastic.Q", "turbineElastic.w"))):
+            log(f"{short_name(model)} single run")
+            reason = f"FMU build failed: {failed[model]}" if model in failed else None
+            results[key] = bench_single_run(model, stop, interval, config.fmu_dir, config.repeats, outputs, reason)
+    if "cosim_integrators" in wanted:
+        from kaplantools.cosim_benchmark import bench_cosim_integrators
 
-    results["cosim_integrators"] = bench_cosim_integrators(config.fmu_dir, config.repeats, log)
+        results["cosim_integrators"] = bench_cosim_integrators(config.fmu_dir, config.repeats, log)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -298,11 +326,12 @@ def targets_met(results: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         "build_all_s": _median(results, "build_all", "median_s"),
         "build_one_max_s": max(results.get("build_all", {}).get("first_build_s", {}).values(), default=None),
         "water_hammer_10s_fmu_s": _median(results, "water_hammer", "fmu", "median_s"),
+        "compiled_speedup_1000": _median(results, "loops", "speedup", f"workers_{workers}"),
     }
     out: dict[str, dict[str, Any]] = {}
     for key, goal in TARGETS.items():
         value = measured[key]
-        higher_is_better = key == "fmu_speedup_open_loop"
+        higher_is_better = key in ("fmu_speedup_open_loop", "compiled_speedup_1000")
         met = None if value is None else (value >= goal if higher_is_better else value <= goal)
         out[key] = {"goal": goal, "measured": value, "met": met}
     return out
@@ -322,7 +351,9 @@ def format_table(results: Mapping[str, Any]) -> str:
     rows: list[tuple[str, str]] = []
     for key, label in (("open_loop", "OpenLoopPlant 200000 s / 100 s"), ("dam_level_control", "DamLevelControl 86400 s / 100 s"),
                        ("water_hammer", "WaterHammer N=20 10 s / 5 ms"), ("gate_step_elastic", "GateStepElastic 60 s / 20 ms")):
-        sec = results.get(key, {})
+        if key not in results:  # a section not run
+            continue
+        sec = results[key]
         if "unavailable" in sec:
             rows.append((label, f"n/a ({sec['unavailable']})"))
             continue
@@ -336,7 +367,9 @@ def format_table(results: Mapping[str, Any]) -> str:
             rows.append((f"{label}: native / FMU (lean; simulate_fmu)",
                          f"{sec['speedup']:.1f}x; {sec['speedup_simulate_fmu']:.1f}x"))
     for key in ("sweep", "sweep_large"):
-        sec = results.get(key, {})
+        if key not in results:
+            continue
+        sec = results[key]
         if "unavailable" in sec:
             rows.append((key, f"n/a ({sec['unavailable']})"))
             continue
@@ -367,6 +400,10 @@ def format_table(results: Mapping[str, Any]) -> str:
         from kaplantools.cosim_benchmark import format_cosim_rows
 
         rows += format_cosim_rows(results["cosim_integrators"])
+    if "loops" in results:
+        from kaplantools.sweep.throughput import format_rows
+
+        rows += format_rows(results["loops"])
     width = max(len(r[0]) for r in rows)
     lines += [f"{name:<{width}}  {value}" for name, value in rows]
     lines.append("")
