@@ -29,7 +29,8 @@ model KaplanTurbine "Kaplan runner with adjustable blades: pressure drop, torque
 
   KaplanHydro.Units.Angle theta(start=theta_fixed, fixed=true)
     "Blade angle to the horizontal plane (theta in thesis Fig. 3.4)";
-  KaplanHydro.Units.Area k_runner "Effective runner factor 1/2*r*sin(2*theta)*A (eqs 3.22, 3.24)";
+  KaplanHydro.Units.Volume k_runner
+    "Effective runner factor 1/2*r*sin(2*theta)*A (eqs 3.22, 3.24): a length times an area, so M_in = k_runner*p_m is a torque and Q = k_runner*w a flow";
   KaplanHydro.Units.PressureDifference dp_friction "Friction pressure drop (eq 3.18)";
   KaplanHydro.Units.PressureDifference p_m "Pressure drop converted into shaft torque (eq 3.17)";
   KaplanHydro.Units.Torque M_in "Torque exerted by the water on the runner (eq 3.22)";

@@ -11,7 +11,7 @@ partial model PartialOperatingPoint
   parameter KaplanHydro.Units.Angle delta_op = 1.247
     "Gate angle at which h_op is the steady level (thesis Fig. 4.3)"
     annotation (Dialog(group="Operating point"));
-  final parameter KaplanHydro.Units.Area k_op = 0.5*turbine.r*sin(2*turbine.theta_fixed)*turbine.A
+  final parameter KaplanHydro.Units.Volume k_op = 0.5*turbine.r*sin(2*turbine.theta_fixed)*turbine.A
     "Runner factor Q = k*w at the fixed blade angle (eq 3.24)";
   final parameter Real C_op(unit="Pa.s2/m6") = penstock.Cf + gate.Cf*(2 - cos(delta_op - gate.delta0))
      + turbine.Cf + generator.k_load/k_op^3

@@ -1,0 +1,26 @@
+"""Tests that need an external tool (omc, fmuCheck) skip on a machine without it, with the reason,
+and fail instead where the tool is required: CI (.ci/run) sets KAPLANHYDRO_REQUIRE_OMC=1."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Callable
+
+import pytest
+
+#: Set by .ci/run: a missing omc or fmuCheck fails the tests that need it instead of skipping them.
+REQUIRE_ENV = "KAPLANHYDRO_REQUIRE_OMC"
+
+
+def required() -> bool:
+    return os.environ.get(REQUIRE_ENV, "") not in ("", "0")
+
+
+def tool_or_skip(find: Callable[[], Path], what: str) -> Path:
+    """``find()``'s path; when it raises FileNotFoundError: skip, or fail under $KAPLANHYDRO_REQUIRE_OMC."""
+    try:
+        return find()
+    except FileNotFoundError as error:
+        if required():
+            pytest.fail(f"{what} is required here (${REQUIRE_ENV} is set) but missing: {error}")
+        pytest.skip(f"{what} is not available: {error}")
