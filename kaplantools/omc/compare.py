@@ -1,0 +1,63 @@
+"""Deviation of two simulators' trajectories, as a fraction of each variable's range.
+
+deviation = max |other - reference| / (max(reference) - min(reference)) over a common grid,
+leaving out the output points next to an event (a step of an input): there both
+simulators record a left and a right limit at almost the same time, and interpolating
+across the jump compares different sides of it.
+"""
+from __future__ import annotations
+
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from ..trajectories import Trajectories
+
+#: Variables compared between simulators, where a model has them: the plant's states and its torque,
+#: and the two set-points a controller or an input drives.
+KEY_VARIABLES: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.w", "turbine.M_in", "gate.delta", "turbine.theta")
+
+
+def key_variables(*results: Trajectories, candidates: Sequence[str] = KEY_VARIABLES) -> list[str]:
+    """The candidates every result recorded."""
+    return [n for n in candidates if all(n in r for r in results)]
+
+
+def event_times(result: Trajectories, stop_time: float) -> np.ndarray:
+    """Times at which the result recorded (almost) the same instant twice."""
+    t = np.asarray(result.time, dtype=float)
+    return t[1:][np.diff(t) <= 1e-9 * stop_time]
+
+
+def comparison_grid(results: Iterable[Trajectories], start: float, stop: float, interval: float) -> np.ndarray:
+    """Output points start, start+interval, ..., stop, minus those within one interval of an event of any result."""
+    results = list(results)
+    grid = np.linspace(start, stop, int(round((stop - start) / interval)) + 1)
+    events = np.concatenate([event_times(r, stop) for r in results] or [np.empty(0)])
+    if events.size:
+        near = np.abs(grid[:, None] - events[None, :]).min(axis=1) <= interval * (1 + 1e-9)
+        grid = grid[~near]
+    return grid
+
+
+def range_deviation(reference: Trajectories, other: Trajectories, name: str, grid: np.ndarray) -> float:
+    """max |other - reference| / range(reference) of ``name`` on ``grid``.
+
+    A variable that stays constant has no range; its deviation is taken relative to its size.
+    """
+    ref = _on(reference, name, grid)
+    got = _on(other, name, grid)
+    span = float(ref.max() - ref.min())
+    scale = max(span, 1e-6 * float(np.abs(ref).max()), 1e-300)
+    return float(np.abs(got - ref).max() / scale)
+
+
+def deviations(reference: Trajectories, other: Trajectories, names: Sequence[str], grid: np.ndarray) -> dict[str, float]:
+    return {name: range_deviation(reference, other, name, grid) for name in names}
+
+
+def _on(result: Trajectories, name: str, grid: np.ndarray) -> np.ndarray:
+    t = np.asarray(result.time, dtype=float)
+    if grid.min() < t[0] - 1e-9 * abs(t[-1]) or grid.max() > t[-1] * (1 + 1e-9):
+        raise ValueError(f"{result.model}: {name} recorded on [{t[0]}, {t[-1]}], not over the grid [{grid.min()}, {grid.max()}]")
+    return np.interp(grid, t, np.asarray(result[name], dtype=float))
