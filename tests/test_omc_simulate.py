@@ -2,9 +2,9 @@
 
 Two comparisons (deviation = max|err| / range of the variable, kaplantools.omc.compare):
 - at the example's own experiment annotation (omc's default DASSL, Tolerance 1e-6): each simulator's
-  global error grows to some 10-1000 x its local tolerance (rumoca's native run of DamLevelControl,
-  against its own run at 1e-10, is off by 1.6e-4 of the gate angle's size), so the bound there is
-  1000 x Tolerance of the variable's largest magnitude;
+  global error grows to 10-1000 x its local tolerance (omc and rumoca's native run of DamLevelControl
+  differ by 1.6e-4 of the gate angle's size there, by some 1e-7 of its range at tolerance 1e-9), so the
+  bound there is 1000 x Tolerance of the variable's largest magnitude;
 - with every solver at tolerance 1e-9 (the only change to the experiment): what is left is the
   difference between the compilers' equations, and it must stay within 1e-4 of each variable's range.
 """
