@@ -160,6 +160,9 @@ def test_committed_mos_script_is_up_to_date() -> None:
     committed = (REPO_ROOT / "scripts" / "build_fmus.mos").read_text()
     assert committed == omc.mos_script(EXAMPLES)
     assert 'loadFile("KaplanHydro/package.mo")' in committed
+    # Co-Simulation integrates with CVODE (omc's default would be forward Euler at the communication step).
+    assert committed.index('setCommandLineOptions("--fmiFlags=s:cvode")') < committed.index("buildModelFMU(")
+    assert 'setCompiler("gcc")' in committed
     for model in EXAMPLES:
         line = f'buildModelFMU({model}, version="2.0", fmuType="me_cs", fileNamePrefix="{short_name(model)}")'
         assert line in committed
@@ -219,11 +222,13 @@ def test_omc_route_runs_the_script_and_collects_the_fmus(tmp_path: Path, monkeyp
     bin_dir.mkdir()
     fake = bin_dir / "omc"
     # Records the script it was given and writes <fileNamePrefix>.fmu into its working directory.
+    seen_path = tmp_path / "seen.mos"
     fake.write_text(
         f"#!{sys.executable}\n"
         "import pathlib, re, sys\n"
         "text = pathlib.Path(sys.argv[1]).read_text()\n"
-        "pathlib.Path('seen.mos').write_text(text)\n"
+        f"pathlib.Path({str(seen_path)!r}).write_text(text)\n"
+        "pathlib.Path('omc_intermediate.c').write_text('')\n"
         "for prefix in re.findall(r'fileNamePrefix=\"(\\w+)\"', text):\n"
         "    pathlib.Path(prefix + '.fmu').write_bytes(b'PK')\n"
     )
@@ -232,6 +237,9 @@ def test_omc_route_runs_the_script_and_collects_the_fmus(tmp_path: Path, monkeyp
     out = tmp_path / "out"
     paths = build_all(out, tool="auto", models=EXAMPLES[:2])
     assert [p.name for p in paths] == [f"{short_name(m)}.fmu" for m in EXAMPLES[:2]]
-    seen = (out / "seen.mos").read_text()
+    seen = seen_path.read_text()
     assert f'loadFile("{LIBRARY_PACKAGE.resolve().as_posix()}")' in seen
     assert seen.count("buildModelFMU(") == 2 and 'fmuType="me_cs"' in seen
+    # CVODE for Co-Simulation, set before the exports; omc's other files stay out of the output folder.
+    assert seen.index('setCommandLineOptions("--fmiFlags=s:cvode")') < seen.index("buildModelFMU(")
+    assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in paths)

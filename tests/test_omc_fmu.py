@@ -1,0 +1,91 @@
+"""FMUs exported by OpenModelica (scripts/build_fmus.py --tool omc) pass the FMI Compliance Checker in
+Model Exchange and Co-Simulation and agree with the project-built FMU of the same example."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+
+from fmu_support import EXAMPLES, BuiltFmus, built_fmus
+from kaplantools.fmu.compliance import check_fmu, euler_step_limit
+from kaplantools.fmu.omc import build_with_omc
+from kaplantools.fmu.simulate import simulate_fmu
+from kaplantools.library import experiment_annotation, short_name
+from kaplantools.omc.compare import KEY_VARIABLES, comparison_grid, deviations, key_variables
+
+TIGHT = 1e-9
+ME_STEPS = 1000
+
+
+@dataclass(frozen=True)
+class OmcFmus:
+    directory: Path
+    seconds: float
+
+    def path(self, model: str) -> Path:
+        return self.directory / f"{short_name(model)}.fmu"
+
+
+@pytest.fixture(scope="session")
+def omc_fmus(omc_path: Path, tmp_path_factory: pytest.TempPathFactory) -> OmcFmus:
+    out = tmp_path_factory.mktemp("omc_fmus")
+    t0 = time.perf_counter()
+    build_with_omc(EXAMPLES, out, omc=omc_path)
+    return OmcFmus(out, time.perf_counter() - t0)
+
+
+@pytest.fixture(scope="session")
+def fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
+    return built_fmus(tmp_path_factory)
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_omc_fmu_is_fmi2_model_exchange_and_co_simulation(omc_fmus: OmcFmus, model: str) -> None:
+    md = read_model_description(str(omc_fmus.path(model)))
+    assert md.fmiVersion == "2.0" and md.modelExchange is not None and md.coSimulation is not None
+    assert md.generationTool.startswith("OpenModelica")
+    assert float(md.defaultExperiment.stopTime) == experiment_annotation(model)["StopTime"]
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_omc_fmu_passes_the_checker_in_co_simulation(fmucheck_path: Path, omc_fmus: OmcFmus, fmus: BuiltFmus,
+                                                     model: str) -> None:
+    exp = experiment_annotation(model)
+    result = check_fmu(omc_fmus.path(model), "cs", exp["StopTime"], exp["Interval"], checker=fmucheck_path)
+    assert result.ok, "\n".join(result.error_lines()) or result.log[-2000:]
+    # With --fmiFlags=s:cvode the CS part integrates with CVODE at the experiment's tolerance (1e-6),
+    # so it meets the project FMU within the tolerance-limited bound of tests/test_omc_simulate.py.
+    cs = result.trajectories
+    names = key_variables(cs)
+    ref = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names, rtol=TIGHT)
+    grid = comparison_grid([cs, ref], 0.0, exp["StopTime"], exp["Interval"])
+    for name in names:
+        want = np.interp(grid, ref.time, ref[name])
+        err = np.abs(np.interp(grid, cs.time, cs[name]) - want).max()
+        assert err <= 1000 * exp.get("Tolerance", 1e-6) * np.abs(want).max(), f"{model} {name}"
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_omc_fmu_passes_the_checker_in_model_exchange(fmucheck_path: Path, omc_fmus: OmcFmus, model: str) -> None:
+    step = min(0.5 * euler_step_limit(omc_fmus.path(model)), experiment_annotation(model)["StopTime"] / ME_STEPS)
+    result = check_fmu(omc_fmus.path(model), "me", ME_STEPS * step, step, checker=fmucheck_path)
+    assert result.ok, "\n".join(result.error_lines()) or result.log[-2000:]
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_omc_fmu_agrees_with_the_project_fmu_within_1e_4_of_the_range(omc_fmus: OmcFmus, fmus: BuiltFmus,
+                                                                      model: str) -> None:
+    exp = experiment_annotation(model)
+    recorded = {v.name for v in read_model_description(str(fmus.path(model))).modelVariables}
+    names = [n for n in KEY_VARIABLES if n in recorded]
+    ours = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names, rtol=TIGHT)
+    theirs = simulate_fmu(omc_fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names,
+                          rtol=TIGHT)
+    grid = comparison_grid([ours, theirs], 0.0, exp["StopTime"], exp["Interval"])
+    found = deviations(ours, theirs, names, grid)
+    worst = max(found, key=found.get)
+    assert found[worst] <= 1e-4, f"{model}: omc FMU vs project FMU: {worst} deviates {found[worst]:.2e} of its range"
