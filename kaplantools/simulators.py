@@ -15,18 +15,20 @@ def native_simulator(model: str, stop_time: float, interval: float,
     return simulate_native(model, stop_time, interval, params=start_values, outputs=outputs)
 
 
-def fmu_simulator(fmu_dir: Path, build_missing: bool = True) -> Simulator:
-    """A simulator that runs ``<fmu_dir>/<ModelName>.fmu`` in fmpy (ME, CVode), building it if missing."""
+def fmu_simulator(fmu_dir: Path, build_missing: bool = True, tool: str = "rumoca") -> Simulator:
+    """A simulator that runs ``<fmu_dir>/<ModelName>.fmu`` in fmpy (ME, CVode), building it with ``tool``
+    ('rumoca' or 'omc') if it is missing or was built by the other tool."""
     from kaplantools.fmu.build import build_fmu
+    from kaplantools.fmu.provenance import built_with
     from kaplantools.fmu.simulate import simulate_fmu
 
     def run(model: str, stop_time: float, interval: float,
             start_values: Mapping[str, float], outputs: Sequence[str]) -> Trajectories:
         fmu = fmu_dir / f"{short_name(model)}.fmu"
-        if not fmu.is_file():
+        if not fmu.is_file() or built_with(fmu) != tool:
             if not build_missing:
-                raise FileNotFoundError(f"{model}: no FMU at {fmu}")
-            build_fmu(model, fmu_dir)
+                raise FileNotFoundError(f"{model}: no FMU built with {tool} at {fmu}")
+            build_fmu(model, fmu_dir, tool=tool)
         return simulate_fmu(fmu, stop_time, output_interval=interval,
                             start_values=dict(start_values), outputs=list(outputs))
 

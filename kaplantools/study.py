@@ -9,7 +9,9 @@ from pathlib import Path
 from kaplantools.claims import evaluate_claims
 from kaplantools.control_report import control_markdown, run_design_study, write_figures
 from kaplantools.control_simulation import Backend
-from kaplantools.experiments import EXPERIMENTS, run_experiments
+from kaplantools.experiments import EXPERIMENTS, PLANT_MODEL, run_experiments
+from kaplantools.fmu.provenance import describe
+from kaplantools.library import short_name
 from kaplantools.report import plot_experiment, write_report, write_results_json
 from kaplantools.simulators import fmu_simulator, native_simulator
 
@@ -23,7 +25,7 @@ PREAMBLE = (
 
 
 def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
-              progress: Callable[[str], None] | None = None) -> Path:
+              progress: Callable[[str], None] | None = None, tool: str = "rumoca") -> Path:
     """Run every experiment and write ``out_dir``/{fig_*.png, results.json, report.md}.
 
     Everything is simulated before anything is written, and the files are written to
@@ -32,7 +34,7 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
     if simulator not in ("fmu", "native"):
         raise ValueError(f"unknown simulator {simulator!r}: use 'fmu' or 'native'")
     started = time.perf_counter()
-    run = fmu_simulator(fmu_dir) if simulator == "fmu" else native_simulator
+    run = fmu_simulator(fmu_dir, tool=tool) if simulator == "fmu" else native_simulator
     results = run_experiments(run, progress=progress)
     claims = evaluate_claims(results)
     if progress is not None:
@@ -47,8 +49,10 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         figures = {exp.key: plot_experiment(exp, results[exp.key], staging) for exp in EXPERIMENTS}
         control_figures = write_figures(control_study, staging)
         write_results_json(results, claims, staging / "results.json",
-                           {"control": control_numbers, "simulator": simulator, "wall_time_s": elapsed})
-        backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
+                           {"control": control_numbers, "simulator": simulator, "wall_time_s": elapsed,
+                            "fmu_tool": tool if simulator == "fmu" else None})
+        backend = (f"the FMU of {PLANT_MODEL} {describe(fmu_dir / f'{short_name(PLANT_MODEL)}.fmu')}, in fmpy "
+                   "(Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator")
         write_report(results, claims, figures, staging / "report.md", PREAMBLE + f" Simulated with {backend}.",
                      appendix=control_markdown(control_numbers, control_figures))
         for produced in sorted(staging.iterdir()):

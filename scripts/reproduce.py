@@ -16,8 +16,12 @@ def main(argv: list[str] | None = None) -> int:
                         help="where the example FMUs are (built there if missing)")
     parser.add_argument("--simulator", choices=("fmu", "native"), default="fmu",
                         help="run the FMUs in fmpy (default) or rumoca's native simulator")
+    parser.add_argument("--tool", choices=("rumoca", "omc"), default="rumoca",
+                        help="who builds the plant FMU: the project's route (default) or OpenModelica; "
+                             "an FMU in --fmu-dir built by the other tool is rebuilt")
     args = parser.parse_args(argv)
-    report = reproduce(args.out, args.fmu_dir, args.simulator, progress=lambda line: print(line, flush=True))
+    report = reproduce(args.out, args.fmu_dir, args.simulator, progress=lambda line: print(line, flush=True),
+                       tool=args.tool)
     print(f"report: {report}")
     return 0
 

@@ -62,16 +62,17 @@ def script_text(statements: Sequence[tuple[str, str]], library: Path = LIBRARY_P
         'setCompiler("gcc"); setCXXCompiler("g++");',
         *prelude,
     ]
-    for key, expression in [("loadFile", f'loadFile("{Path(library).resolve().as_posix()}")'), *statements]:
+    # Each statement's value is echoed by omc; its messages are printed by the marker statement after it,
+    # which also opens the next value: two statements per query keep long batches fast.
+    items = [("loadFile", f'loadFile("{Path(library).resolve().as_posix()}")'), *statements]
+    for key, _ in items:
         if not re.fullmatch(r"[\w.:-]+", key):
             raise ValueError(f"statement key {key!r} must be a word (letters, digits, . : - _)")
-        lines += [
-            f'print("\\n{_MARK} value {key}\\n");',
-            f"{expression};",
-            f'print("\\n{_MARK} messages {key}\\n");',
-            "getErrorString();",
-        ]
-    lines.append(f'print("\\n{_MARK} end\\n");')
+    lines.append(f'print("\\n{_MARK} value {items[0][0]}\\n");')
+    for i, (key, expression) in enumerate(items):
+        after = f"{_MARK} value {items[i + 1][0]}" if i + 1 < len(items) else f"{_MARK} end"
+        lines += [f"{expression};",
+                  f'print("\\n{_MARK} messages {key}\\n" + getErrorString() + "\\n{after}\\n");']
     return "\n".join(lines) + "\n"
 
 
@@ -107,12 +108,4 @@ def parse_output(stdout: str) -> dict[str, Reply]:
             values[key] = text
         elif kind == "messages":
             messages[key] = text
-    return {key: Reply(key, values[key], _unquote(messages.get(key, '""'))) for key in values}
-
-
-def _unquote(text: str) -> str:
-    """getErrorString() prints a Modelica string literal."""
-    text = text.strip()
-    if len(text) >= 2 and text[0] == text[-1] == '"':
-        return re.sub(r'\\(.)', r"\1", text[1:-1])
-    return text
+    return {key: Reply(key, values[key], messages.get(key, "").strip()) for key in values}
