@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 
+from omc_support import OmcFmus, build_omc_fmus
 from tool_gate import tool_or_skip
 
 
@@ -22,3 +23,8 @@ def fmucheck_path() -> Path:
     from kaplantools.fmu.compliance import find_fmucheck
 
     return tool_or_skip(find_fmucheck, "the FMI Compliance Checker (fmuCheck)")
+
+
+@pytest.fixture(scope="session")
+def omc_fmus(omc_path: Path, tmp_path_factory: pytest.TempPathFactory) -> OmcFmus:
+    return build_omc_fmus(tmp_path_factory.mktemp("omc_fmus"), omc_path)

@@ -2,40 +2,21 @@
 Model Exchange and Co-Simulation and agree with the project-built FMU of the same example."""
 from __future__ import annotations
 
-import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy import read_model_description
 
+from omc_support import OmcFmus
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus
 from kaplantools.fmu.compliance import check_fmu, euler_step_limit
-from kaplantools.fmu.omc import build_with_omc
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation, short_name
 from kaplantools.omc.compare import KEY_VARIABLES, comparison_grid, deviations, key_variables
 
 TIGHT = 1e-9
 ME_STEPS = 1000
-
-
-@dataclass(frozen=True)
-class OmcFmus:
-    directory: Path
-    seconds: float
-
-    def path(self, model: str) -> Path:
-        return self.directory / f"{short_name(model)}.fmu"
-
-
-@pytest.fixture(scope="session")
-def omc_fmus(omc_path: Path, tmp_path_factory: pytest.TempPathFactory) -> OmcFmus:
-    out = tmp_path_factory.mktemp("omc_fmus")
-    t0 = time.perf_counter()
-    build_with_omc(EXAMPLES, out, omc=omc_path)
-    return OmcFmus(out, time.perf_counter() - t0)
 
 
 @pytest.fixture(scope="session")

@@ -28,6 +28,7 @@ class Element:
     protected: bool
     final: bool
     variability: str  # "parameter", "constant", "discrete" or "unspecified"
+    inner_outer: str  # "inner", "outer", "innerouter" or "none"
     annotations: tuple[Any, ...]
 
     def annotation(self, name: str) -> Record | None:
@@ -119,7 +120,7 @@ def query_classes(names: Sequence[str], workdir: Path, library: Path = LIBRARY_P
         if len(annos) != len(comps):
             raise ValueError(f"{n}: omc gave {len(comps)} components but {len(annos)} annotation lists")
         elements = tuple(
-            Element(_text(c[0]), _text(c[1]), c[2], c[3] == "protected", bool(c[4]), c[8], tuple(a or ()))
+            Element(_text(c[0]), _text(c[1]), c[2], c[3] == "protected", bool(c[4]), c[8], c[9], tuple(a or ()))
             for c, a in zip(comps, annos)
         )
         connections = []
