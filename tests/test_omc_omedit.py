@@ -69,6 +69,23 @@ def test_every_example_places_every_component_and_draws_every_connection(views: 
         assert len(c.line.args[3]) >= 2
 
 
+def _box(element) -> tuple[float, float, float, float]:
+    a = element.placement.args
+    ox, oy = (a[1] or 0.0), (a[2] or 0.0)
+    xs, ys = sorted((ox + a[3], ox + a[5])), sorted((oy + a[4], oy + a[6]))
+    return xs[0], ys[0], xs[1], ys[1]
+
+
+@pytest.mark.parametrize("name", EXAMPLE_CLASSES)
+def test_no_two_components_of_an_example_overlap(views: dict[str, ClassView], name: str) -> None:
+    placed = [e for e in views[name].all_elements() if e.placement is not None and _drawable(e.type_name)]
+    for i, first in enumerate(placed):
+        for second in placed[i + 1:]:
+            a, b = _box(first), _box(second)
+            overlap = min(a[2], b[2]) - max(a[0], b[0]) > 0 and min(a[3], b[3]) - max(a[1], b[1]) > 0
+            assert not overlap, f"{name}: {first.name} {a} and {second.name} {b} are drawn on top of each other"
+
+
 @pytest.mark.parametrize("name", [c.name for c in CLASSES])
 def test_every_public_non_final_parameter_shows_in_a_dialog_group(views: dict[str, ClassView], name: str) -> None:
     for element in views[name].elements:

@@ -8,7 +8,7 @@ model DamLevelControl "Dam-level control with a limited PI acting on the wicket 
     annotation (Dialog(group="Initialization"));
 
   KaplanHydro.Control.Constant setpoint(k=h_set) "Dam-level setpoint"
-    annotation (Placement(transformation(extent={{-100,60},{-80,80}})));
+    annotation (Placement(transformation(extent={{-66,60},{-46,80}})));
   KaplanHydro.Control.LimitedPI pi(
     K=36.9,
     Ti=1554,
@@ -19,7 +19,7 @@ model DamLevelControl "Dam-level control with a limited PI acting on the wicket 
 
 equation
   connect(setpoint.y, pi.u_s)
-    annotation (Line(points={{-79,70},{-42,70}}, color={0,0,127}));
+    annotation (Line(points={{-45,70},{-42,70}}, color={0,0,127}));
   connect(dam.level, pi.u_m)
     annotation (Line(points={{-49,26},{-30,26},{-30,58}}, color={0,0,127}));
   connect(pi.y, gate.delta_in)

@@ -7,10 +7,10 @@ model OpenLoopPlantIO "Open-loop plant with gate angle, blade angle and inflow a
 
   KaplanHydro.Interfaces.RealInput delta(unit="rad", displayUnit="deg", start=0.4363323129985824)
     "Wicket gate angle [rad]"
-    annotation (Placement(transformation(extent={{-20,-20},{20,20}}, rotation=270, origin={0,80})));
+    annotation (Placement(transformation(extent={{-10,-10},{10,10}}, rotation=270, origin={0,80})));
   KaplanHydro.Interfaces.RealInput theta(unit="rad", displayUnit="deg", start=0.7853981633974483)
     "Runner blade angle [rad]"
-    annotation (Placement(transformation(extent={{-20,-20},{20,20}}, rotation=270, origin={30,80})));
+    annotation (Placement(transformation(extent={{-10,-10},{10,10}}, rotation=270, origin={30,80})));
   KaplanHydro.Interfaces.RealInput Q_in(unit="m3/s", start=200) "River inflow [m3/s]"
     annotation (Placement(transformation(extent={{-140,0},{-100,40}})));
 
