@@ -23,6 +23,14 @@ def main(argv: list[str] | None = None) -> int:
     report = reproduce(args.out, args.fmu_dir, args.simulator, progress=lambda line: print(line, flush=True),
                        tool=args.tool)
     print(f"report: {report}")
+    # What OMEdit shows of the library, when OpenModelica is installed (its API supplies the graphics).
+    try:
+        from kaplantools.omc.gallery import render_gallery
+
+        pictures = render_gallery(args.out / "omedit")
+        print(f"icons and diagrams: {len(pictures)} PNG in {args.out / 'omedit'}")
+    except FileNotFoundError as error:
+        print(f"icons and diagrams skipped: {error}")
     return 0
 
 
