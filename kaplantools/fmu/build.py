@@ -45,16 +45,20 @@ def resolve_tool(tool: str) -> str:
     return tool
 
 
-def build_fmu(model_name: str, out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto",
+def build_fmu(model_name: str, out_dir: Path = DEFAULT_FMU_DIR, tool: str = "rumoca",
               library: Path = LIBRARY_PACKAGE) -> Path:
-    """Build ``<out_dir>/<short name>.fmu`` for the fully qualified ``model_name``."""
+    """Build ``<out_dir>/<short name>.fmu`` for the fully qualified ``model_name``.
+
+    The default is the project's own route whether or not omc is installed, so that what a
+    program builds does not depend on the PATH; ``tool="auto"`` prefers omc when it is there.
+    """
     if resolve_tool(tool) == "omc":
         return build_with_omc([model_name], Path(out_dir), library)[0]
     experiment = experiment_annotation(model_name, Path(library).parent)
     return build_fmu_from_dae(load_dae(Path(library), model_name), Path(out_dir), experiment=experiment)
 
 
-def build_all(out_dir: Path = DEFAULT_FMU_DIR, tool: str = "auto", models: Sequence[str] | None = None,
+def build_all(out_dir: Path = DEFAULT_FMU_DIR, tool: str = "rumoca", models: Sequence[str] | None = None,
               library: Path = LIBRARY_PACKAGE) -> list[Path]:
     """Build every example (or ``models``); returns the FMU paths in the same order."""
     names = list(models) if models else example_models(Path(library).parent)
