@@ -3,7 +3,7 @@
 Two comparisons (deviation = max|err| / range of the variable, kaplantools.omc.compare):
 - at the example's own experiment annotation (omc's default DASSL, Tolerance 1e-6): each simulator's
   global error grows to 10-1000 x its local tolerance (omc and rumoca's native run of DamLevelControl
-  differ by 1.6e-4 of the gate angle's size there, by some 1e-7 of its range at tolerance 1e-9), so the
+  differ by 1.6e-4 of the gate angle's size there, by 1.3e-6 of its range at tolerance 1e-9), so the
   bound there is 1000 x Tolerance of the variable's largest magnitude;
 - with every solver at tolerance 1e-9 (the only change to the experiment): what is left is the
   difference between the compilers' equations, and it must stay within 1e-4 of each variable's range.
