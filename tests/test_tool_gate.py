@@ -1,0 +1,29 @@
+"""A missing external tool skips its tests on a user's machine and fails them under $KAPLANHYDRO_REQUIRE_OMC (CI)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tool_gate import REQUIRE_ENV, tool_or_skip
+
+
+def _missing() -> Path:
+    raise FileNotFoundError("no such tool here")
+
+
+def test_a_missing_tool_skips_with_the_reason(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv(REQUIRE_ENV, raising=False)
+    with pytest.raises(pytest.skip.Exception, match="thing is not available: no such tool here"):
+        tool_or_skip(_missing, "thing")
+
+
+def test_a_missing_tool_fails_where_it_is_required(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(REQUIRE_ENV, "1")
+    with pytest.raises(pytest.fail.Exception, match="thing is required here"):
+        tool_or_skip(_missing, "thing")
+
+
+def test_a_present_tool_is_returned(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    monkeypatch.setenv(REQUIRE_ENV, "1")
+    assert tool_or_skip(lambda: tmp_path, "thing") == tmp_path
