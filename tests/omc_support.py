@@ -1,12 +1,15 @@
 """Every example exported by OpenModelica, once per test session (tests/conftest.py: omc_fmus)."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from kaplantools.fmu.omc import build_with_omc
 from kaplantools.library import example_models, short_name
+from kaplantools.paths import REPO_ROOT
 
 
 @dataclass(frozen=True)
@@ -21,6 +24,15 @@ class OmcFmus:
 
 
 def build_omc_fmus(directory: Path, omc: Path) -> OmcFmus:
+    """Through the user's command, scripts/build_fmus.py --tool omc, with ``omc`` first on the PATH."""
+    env = {**os.environ, "PATH": f"{omc.parent}{os.pathsep}{os.environ.get('PATH', '')}"}
     t0 = time.perf_counter()
-    build_with_omc(example_models(), directory, omc=omc)
-    return OmcFmus(directory, time.perf_counter() - t0)
+    proc = subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--tool", "omc",
+                           "--out", str(directory)], cwd=REPO_ROOT, env=env, capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise RuntimeError(f"build_fmus.py --tool omc failed:\n{proc.stdout}\n{proc.stderr}")
+    missing = [m for m in example_models() if not (directory / f"{short_name(m)}.fmu").is_file()]
+    if missing:
+        raise RuntimeError(f"build_fmus.py --tool omc built no FMU of {missing}:\n{proc.stdout}")
+    return OmcFmus(directory, seconds)
