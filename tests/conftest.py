@@ -1,4 +1,4 @@
-"""Session fixtures shared by the test modules."""
+"""Fixtures shared by the test modules, built once per test run."""
 from __future__ import annotations
 
 from pathlib import Path

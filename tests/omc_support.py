@@ -1,4 +1,4 @@
-"""Every example exported by OpenModelica, once per test session (tests/conftest.py: omc_fmus)."""
+"""Every example exported by OpenModelica, once per test run (tests/conftest.py: omc_fmus)."""
 from __future__ import annotations
 
 import os
@@ -14,7 +14,7 @@ from kaplantools.paths import REPO_ROOT
 
 @dataclass(frozen=True)
 class OmcFmus:
-    """Every example exported by OpenModelica (buildModelFMU, me_cs) once per session."""
+    """Every example exported by OpenModelica (buildModelFMU, me_cs), built once per test run."""
 
     directory: Path
     seconds: float
