@@ -6,12 +6,14 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from kaplantools.study.claims import evaluate_claims
 from kaplantools.control.report import control_markdown, run_design_study, write_figures
 from kaplantools.control.simulation import Backend
-from kaplantools.study.experiments import EXPERIMENTS, run_experiments
-from kaplantools.study.report import plot_experiment, write_report, write_results_json
+from kaplantools.fmu.provenance import describe
+from kaplantools.library import short_name
 from kaplantools.simulation.simulators import fmu_simulator, native_simulator
+from kaplantools.study.claims import evaluate_claims
+from kaplantools.study.experiments import EXPERIMENTS, PLANT_MODEL, run_experiments
+from kaplantools.study.report import plot_experiment, write_report, write_results_json
 from kaplantools.study.waterway import run_waterway_study, waterway_markdown, waterway_numbers, write_waterway_figures
 
 PREAMBLE = (
@@ -24,7 +26,8 @@ PREAMBLE = (
 
 
 def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
-              progress: Callable[[str], None] | None = None, waterway_simulator: str = "native") -> Path:
+              progress: Callable[[str], None] | None = None, waterway_simulator: str = "native",
+              tool: str = "rumoca") -> Path:
     """Run every experiment and write ``out_dir``/{fig_*.png, results.json, report.md}.
 
     Everything is simulated before anything is written, and the files are written to
@@ -34,7 +37,7 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         if chosen not in ("fmu", "native"):
             raise ValueError(f"unknown simulator {chosen!r}: use 'fmu' or 'native'")
     started = time.perf_counter()
-    run = fmu_simulator(fmu_dir) if simulator == "fmu" else native_simulator
+    run = fmu_simulator(fmu_dir, tool=tool) if simulator == "fmu" else native_simulator
     results = run_experiments(run, progress=progress)
     claims = evaluate_claims(results)
     if progress is not None:
@@ -56,8 +59,10 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         waterway_figures = write_waterway_figures(waterway, staging)
         write_results_json(results, claims, staging / "results.json",
                            {"control": control_numbers, "waterway": waterway_numbers(waterway),
-                            "simulator": simulator, "waterway_simulator": waterway_simulator, "wall_time_s": elapsed})
-        backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
+                            "simulator": simulator, "waterway_simulator": waterway_simulator, "wall_time_s": elapsed,
+                            "fmu_tool": tool if simulator == "fmu" else None})
+        backend = (f"the FMU of {PLANT_MODEL} {describe(fmu_dir / f'{short_name(PLANT_MODEL)}.fmu')}, in fmpy "
+                   "(Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator")
         write_report(results, claims, figures, staging / "report.md", PREAMBLE + f" Simulated with {backend}.",
                      appendix=control_markdown(control_numbers, control_figures) + "\n\n"
                      + waterway_markdown(waterway, waterway_figures))
