@@ -18,10 +18,10 @@ import pytest
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation
-from kaplantools.native import simulate_native
+from kaplantools.simulation.native import simulate_native
 from kaplantools.omc.compare import comparison_grid, deviations, key_variables
 from kaplantools.omc.simulation import OmcSimulation, simulate_models
-from kaplantools.trajectories import Trajectories
+from kaplantools.simulation.trajectories import Trajectories
 
 TIGHT = 1e-9
 # Top-level inputs cannot be driven in rumoca's native simulator; OpenLoopPlantIO is OpenLoopPlant

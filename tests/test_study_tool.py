@@ -10,7 +10,7 @@ import pytest
 from fmu_support import BuiltFmus, built_fmus
 from kaplantools.fmu.provenance import built_with, describe
 from kaplantools.fmu.simulate import simulate_fmu
-from kaplantools.simulators import fmu_simulator
+from kaplantools.simulation.simulators import fmu_simulator
 from omc_support import OmcFmus
 
 
@@ -32,7 +32,7 @@ def test_the_simulator_refuses_an_fmu_of_the_other_tool(fmus: BuiltFmus) -> None
 
 
 def test_reproduce_runs_the_study_on_omc_fmus(omc_fmus: OmcFmus, fmus: BuiltFmus, tmp_path: Path) -> None:
-    from kaplantools.study import reproduce
+    from kaplantools.study.run import reproduce
 
     fmu_dir = tmp_path / "fmus"
     fmu_dir.mkdir()

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..paths import REPO_ROOT
-from ..trajectories import Trajectories
+from ..simulation.trajectories import Trajectories
 
 FMUCHECK_ENV = "KAPLANHYDRO_FMUCHECK"
 DEFAULT_FMUCHECK = REPO_ROOT.parent / "shared" / "tools" / "fmucheck" / "fmuCheck"

@@ -11,7 +11,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from ..trajectories import Trajectories
+from ..simulation.trajectories import Trajectories
 
 #: Variables compared between simulators, where a model has them: the plant's states and its torque,
 #: and the two set-points a controller or an input drives.

@@ -14,7 +14,7 @@ from ..fmu.compliance import check_fmu, euler_step_limit
 from ..fmu.omc import build_with_omc
 from ..fmu.simulate import simulate_fmu
 from ..library import example_models, experiment_annotation
-from ..native import simulate_native
+from ..simulation.native import simulate_native
 from .compare import KEY_VARIABLES, comparison_grid, deviations, key_variables
 from .simulation import simulate_models
 

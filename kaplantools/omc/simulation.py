@@ -9,7 +9,7 @@ from typing import Sequence
 import numpy as np
 
 from ..paths import LIBRARY_PACKAGE
-from ..trajectories import Trajectories
+from ..simulation.trajectories import Trajectories
 from .messages import OmcMessage, parse_messages, problems
 from .runner import run_script
 from .values import Record, parse_value
