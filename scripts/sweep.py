@@ -7,6 +7,13 @@ Examples::
         --random 200 --seed 1 --range source.Q_fixed=50:600 --range dam.A=1e4:1e6
     python scripts/sweep.py --model OpenLoopPlant --stop-time 86400 --interval 600 \\
         --grid source.Q_fixed=100,200,300 --grid turbine.r=1.5,2,3
+    python scripts/sweep.py spec.json --dask tcp://scheduler:8786 --time-limit 60 --out big.csv
+    python scripts/sweep.py spec.json --dask local:2 --out sweep.csv
+
+With ``--dask`` the sweep runs on a dask.distributed cluster (``local:N`` starts one of N
+workers on this machine, loopback only) and the CSV is written while the runs finish, in
+case order; ``--time-limit`` stops a case that runs longer (it is killed, and its row says
+"time limit").
 
 The FMU ``build/fmus/<Model>.fmu`` must exist (``--backend native`` runs rumoca instead).
 Exit status: 0 when any run succeeded, 1 when every run failed (the CSV is still
@@ -54,6 +61,11 @@ def _parser() -> argparse.ArgumentParser:
                    help="FMU simulation loop: the package's lean loop or fmpy.simulate_fmu (same results)")
     p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
     p.add_argument("--out", type=output_file(".csv"), help="CSV file (default results/sweep_<Model>.csv)")
+    p.add_argument("--dask", metavar="ADDRESS",
+                   help="run on the dask.distributed scheduler at ADDRESS, or on a new local cluster: local:N")
+    p.add_argument("--chunk-size", type=int, default=16, help="cases per dask task (with --dask)")
+    p.add_argument("--time-limit", type=float, metavar="SECONDS",
+                   help="with --dask: a case running longer is killed and reported failed")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -91,6 +103,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"sweep: {error.args[0]}", file=sys.stderr)
         return 2
     out = args.out or DEFAULT_RESULTS_DIR / f"sweep_{short_name(model)}.csv"
+    if args.time_limit is not None and args.dask is None:
+        print("sweep: --time-limit needs --dask (e.g. --dask local:2)", file=sys.stderr)
+        return 2
+    if args.dask is not None:
+        return _run_on_dask(args, spec, out)
     try:
         rows = run_sweep(spec, workers=args.workers, backend=args.backend, fmu_dir=args.fmu_dir,
                          progress=None if args.quiet else ProgressBar(), driver=args.driver)
@@ -104,6 +121,22 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {count:5d} x {reason}")
     # A table of failures is still written for its reasons, but no script should take it for results.
     return 1 if rows and failed == len(rows) else 0
+
+
+def _run_on_dask(args: argparse.Namespace, spec, out: Path) -> int:
+    from kaplantools.sweep.dask_engine import run_sweep_dask
+
+    try:
+        summary = run_sweep_dask(spec, args.dask, out, backend=args.backend, fmu_dir=args.fmu_dir,
+                                 driver=args.driver, chunk_size=args.chunk_size, time_limit=args.time_limit,
+                                 progress=None if args.quiet else ProgressBar())
+    except (FileNotFoundError, SweepSetupError, ValueError, OSError) as error:
+        print(f"sweep: {error}", file=sys.stderr)
+        return 2
+    print(f"{summary.rows} runs, {summary.rows - summary.failed} ok, {summary.failed} failed -> {out}")
+    for reason, count in sorted(summary.failures.items(), key=lambda item: -item[1]):
+        print(f"  {count:5d} x {reason}")
+    return 1 if summary.rows and summary.failed == summary.rows else 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,241 @@
+"""Sweeps on a dask.distributed cluster: chunks of cases per task, rows streamed into the CSV.
+
+- **Shipping the FMU.** Its bytes are scattered to every worker once (``broadcast=True``);
+  each task names them by their SHA-256, and the worker writes them to its local folder
+  the first time only. The tasks themselves carry a chunk of cases and a small factory.
+- **Where cases run.** Each worker thread keeps one :class:`~kaplantools.sweep.case_process.CaseProcess`
+  (a child process holding the runner) for the whole sweep, so an FMU is unzipped once per
+  thread, and a case over the time limit is stopped by killing that child: the limit acts
+  inside compiled code. See that module.
+- **Lost workers.** The scheduler runs the tasks of a worker that dies again elsewhere (its
+  ``allowed-failures``), and tasks that raise are retried (``retries``); a chunk that still
+  fails becomes failed rows with the reason. The writer refuses a case id twice.
+- **Order and memory.** Chunks are submitted in case order and at most ``window`` chunks
+  ahead of the oldest one not yet written; finished chunks wait in a buffer until every
+  earlier chunk is written. The CSV is therefore in case order, byte for byte the serial
+  sweep's, and at most ``window`` chunks of rows (never a trajectory) are held at a time,
+  however many cases the sweep has.
+"""
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import tempfile
+import threading
+from collections.abc import Callable, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, Iterator
+
+from kaplantools.sweep.case_process import CaseProcess
+from kaplantools.sweep.csv_stream import CsvRowWriter
+from kaplantools.sweep.engine import FAILED, CaseRow, ProgressCallback, SweepSetupError
+from kaplantools.sweep.runners import FmuRunnerFactory, RunnerFactory
+from kaplantools.sweep.spec import Case
+
+LOCAL_PREFIX = "local:"
+
+#: Task retries for a chunk whose task raised (not for a lost worker: the scheduler re-runs those).
+TASK_RETRIES = 2
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """What a streamed sweep reports once its CSV is written."""
+
+    path: Path
+    rows: int
+    failed: int
+    failures: dict[str, int]
+
+
+@contextmanager
+def dask_client(address: str) -> Iterator[Any]:
+    """A client of the scheduler at ``address``, or of a new ``local:N`` cluster of N one-thread workers.
+
+    A local cluster listens on the loopback interface only and has no dashboard.
+    """
+    from distributed import Client, LocalCluster
+
+    if address.startswith(LOCAL_PREFIX):
+        text = address[len(LOCAL_PREFIX):]
+        if not text.isdigit() or int(text) < 1:
+            raise ValueError(f"--dask {address!r}: expected local:N with N >= 1 workers")
+        # The scheduler's HTTP server (health checks) on any free loopback port, the dashboard off:
+        # the default port 8787 may already be taken by another cluster on the machine.
+        with LocalCluster(n_workers=int(text), threads_per_worker=1, processes=True, host="127.0.0.1",
+                          dashboard_address=None, silence_logs=logging.ERROR,
+                          scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"}) as cluster, \
+                Client(cluster) as client:
+            yield client
+    else:
+        with Client(address, timeout=30) as client:
+            yield client
+
+
+# --- worker side ------------------------------------------------------------------------
+
+# One case process per worker thread and sweep set-up, kept between tasks in the worker's process.
+_case_processes: dict[tuple[str, int], CaseProcess] = {}
+_cache_lock = threading.Lock()
+
+
+def _local_fmu(fmu_bytes: bytes, digest: str, name: str) -> Path:
+    """The FMU written once into this worker's folder (atomically: threads may race)."""
+    try:
+        from distributed import get_worker
+
+        base = Path(get_worker().local_directory)
+    except (ImportError, ValueError):
+        base = Path(tempfile.gettempdir())
+    folder = base / f"kaplan-fmu-{digest[:16]}"
+    path = folder / name
+    with _cache_lock:
+        if not path.is_file():
+            folder.mkdir(parents=True, exist_ok=True)
+            partial = folder / f"{name}.{os.getpid()}.partial"
+            partial.write_bytes(fmu_bytes)
+            partial.replace(path)
+    return path
+
+
+def _run_chunk_task(chunk: Sequence[tuple[int, Case]], factory: RunnerFactory, fmu_bytes: bytes | None,
+                    digest: str, outputs: Sequence[str], stop_time: float,
+                    time_limit: float | None) -> tuple[str, Any]:
+    """("rows", rows) or ("setup_error", message): a set-up error is returned, as retrying it is pointless."""
+    key = (digest, threading.get_ident())
+    process = _case_processes.get(key)
+    if process is None:
+        if fmu_bytes is not None:
+            factory = replace(factory, fmu_path=_local_fmu(fmu_bytes, digest, factory.fmu_path.name))  # type: ignore[attr-defined]
+        workdir = Path(tempfile.mkdtemp(prefix="kaplan-dask-"))
+        process = CaseProcess(factory, outputs, stop_time, workdir)
+        _case_processes[key] = process
+    try:
+        return "rows", process.run_chunk(chunk, time_limit)
+    except SweepSetupError as error:
+        return "setup_error", str(error)
+
+
+def _close_case_processes() -> int:
+    closed = 0
+    while _case_processes:
+        _, process = _case_processes.popitem()
+        process.close()
+        closed += 1
+    return closed
+
+
+# --- client side ------------------------------------------------------------------------
+
+
+def _setup_digest(factory: RunnerFactory, fmu_bytes: bytes | None, outputs: Sequence[str], stop_time: float) -> str:
+    import pickle
+
+    h = hashlib.sha256(pickle.dumps((factory, tuple(outputs), stop_time)))
+    if fmu_bytes is not None:
+        h.update(fmu_bytes)
+    return h.hexdigest()
+
+
+def run_cases_dask(
+    client: Any,
+    factory: RunnerFactory,
+    cases: Sequence[Case],
+    outputs: Sequence[str],
+    stop_time: float,
+    write: Callable[[CaseRow], None],
+    chunk_size: int = 16,
+    time_limit: float | None = None,
+    window: int | None = None,
+    progress: ProgressCallback | None = None,
+) -> None:
+    """Run ``cases`` on the cluster of ``client``, calling ``write(row)`` once per case in case order."""
+    from distributed import as_completed
+
+    if chunk_size < 1:
+        raise ValueError(f"chunk_size must be at least 1, got {chunk_size}")
+    if time_limit is not None and not time_limit > 0:
+        raise ValueError(f"time_limit must be positive, got {time_limit}")
+    fmu_bytes = None
+    if isinstance(factory, FmuRunnerFactory) or hasattr(factory, "fmu_path"):
+        fmu_bytes = Path(factory.fmu_path).read_bytes()  # type: ignore[attr-defined]
+    digest = _setup_digest(factory, fmu_bytes, outputs, stop_time)
+    shipped = client.scatter(fmu_bytes, broadcast=True, hash=False) if fmu_bytes is not None else None
+    total = len(cases)
+    starts = list(range(0, total, chunk_size))
+    if window is None:
+        threads = sum(client.nthreads().values()) or 1
+        window = max(4, 4 * threads)
+
+    def submit(k: int):
+        start = starts[k]
+        chunk = [(i, cases[i]) for i in range(start, min(start + chunk_size, total))]
+        future = client.submit(_run_chunk_task, chunk, factory, shipped, digest, list(outputs), stop_time,
+                               time_limit, pure=False, retries=TASK_RETRIES)
+        in_flight[future] = k
+        return future
+
+    in_flight: dict[Any, int] = {}
+    finished: dict[int, list[CaseRow]] = {}
+    next_submit = next_write = done = failed = 0
+    queue = as_completed()
+    try:
+        while next_submit < len(starts) and next_submit - next_write < window:
+            queue.add(submit(next_submit))
+            next_submit += 1
+        for future in queue:
+            k = in_flight.pop(future)
+            try:
+                kind, value = future.result()
+            except Exception as error:  # retries used up, or the task lost on too many workers
+                start = starts[k]
+                reason = f"task failed on the cluster: {type(error).__name__}: {error}"
+                kind, value = "rows", [CaseRow(i, dict(cases[i]), FAILED, reason)
+                                       for i in range(start, min(start + chunk_size, total))]
+            future.release()
+            if kind == "setup_error":
+                raise SweepSetupError(value)
+            finished[k] = value
+            while next_write in finished:
+                for row in finished.pop(next_write):
+                    write(row)
+                    done += 1
+                    failed += not row.ok
+                next_write += 1
+            if progress:
+                progress(done, total, failed)
+            while next_submit < len(starts) and next_submit - next_write < window:
+                queue.add(submit(next_submit))
+                next_submit += 1
+    finally:
+        for future in list(in_flight):
+            future.cancel()
+        try:
+            client.run(_close_case_processes)
+        except Exception:  # a cluster going down takes its case processes with it
+            pass
+
+
+def run_sweep_dask(spec, address: str, out: Path, backend: str = "fmu", fmu_dir: Path | None = None,
+                   driver: str = "lean", chunk_size: int = 16, time_limit: float | None = None,
+                   progress: ProgressCallback | None = None, client: Any = None) -> SweepSummary:
+    """All cases of ``spec`` on the cluster at ``address`` (or ``client``), written to ``out`` as they finish."""
+    from kaplantools.paths import DEFAULT_FMU_DIR
+    from kaplantools.sweep.engine import factory_for
+
+    factory = factory_for(spec, backend, fmu_dir or DEFAULT_FMU_DIR, driver)
+    with CsvRowWriter(out, spec.parameter_names, spec.outputs, len(spec.cases)) as writer:
+        if client is None:
+            with dask_client(address) as own:
+                run_cases_dask(own, factory, spec.cases, spec.outputs, spec.stop_time, writer.write,
+                               chunk_size, time_limit, progress=progress)
+        else:
+            run_cases_dask(client, factory, spec.cases, spec.outputs, spec.stop_time, writer.write,
+                           chunk_size, time_limit, progress=progress)
+        missing = writer.missing()
+        if missing:
+            raise RuntimeError(f"the sweep ended without rows of cases {missing[:10]}")
+    return SweepSummary(out, writer.rows, writer.failed, dict(writer.failures))

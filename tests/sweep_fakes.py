@@ -1,0 +1,40 @@
+"""A cheap sweep back end for the tests of the sweep machinery, importable by worker and case processes.
+
+y(t) = a t on [0, 10] at 11 points. Case keys: ``a`` < 0 raises a CaseFailure; ``sleep`` = s
+waits s seconds inside C (libc ``sleep``, which no Python signal handler interrupts);
+``crash`` ends the process as a segfault in an FMU would.
+"""
+from __future__ import annotations
+
+import ctypes
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from kaplantools.simulation.trajectories import Trajectories
+from kaplantools.sweep.runners import CaseFailure
+
+
+@dataclass(frozen=True)
+class FakeFactory:
+    def create(self, workdir: Path) -> "FakeRunner":
+        return FakeRunner()
+
+
+class FakeRunner:
+    def __init__(self) -> None:
+        self._libc = ctypes.CDLL(None)
+
+    def run(self, parameters: Mapping[str, float]) -> Trajectories:
+        a = parameters["a"]
+        if parameters.get("crash"):
+            os._exit(3)
+        if parameters.get("sleep"):
+            self._libc.usleep(int(parameters["sleep"] * 1e6))
+        if a < 0:
+            raise CaseFailure(f"negative a = {a}")
+        t = np.linspace(0.0, 10.0, 11)
+        return Trajectories(t, {"y": a * t})
