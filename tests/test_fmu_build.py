@@ -23,7 +23,10 @@ from kaplantools.paths import LIBRARY_PACKAGE, REPO_ROOT
 COMPARED = ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in"]
 # Top-level inputs cannot be driven in rumoca's native simulator; this example is
 # OpenLoopPlant with its set-points as inputs, so it is compared with OpenLoopPlant.
-NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant"}
+# Likewise DamLevelControlIO, run at its input's start value (Q_in = 110.665683 m3/s, Q_op of
+# DamLevelControl to nine digits), is compared with DamLevelControl.
+NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant",
+               "KaplanHydro.Examples.DamLevelControlIO": "KaplanHydro.Examples.DamLevelControl"}
 
 
 @pytest.fixture(scope="session")
