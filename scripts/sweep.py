@@ -114,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     except (FileNotFoundError, SweepSetupError) as error:
         print(f"sweep: {error}", file=sys.stderr)
         return 2
-    write_csv(rows, spec.parameter_names, spec.outputs, out)
+    write_csv(rows, spec.parameter_names, spec.outputs, out, spec.indicator_columns)
     failed = sum(not r.ok for r in rows)
     print(f"{len(rows)} runs, {len(rows) - failed} ok, {failed} failed -> {out}")
     for reason, count in sorted(failure_counts(rows).items(), key=lambda item: -item[1]):

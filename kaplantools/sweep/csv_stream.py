@@ -24,12 +24,13 @@ class DuplicateCase(RuntimeError):
 class CsvRowWriter:
     """Appends rows to a CSV; ``close()`` renames the finished file into place."""
 
-    def __init__(self, path: Path, parameter_names: Sequence[str], outputs: Sequence[str], total: int) -> None:
+    def __init__(self, path: Path, parameter_names: Sequence[str], outputs: Sequence[str], total: int,
+                 extra_columns: Sequence[str] = ()) -> None:
         self.path = path
         self._partial = path.with_name(path.name + ".partial")
         path.parent.mkdir(parents=True, exist_ok=True)
         self._handle = self._partial.open("w", newline="", encoding="utf-8")
-        self._writer = csv.DictWriter(self._handle, fieldnames=csv_columns(parameter_names, outputs))
+        self._writer = csv.DictWriter(self._handle, fieldnames=csv_columns(parameter_names, outputs, extra_columns))
         self._writer.writeheader()
         self._written = bytearray(total)
         self.rows = 0

@@ -227,7 +227,7 @@ def run_sweep_dask(spec, address: str, out: Path, backend: str = "fmu", fmu_dir:
     from kaplantools.sweep.engine import factory_for
 
     factory = factory_for(spec, backend, fmu_dir or DEFAULT_FMU_DIR, driver)
-    with CsvRowWriter(out, spec.parameter_names, spec.outputs, len(spec.cases)) as writer:
+    with CsvRowWriter(out, spec.parameter_names, spec.outputs, len(spec.cases), spec.indicator_columns) as writer:
         if client is None:
             with dask_client(address) as own:
                 run_cases_dask(own, factory, spec.cases, spec.outputs, spec.stop_time, writer.write,

@@ -56,7 +56,12 @@ ProgressCallback = Callable[[int, int, int], None]
 def run_case(runner: CaseRunner, index: int, case: Case, outputs: Sequence[str], stop_time: float) -> CaseRow:
     """One case as a row; every exception of the back end becomes a failed row."""
     try:
-        results = summarise(runner.run(case), outputs, stop_time)
+        traj = runner.run(case)
+        results = summarise(traj, outputs, stop_time)
+        # Runners of plant studies add indicators (energy, hours below a level) to the statistics.
+        indicators = getattr(runner, "indicators", None)
+        if indicators is not None:
+            results.update(indicators(traj))
     except CaseFailure as failure:
         return CaseRow(index, dict(case), FAILED, str(failure) or "unknown failure")
     except Exception as error:  # a back-end bug must cost one row, not the sweep
@@ -185,9 +190,16 @@ def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_F
         if not path.is_file():
             raise FileNotFoundError(f"no FMU for {spec.qualified_model} at {path}; build it first")
         _check_variables(spec, path)
+        if spec.inflow is not None or spec.indicators is not None:
+            from kaplantools.sweep.inflow import InflowRunnerFactory
+
+            return InflowRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs,
+                                       spec.relative_tolerance, spec.inflow, spec.indicators)
         return FmuRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs, spec.relative_tolerance,
                                 driver)
     if backend == "native":
+        if spec.inflow is not None or spec.indicators is not None:
+            raise ValueError("inflow scenarios and indicators run on the FMU back end only")
         return NativeRunnerFactory(spec.qualified_model, spec.stop_time, spec.output_interval, spec.outputs,
                                    spec.relative_tolerance)
     raise ValueError(f"unknown backend {backend!r}; use 'fmu' or 'native'")
@@ -205,7 +217,13 @@ def _check_variables(spec: SweepSpec, fmu: Path) -> None:
         known = {v.name for v in read_model_description(str(fmu)).modelVariables}
     except Exception as error:  # a damaged zip, bad XML, or fmpy's plain Exception for an invalid one
         raise SweepSetupError(f"{fmu}: cannot read the model description: {error}") from error
-    unknown = [n for n in dict.fromkeys([*spec.parameter_names, *spec.outputs]) if n not in known]
+    # inflow.* case values set the inflow series, not model variables.
+    names = [n for n in spec.parameter_names if not n.startswith("inflow.")] + list(spec.outputs)
+    if spec.inflow is not None:
+        names.append(spec.inflow.input)
+    if spec.indicators is not None:
+        names += spec.indicators.variables
+    unknown = [n for n in dict.fromkeys(names) if n not in known]
     if unknown:
         raise SweepSetupError(f"{spec.qualified_model} ({fmu.name}) has no variable(s) {unknown}")
 

@@ -11,11 +11,16 @@ straight into a preallocated array. State and time events are handled as in
 fmpy: ``fmi2EnterEventMode``, the ``fmi2NewDiscreteStates`` iteration, and a
 solver restart. Outputs are sampled on the regular grid only (fmpy's
 ``record_events=False``), so every row of the result is one grid point.
+
+Continuous inputs (an inflow series) are set by an optional ``set_inputs(t)`` before every
+evaluation of the right-hand side and of the event indicators and at every accepted time,
+so that the solver sees the input signal itself; fmpy's ME loop instead holds the inputs
+constant between its communication points.
 """
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from ctypes import CFUNCTYPE, POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p, cast
 
 import numpy as np
@@ -61,7 +66,11 @@ def _event_iteration(fmu) -> tuple[bool, float | None]:
             return False, next_time if next_defined else None
 
 
-def _raw_solver(raw, component, **solver_args):
+InputSetter = Callable[[float], int]
+"""Sets the FMU's inputs at time t; returns the fmi2Status of the set call."""
+
+
+def _raw_solver(raw, component, set_inputs: InputSetter | None = None, **solver_args):
     """fmpy's CVodeSolver with its right-hand side and root function calling the FMU's C functions directly.
 
     A failing FMI call makes the callback return -1, which CVode reports as an unrecoverable
@@ -78,6 +87,8 @@ def _raw_solver(raw, component, **solver_args):
             if self.discrete:
                 return super().f(t, y, ydot, user_data)
             nx = self.nx
+            if set_inputs is not None and set_inputs(t) > _FMI2_WARNING:
+                return -1
             if (set_time(component, t) > _FMI2_WARNING or set_states(component, NV_DATA_S(y), nx) > _FMI2_WARNING
                     or get_derivatives(component, NV_DATA_S(ydot), nx) > _FMI2_WARNING):
                 return -1
@@ -85,6 +96,8 @@ def _raw_solver(raw, component, **solver_args):
 
         def g(self, t, y, gout, user_data):
             if set_time(component, t) > _FMI2_WARNING:
+                return -1
+            if set_inputs is not None and set_inputs(t) > _FMI2_WARNING:
                 return -1
             if not self.discrete and set_states(component, NV_DATA_S(y), self.nx) > _FMI2_WARNING:
                 return -1
@@ -95,8 +108,11 @@ def _raw_solver(raw, component, **solver_args):
 
 def simulate_me(fmu, model_description, start_values: Mapping[str, float], stop_time: float,
                 output_interval: float, relative_tolerance: float | None,
-                output_refs: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
-    """Run an instantiated (or reset) ME FMU from 0 to ``stop_time``; (time, values[point, output])."""
+                output_refs: Sequence[int], set_inputs: InputSetter | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Run an instantiated (or reset) ME FMU from 0 to ``stop_time``; (time, values[point, output]).
+
+    ``set_inputs`` drives the FMU's inputs (see the module docstring); None leaves them at their start values.
+    """
     from fmpy.simulation import Input, apply_start_values, settable_in_initialization_mode, settable_in_instantiated
     from fmpy.sundials import CV_NORMAL, CV_ROOT_RETURN, CVode
 
@@ -110,6 +126,8 @@ def simulate_me(fmu, model_description, start_values: Mapping[str, float], stop_
     remaining = apply_start_values(fmu, model_description, dict(start_values), settable=settable_in_instantiated)
     fmu.enterInitializationMode()
     remaining = apply_start_values(fmu, model_description, remaining, settable=settable_in_initialization_mode)
+    if set_inputs is not None:
+        _check("fmi2SetReal (inputs)", set_inputs(0.0))
     fmu.exitInitializationMode()
     if remaining:
         raise DriverFailure(f"the start values of {', '.join(remaining)} could not be set")
@@ -122,7 +140,7 @@ def simulate_me(fmu, model_description, start_values: Mapping[str, float], stop_
     nz = model_description.numberOfEventIndicators
     raw = fmu._functions  # the C functions with their argtypes, without fmpy's per-call wrapper
     component = fmu.component
-    solver = _raw_solver(raw, component, nx=nx, nz=nz, get_x=fmu.getContinuousStates,
+    solver = _raw_solver(raw, component, set_inputs, nx=nx, nz=nz, get_x=fmu.getContinuousStates,
                          set_x=fmu.setContinuousStates, get_dx=fmu.getDerivatives, get_z=fmu.getEventIndicators,
                          get_nominals=fmu.getNominalsOfContinuousStates, set_time=fmu.setTime,
                          input=Input(fmu, model_description, None), startTime=0.0,
@@ -161,6 +179,8 @@ def simulate_me(fmu, model_description, start_values: Mapping[str, float], stop_
                 raise DriverFailure("CVode error (code %s) in module %s, function %s: %s" % solver.error_info
                                     if solver.error_info else f"CVode failed with flag {flag}")
             t = t_ret.value
+            if set_inputs is not None:
+                _check("fmi2SetReal (inputs)", set_inputs(t))
             if not discrete:
                 _check("fmi2SetContinuousStates", set_states(component, states_ptr, nx))
             _check("fmi2SetTime", set_time(component, t))

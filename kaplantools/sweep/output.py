@@ -14,15 +14,17 @@ from kaplantools.sweep.engine import CaseRow
 from kaplantools.sweep.runners import STATISTICS
 
 
-def csv_columns(parameter_names: Sequence[str], outputs: Sequence[str]) -> list[str]:
+def csv_columns(parameter_names: Sequence[str], outputs: Sequence[str], extra: Sequence[str] = ()) -> list[str]:
+    """Case id, status, reason, the case values, each output's statistics, then ``extra`` (indicators)."""
     return (["case", "status", "error", *parameter_names]
-            + [f"{name}:{stat}" for name in outputs for stat in STATISTICS])
+            + [f"{name}:{stat}" for name in outputs for stat in STATISTICS] + list(extra))
 
 
-def write_csv(rows: Sequence[CaseRow], parameter_names: Sequence[str], outputs: Sequence[str], path: Path) -> Path:
+def write_csv(rows: Sequence[CaseRow], parameter_names: Sequence[str], outputs: Sequence[str], path: Path,
+              extra_columns: Sequence[str] = ()) -> Path:
     """One line per row; a failed row leaves the result columns empty (never NaN)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    columns = csv_columns(parameter_names, outputs)
+    columns = csv_columns(parameter_names, outputs, extra_columns)
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.DictWriter(handle, fieldnames=columns)
         writer.writeheader()

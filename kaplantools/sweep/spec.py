@@ -9,6 +9,11 @@ A spec is read from a small JSON file (or built in Python)::
 or with ``"grid": {"source.Q_fixed": [100, 200], "dam.A": [1e5, 2e5]}`` (the
 cartesian product, first name varying slowest). ``"fixed": {...}`` adds the
 same values to every case. Angles are given in the model's unit (rad).
+
+Inflow scenarios (see :mod:`kaplantools.sweep.inflow`) add ``"inflow": {"input": "Q_in",
+"csv": "inflow.csv"}`` or ``"inflow": {"seasonal": {"mean": 110, "seed": 0}}`` and vary
+``inflow.*`` case values (``"grid": {"inflow.seed": [0, 1, 2]}``); ``"indicators":
+{"below": [5.0]}`` adds the energy and the hours below 5 m to every row.
 """
 from __future__ import annotations
 
@@ -18,10 +23,14 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from kaplantools.library import qualified_name
+
+if TYPE_CHECKING:
+    from kaplantools.sweep.inflow import Indicators, InflowSpec
 
 #: Results summarised when a spec names none: the states and the shaft torque of the plant.
 DEFAULT_OUTPUTS: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.M_in")
@@ -40,6 +49,10 @@ class SweepSpec:
     outputs: tuple[str, ...] = DEFAULT_OUTPUTS
     relative_tolerance: float | None = None
     """Solver tolerance; None keeps the runner's default."""
+    inflow: InflowSpec | None = None
+    """Inflow series of the cases, fed to an FMU input; None: the model's own inflow."""
+    indicators: Indicators | None = None
+    """Energy, hours below a level, spill: added to every row; None: none."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.stop_time) and self.stop_time > 0):
@@ -55,6 +68,11 @@ class SweepSpec:
     def qualified_model(self) -> str:
         """The model's full name; KeyError when the library has no such model."""
         return qualified_name(self.model)
+
+    @property
+    def indicator_columns(self) -> list[str]:
+        """CSV columns of the indicators, after the output statistics."""
+        return self.indicators.columns if self.indicators is not None else []
 
     @property
     def parameter_names(self) -> list[str]:
@@ -97,9 +115,10 @@ def random_cases(n: int, ranges: Mapping[str, Sequence[float]], seed: int = 0) -
     return [{name: float(v) for name, v in zip(names, row)} for row in samples]
 
 
-def spec_from_dict(data: Mapping[str, object]) -> SweepSpec:
-    """Build a spec from the JSON layout described in the module docstring."""
-    known = {"model", "stop_time", "output_interval", "outputs", "random", "grid", "fixed", "relative_tolerance"}
+def spec_from_dict(data: Mapping[str, object], base: Path | None = None) -> SweepSpec:
+    """Build a spec from the JSON layout described in the module docstring; ``base``: folder of relative paths."""
+    known = {"model", "stop_time", "output_interval", "outputs", "random", "grid", "fixed", "relative_tolerance",
+             "inflow", "indicators"}
     unknown = set(data) - known
     if unknown:
         raise ValueError(f"sweep spec: unknown key(s) {sorted(unknown)}; known are {sorted(known)}")
@@ -119,6 +138,16 @@ def spec_from_dict(data: Mapping[str, object]) -> SweepSpec:
     cases = [{**fixed, **case} for case in cases]
     outputs = tuple(data.get("outputs", DEFAULT_OUTPUTS))  # type: ignore[arg-type]
     rtol = data.get("relative_tolerance")
+    inflow = indicators = None
+    if "inflow" in data or "indicators" in data:
+        from kaplantools.sweep.inflow import Indicators, indicators_from_dict, inflow_from_dict
+
+        if "inflow" in data:
+            inflow = inflow_from_dict(data["inflow"], base)  # type: ignore[arg-type]
+            # An inflow study reports the energy at least.
+            indicators = Indicators()
+        if "indicators" in data:
+            indicators = indicators_from_dict(data["indicators"])  # type: ignore[arg-type]
     return SweepSpec(
         model=str(data["model"]),
         stop_time=float(data["stop_time"]),  # type: ignore[arg-type]
@@ -126,6 +155,8 @@ def spec_from_dict(data: Mapping[str, object]) -> SweepSpec:
         cases=tuple(cases),
         outputs=outputs,
         relative_tolerance=None if rtol is None else float(rtol),  # type: ignore[arg-type]
+        inflow=inflow,
+        indicators=indicators,
     )
 
 
@@ -158,7 +189,7 @@ def load_spec(path: Path, overrides: Mapping[str, object] | None = None) -> Swee
     if not isinstance(data, dict):
         raise ValueError(f"{path}: the spec must be a JSON object")
     try:
-        return spec_from_dict(with_overrides(data, overrides or {}))
+        return spec_from_dict(with_overrides(data, overrides or {}), path.parent)
     except (ValueError, TypeError, AttributeError) as error:
         # TypeError and AttributeError: a value of the wrong JSON type, e.g. a number as "grid".
         raise ValueError(f"{path}: {error}") from error
