@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +12,7 @@ import pytest
 from fmpy import simulate_fmu
 
 from kaplantools.fmu.build import build_fmu
+from kaplantools.paths import REPO_ROOT
 from kaplantools.sweep.engine import SweepSetupError, factory_for, run_sweep
 from kaplantools.sweep.inflow import (
     SECONDS_PER_DAY,
@@ -179,3 +182,22 @@ def test_bad_hydrograph_arguments_are_refused():
     with pytest.raises(ValueError, match="mean = -1"):
         Hydrograph(mean=-1.0)
     assert math.isclose(Hydrograph().mean, 110.665683)
+
+
+def test_inflow_study_script_writes_rows_figures_and_a_report_of_them(fmu_dir, tmp_path):
+    out = tmp_path / "study"
+    done = subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "inflow_study.py"), "--scenarios", "3",
+                           "--days", "20", "--workers", "1", "--fmu-dir", str(fmu_dir), "--quiet", "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    lines = read_csv(out / "inflow_scenarios.csv")
+    assert [float(line["inflow.seed"]) for line in lines] == [0.0, 1.0, 2.0]
+    assert all(line["status"] == "ok" for line in lines)
+    for name in ("inflow_energy_histogram.png", "inflow_lowest_level_histogram.png"):
+        assert (out / name).stat().st_size > 1000
+    report = (out / "inflow_study.md").read_text(encoding="utf-8")
+    # The report's medians are those of the CSV's columns.
+    energy = np.median([float(line["energy_MWh"]) for line in lines])
+    lowest = np.median([float(line["dam.h:min"]) for line in lines])
+    assert f"| {energy:.4g} |" in report and f"| {lowest:.4g} |" in report
+    assert "3 runs succeeded, 0 failed" in report
