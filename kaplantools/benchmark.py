@@ -9,7 +9,10 @@ Every figure is the median of ``repeats`` wall-clock measurements
 3. sweep throughput (runs/s) for 200 random cases on 1 core and on all cores,
    and the wall time of a 1000-case sweep on all cores;
 4. the time to build every example FMU;
-5. the FMU run time against the simulated horizon and the number of output points.
+5. the FMU run time against the simulated horizon and the number of output points;
+6. the 1000-case sweep on a dask LocalCluster of 2 workers (runs/s), and the peak memory
+   (RSS) of client and workers for sweeps of 10^3, 10^4, 10^5 cheap cases
+   (:mod:`kaplantools.sweep.dask_benchmark`).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -57,6 +60,10 @@ NOTES = {
     "native": "per run: rumoca compile (a fresh session per run, as kaplantools.simulation.native requires) and simulation",
     "sweep": "whole sweep: worker start-up (spawn), unzipping per worker, all runs, rows back in order",
     "build_all": "kaplantools.fmu.build.build_all of every example into the FMU directory",
+    "dask_sweep": "cluster already started (start-up timed apart): FMU scatter, case processes, all runs, "
+                  "rows streamed in case order into a CSV",
+    "dask_memory": "each case count in a fresh process and cluster; 100 s horizon, 2 output points; "
+                   "peak RSS (ru_maxrss) of the client and of the largest worker",
 }
 
 
@@ -66,6 +73,9 @@ class BenchmarkConfig:
     repeats: int = 5
     sweep_cases: int = 200
     large_sweep_cases: int = 1000
+    dask_workers: int = 2
+    #: Case counts of the memory measurement; () skips it.
+    dask_memory_cases: tuple[int, ...] = (1000, 10000, 100000)
     build: bool = True
     """Build all example FMUs into ``fmu_dir`` (and time it); False reuses what is there."""
     workers: int = field(default_factory=default_workers)
@@ -222,6 +232,17 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     results["sweep_large"] = bench_sweep(config.fmu_dir, config.large_sweep_cases, [config.workers], config.repeats)
     log("horizon and output-point scaling")
     results["scaling"] = bench_scaling(config.fmu_dir, config.repeats)
+    from kaplantools.sweep.dask_benchmark import bench_dask_memory, bench_dask_sweep
+
+    log(f"sweep of {config.large_sweep_cases} cases on a dask LocalCluster of {config.dask_workers} workers")
+    results["dask_sweep"] = bench_dask_sweep(_fmu_path(config.fmu_dir, OPEN_LOOP),
+                                             random_cases(config.large_sweep_cases, SWEEP_RANGES, seed=1),
+                                             ("dam.h", "penstock.Q", "turbine.M_in"), 200000.0, 1000.0,
+                                             config.dask_workers, config.repeats)
+    if config.dask_memory_cases:
+        log(f"peak memory of dask sweeps of {list(config.dask_memory_cases)} cases")
+        results["dask_memory"] = bench_dask_memory(_fmu_path(config.fmu_dir, OPEN_LOOP), config.dask_memory_cases,
+                                                   config.dask_workers)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -301,6 +322,18 @@ def format_table(results: Mapping[str, Any]) -> str:
                 rows.append((f"sweep {sec['cases']} cases, {name.split('_')[1]} worker(s)",
                              f"{value['median_s']:.2f} s = {value['runs_per_s']:.1f} runs/s "
                              f"({value['failed_rows']} failed rows)"))
+    dask = results.get("dask_sweep", {})
+    if "median_s" in dask:
+        rows.append((f"dask LocalCluster sweep {dask['cases']} cases, {dask['workers']} workers",
+                     f"{dask['median_s']:.2f} s = {dask['runs_per_s']:.1f} runs/s ({dask['failed_rows']} failed rows;"
+                     f" cluster start-up {dask['cluster_startup_s']:.1f} s)"))
+    elif "unavailable" in dask:
+        rows.append(("dask LocalCluster sweep", f"n/a ({dask['unavailable']})"))
+    for run in results.get("dask_memory", {}).get("runs", []):
+        if "client_peak_rss_mb" in run:
+            rows.append((f"dask sweep of {run['cases']} cheap cases: peak RSS client / worker",
+                         f"{run['client_peak_rss_mb']:.0f} MB / {run['worker_peak_rss_mb']:.0f} MB "
+                         f"({run['runs_per_s']:.0f} runs/s)"))
     startup = results.get("pool_startup", {})
     if "median_s" in startup:
         rows.append((f"worker pool start-up ({startup['workers']} workers)", f"{startup['median_s']:.2f} s"))

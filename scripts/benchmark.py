@@ -26,10 +26,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--large-sweep-cases", type=int, default=1000)
     p.add_argument("--workers", type=int, default=default_workers(), help="workers of the 'all cores' sweeps")
     p.add_argument("--no-build", action="store_true", help="reuse the FMUs in --fmu-dir instead of building them")
+    p.add_argument("--dask-memory-cases", type=int, nargs="*", default=[1000, 10000, 100000], metavar="N",
+                   help="case counts of the dask peak-memory measurement (none: skip it)")
     args = p.parse_args(argv)
     config = BenchmarkConfig(fmu_dir=args.fmu_dir, repeats=args.repeats, sweep_cases=args.sweep_cases,
                              large_sweep_cases=args.large_sweep_cases, build=not args.no_build,
-                             workers=args.workers)
+                             workers=args.workers, dask_memory_cases=tuple(args.dask_memory_cases))
     results = run_benchmarks(config, log=lambda msg: print(f"benchmark: {msg} ...", file=sys.stderr, flush=True))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")

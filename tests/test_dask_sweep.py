@@ -133,3 +133,18 @@ def test_cli_refuses_a_time_limit_without_dask_and_a_bad_local_address(tmp_path)
     with pytest.raises(ValueError, match="local:N"):
         with dask_client("local:zero"):
             pass
+
+
+def test_dask_inflow_sweep_writes_the_serial_csv(client, tmp_path):
+    # The inflow runner's factory reaches the workers with the FMU shipped, the indicators included.
+    from kaplantools.sweep.spec import spec_from_dict
+
+    build_fmu("KaplanHydro.Examples.DamLevelControlIO", tmp_path / "fmus")
+    spec = spec_from_dict({"model": "DamLevelControlIO", "stop_time": 3 * 86400, "output_interval": 3600,
+                           "outputs": ["dam.h"], "grid": {"inflow.seed": [4, 5, 6]},
+                           "inflow": {"seasonal": {}}, "indicators": {"below": [5.5]}})
+    serial = write_csv(run_sweep(spec, fmu_dir=tmp_path / "fmus"), spec.parameter_names, spec.outputs,
+                       tmp_path / "serial.csv", spec.indicator_columns)
+    run_sweep_dask(spec, "", tmp_path / "dask.csv", fmu_dir=tmp_path / "fmus", chunk_size=1, client=client)
+    assert (tmp_path / "dask.csv").read_bytes() == serial.read_bytes()
+    assert "energy_MWh" in read_csv(serial)[0]
