@@ -23,6 +23,7 @@ import logging
 import os
 import tempfile
 import threading
+import uuid
 from collections.abc import Callable, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
@@ -77,7 +78,7 @@ def dask_client(address: str) -> Iterator[Any]:
 
 # --- worker side ------------------------------------------------------------------------
 
-# One case process per worker thread and sweep set-up, kept between tasks in the worker's process.
+# One case process per worker thread and sweep, kept between the sweep's tasks in the worker's process.
 _case_processes: dict[tuple[str, int], CaseProcess] = {}
 _cache_lock = threading.Lock()
 
@@ -102,10 +103,10 @@ def _local_fmu(fmu_bytes: bytes, digest: str, name: str) -> Path:
 
 
 def _run_chunk_task(chunk: Sequence[tuple[int, Case]], factory: RunnerFactory, fmu_bytes: bytes | None,
-                    digest: str, outputs: Sequence[str], stop_time: float,
+                    digest: str, sweep_id: str, outputs: Sequence[str], stop_time: float,
                     time_limit: float | None) -> tuple[str, Any]:
     """("rows", rows) or ("setup_error", message): a set-up error is returned, as retrying it is pointless."""
-    key = (digest, threading.get_ident())
+    key = (sweep_id, threading.get_ident())
     process = _case_processes.get(key)
     if process is None:
         if fmu_bytes is not None:
@@ -119,11 +120,11 @@ def _run_chunk_task(chunk: Sequence[tuple[int, Case]], factory: RunnerFactory, f
         return "setup_error", str(error)
 
 
-def _close_case_processes() -> int:
+def _close_case_processes(sweep_id: str) -> int:
+    """End this sweep's case processes; other sweeps sharing the worker keep theirs."""
     closed = 0
-    while _case_processes:
-        _, process = _case_processes.popitem()
-        process.close()
+    for key in [k for k in _case_processes if k[0] == sweep_id]:
+        _case_processes.pop(key).close()
         closed += 1
     return closed
 
@@ -163,6 +164,7 @@ def run_cases_dask(
     if isinstance(factory, FmuRunnerFactory) or hasattr(factory, "fmu_path"):
         fmu_bytes = Path(factory.fmu_path).read_bytes()  # type: ignore[attr-defined]
     digest = _setup_digest(factory, fmu_bytes, outputs, stop_time)
+    sweep_id = uuid.uuid4().hex
     shipped = client.scatter(fmu_bytes, broadcast=True, hash=False) if fmu_bytes is not None else None
     total = len(cases)
     starts = list(range(0, total, chunk_size))
@@ -173,7 +175,7 @@ def run_cases_dask(
     def submit(k: int):
         start = starts[k]
         chunk = [(i, cases[i]) for i in range(start, min(start + chunk_size, total))]
-        future = client.submit(_run_chunk_task, chunk, factory, shipped, digest, list(outputs), stop_time,
+        future = client.submit(_run_chunk_task, chunk, factory, shipped, digest, sweep_id, list(outputs), stop_time,
                                time_limit, pure=False, retries=TASK_RETRIES)
         in_flight[future] = k
         return future
@@ -214,7 +216,7 @@ def run_cases_dask(
         for future in list(in_flight):
             future.cancel()
         try:
-            client.run(_close_case_processes)
+            client.run(_close_case_processes, sweep_id)
         except Exception:  # a cluster going down takes its case processes with it
             pass
 
