@@ -55,6 +55,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--grid", action="append", default=[], metavar="NAME=V1,V2,...", help="grid values (repeatable)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="value fixed in every case")
     p.add_argument("--rtol", type=float, help="solver relative tolerance")
+    p.add_argument("--inflow-csv", type=Path, metavar="CSV",
+                   help="inflow series (columns time, Q_in) fed to the model's input Q_in in every case")
     p.add_argument("--workers", type=int, default=default_workers(), help="worker processes (default: all cores)")
     p.add_argument("--backend", choices=("fmu", "native"), default="fmu")
     p.add_argument("--driver", choices=DRIVERS, default="lean",
@@ -81,6 +83,8 @@ def _overrides(args: argparse.Namespace) -> dict[str, object]:
         data["random"] = {"n": args.random, "seed": args.seed, "ranges": dict(map(parse_range_option, args.range))}
     elif args.grid:
         data["grid"] = dict(map(parse_values_option, args.grid))
+    if args.inflow_csv is not None:
+        data["inflow"] = {"input": "Q_in", "csv": str(args.inflow_csv.resolve())}
     if args.set:
         fixed = {}
         for item in args.set:
@@ -111,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         rows = run_sweep(spec, workers=args.workers, backend=args.backend, fmu_dir=args.fmu_dir,
                          progress=None if args.quiet else ProgressBar(), driver=args.driver)
-    except (FileNotFoundError, SweepSetupError) as error:
+    except (FileNotFoundError, SweepSetupError, ValueError) as error:
         print(f"sweep: {error}", file=sys.stderr)
         return 2
     write_csv(rows, spec.parameter_names, spec.outputs, out, spec.indicator_columns)

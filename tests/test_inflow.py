@@ -201,3 +201,17 @@ def test_inflow_study_script_writes_rows_figures_and_a_report_of_them(fmu_dir, t
     lowest = np.median([float(line["dam.h:min"]) for line in lines])
     assert f"| {energy:.4g} |" in report and f"| {lowest:.4g} |" in report
     assert "3 runs succeeded, 0 failed" in report
+
+
+def test_cli_inflow_csv_option_feeds_the_series_and_adds_the_energy(fmu_dir, tmp_path):
+    stop = SECONDS_PER_DAY
+    series = write_inflow_csv(InflowSeries(np.array([0.0, stop]), np.array([120.0, 120.0])), tmp_path / "q.csv")
+    out = tmp_path / "sweep.csv"
+    done = subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "sweep.py"), "--model", "DamLevelControlIO",
+                           "--stop-time", str(stop), "--interval", "3600", "--grid", "pi.K=36.9,10",
+                           "--output", "source.Q", "--inflow-csv", str(series), "--fmu-dir", str(fmu_dir),
+                           "--workers", "1", "--quiet", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    lines = read_csv(out)
+    assert [float(line["source.Q:min"]) for line in lines] == [120.0, 120.0]
+    assert all(float(line["energy_MWh"]) > 0 for line in lines)
