@@ -235,10 +235,12 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     from kaplantools.sweep.dask_benchmark import bench_dask_memory, bench_dask_sweep
 
     log(f"sweep of {config.large_sweep_cases} cases on a dask LocalCluster of {config.dask_workers} workers")
-    results["dask_sweep"] = bench_dask_sweep(_fmu_path(config.fmu_dir, OPEN_LOOP),
-                                             random_cases(config.large_sweep_cases, SWEEP_RANGES, seed=1),
-                                             ("dam.h", "penstock.Q", "turbine.M_in"), 200000.0, 1000.0,
-                                             config.dask_workers, config.repeats)
+    # 1 worker and dask_workers workers: the scaling of the cluster sweep.
+    results["dask_sweep"] = {"runs": [
+        bench_dask_sweep(_fmu_path(config.fmu_dir, OPEN_LOOP),
+                         random_cases(config.large_sweep_cases, SWEEP_RANGES, seed=1),
+                         ("dam.h", "penstock.Q", "turbine.M_in"), 200000.0, 1000.0, count, config.repeats)
+        for count in sorted({1, config.dask_workers})]}
     if config.dask_memory_cases:
         log(f"peak memory of dask sweeps of {list(config.dask_memory_cases)} cases")
         results["dask_memory"] = bench_dask_memory(_fmu_path(config.fmu_dir, OPEN_LOOP), config.dask_memory_cases,
@@ -322,13 +324,13 @@ def format_table(results: Mapping[str, Any]) -> str:
                 rows.append((f"sweep {sec['cases']} cases, {name.split('_')[1]} worker(s)",
                              f"{value['median_s']:.2f} s = {value['runs_per_s']:.1f} runs/s "
                              f"({value['failed_rows']} failed rows)"))
-    dask = results.get("dask_sweep", {})
-    if "median_s" in dask:
-        rows.append((f"dask LocalCluster sweep {dask['cases']} cases, {dask['workers']} workers",
-                     f"{dask['median_s']:.2f} s = {dask['runs_per_s']:.1f} runs/s ({dask['failed_rows']} failed rows;"
-                     f" cluster start-up {dask['cluster_startup_s']:.1f} s)"))
-    elif "unavailable" in dask:
-        rows.append(("dask LocalCluster sweep", f"n/a ({dask['unavailable']})"))
+    for dask in results.get("dask_sweep", {}).get("runs", []):
+        if "median_s" in dask:
+            rows.append((f"dask LocalCluster sweep {dask['cases']} cases, {dask['workers']} worker(s)",
+                         f"{dask['median_s']:.2f} s = {dask['runs_per_s']:.1f} runs/s ({dask['failed_rows']} failed"
+                         f" rows; cluster start-up {dask['cluster_startup_s']:.1f} s)"))
+        else:
+            rows.append(("dask LocalCluster sweep", f"n/a ({dask['unavailable']})"))
     for run in results.get("dask_memory", {}).get("runs", []):
         if "client_peak_rss_mb" in run:
             rows.append((f"dask sweep of {run['cases']} cheap cases: peak RSS client / worker",
