@@ -56,23 +56,34 @@ class SweepSummary:
 def dask_client(address: str) -> Iterator[Any]:
     """A client of the scheduler at ``address``, or of a new ``local:N`` cluster of N one-thread workers.
 
-    A local cluster listens on the loopback interface only and has no dashboard.
+    A local cluster listens on the loopback interface only and has no dashboard. By default
+    every connection of distributed keeps its last 1000 messages for debugging
+    (``distributed.admin.low-level-log-length``): the client's to the scheduler and a local
+    scheduler's to each worker would keep the tasks sent with their chunks of cases, memory
+    that grows with the sweep up to that bound. The connections made here keep none; a
+    remote scheduler's own configuration decides for its side.
     """
+    import dask
     from distributed import Client, LocalCluster
 
     if address.startswith(LOCAL_PREFIX):
         text = address[len(LOCAL_PREFIX):]
         if not text.isdigit() or int(text) < 1:
             raise ValueError(f"--dask {address!r}: expected local:N with N >= 1 workers")
-        # The scheduler's HTTP server (health checks) on any free loopback port, the dashboard off:
-        # the default port 8787 may already be taken by another cluster on the machine.
-        with LocalCluster(n_workers=int(text), threads_per_worker=1, processes=True, host="127.0.0.1",
-                          dashboard_address=None, silence_logs=logging.ERROR,
-                          scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"}) as cluster, \
-                Client(cluster) as client:
+        # Read when a connection to a worker opens, i.e. while the cluster starts. The scheduler's
+        # HTTP server (health checks) on any free loopback port, the dashboard off: the default
+        # port 8787 may already be taken by another cluster on the machine.
+        with dask.config.set({"distributed.admin.low-level-log-length": 0}):
+            cluster = LocalCluster(n_workers=int(text), threads_per_worker=1, processes=True, host="127.0.0.1",
+                                   dashboard_address=None, silence_logs=logging.ERROR,
+                                   scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
+            client = Client(cluster)
+        with cluster, client:
             yield client
     else:
-        with Client(address, timeout=30) as client:
+        with dask.config.set({"distributed.admin.low-level-log-length": 0}):
+            client = Client(address, timeout=30)
+        with client:
             yield client
 
 
