@@ -199,7 +199,7 @@ def test_inflow_study_script_writes_rows_figures_and_a_report_of_them(fmu_dir, t
     # The report's medians are those of the CSV's columns.
     energy = np.median([float(line["energy_MWh"]) for line in lines])
     lowest = np.median([float(line["dam.h:min"]) for line in lines])
-    assert f"| {energy:.4g} |" in report and f"| {lowest:.4g} |" in report
+    assert f"| {energy:.6g} |" in report and f"| {lowest:.6g} |" in report
     assert "3 runs succeeded, 0 failed" in report
 
 

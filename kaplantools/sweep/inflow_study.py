@@ -113,11 +113,16 @@ def plot_histograms(results: StudyResults, setup: StudySetup, out_dir: Path) -> 
     return figures
 
 
+def format_quantity(value: float) -> str:
+    """Six significant digits, without an exponent below 10^6 (a year's MWh, levels, hours)."""
+    return f"{value:.6g}"
+
+
 def _quantiles(values: np.ndarray) -> str:
     if values.size == 0:
         return "– | – | – | – | –"
     q = np.quantile(values, [0.0, 0.05, 0.5, 0.95, 1.0])
-    return " | ".join(f"{v:.4g}" for v in q)
+    return " | ".join(format_quantity(v) for v in q)
 
 
 def write_report(results: StudyResults, setup: StudySetup, csv_path: Path, figures: Sequence[Path],
