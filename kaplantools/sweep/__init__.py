@@ -3,6 +3,9 @@
 Pipeline: :mod:`.spec` (cases from a grid, random ranges or a JSON spec) → :mod:`.runners`
 (a back end per worker: FMU or native; summaries) with :mod:`.fmu_driver` (the lean FMI 2.0 ME loop)
 → :mod:`.engine` (process pool, failures as rows) → :mod:`.output` (CSV, progress, failure counts).
+On a cluster: :mod:`.dask_engine` (dask.distributed tasks, cases in killable :mod:`.case_process`
+children for the time limit) → :mod:`.csv_stream` (rows written as they arrive, each case once).
+Inflow scenarios and plant indicators: :mod:`.inflow`; the example study: :mod:`.inflow_study`.
 
 The names below are imported from their modules on first use, so that importing one
 module of this package does not load the others."""
@@ -32,6 +35,17 @@ _EXPORTS: dict[str, str] = {
     "write_csv": ".output",
     "read_csv": ".output",
     "failure_counts": ".output",
+    "CsvRowWriter": ".csv_stream",
+    "SweepSummary": ".dask_engine",
+    "dask_client": ".dask_engine",
+    "run_cases_dask": ".dask_engine",
+    "run_sweep_dask": ".dask_engine",
+    "Hydrograph": ".inflow",
+    "Indicators": ".inflow",
+    "InflowSeries": ".inflow",
+    "InflowSpec": ".inflow",
+    "read_inflow_csv": ".inflow",
+    "seasonal_hydrograph": ".inflow",
 }
 
 __all__ = sorted(_EXPORTS)
