@@ -215,3 +215,14 @@ def test_cli_inflow_csv_option_feeds_the_series_and_adds_the_energy(fmu_dir, tmp
     lines = read_csv(out)
     assert [float(line["source.Q:min"]) for line in lines] == [120.0, 120.0]
     assert all(float(line["energy_MWh"]) > 0 for line in lines)
+
+
+def test_spilled_volume_is_the_integral_of_the_named_spill_flow(fmu_dir):
+    # The library's plants have no spillway; any flow variable can stand in for the column's
+    # arithmetic: the source's flow under a constant 120 m3/s series moves 120 * 86400 m3 a day.
+    stop = SECONDS_PER_DAY
+    spec = SweepSpec(EX + "DamLevelControlIO", stop, 3600.0, ({},), ("dam.h",), None, _constant(120.0, stop),
+                     Indicators(spill="source.Q"))
+    assert spec.indicator_columns == ["energy_MWh", "spilled_m3"]
+    [row] = run_sweep(spec, fmu_dir=fmu_dir)
+    assert row.results["spilled_m3"] == pytest.approx(120.0 * stop, rel=1e-12)
