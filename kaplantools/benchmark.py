@@ -15,6 +15,9 @@ Every figure is the median of ``repeats`` wall-clock measurements
    model and on OpenLoopPlant (:mod:`kaplantools.cosim_benchmark`).
 8. the 1000-case sweep with the lean Python loop and the compiled loop on 1 and 2 workers,
    the speed-up, and the floor (RHS evaluations x cost per evaluation, measured from C).
+9. the 1000-case sweep on a dask LocalCluster of 2 workers (runs/s), and the peak memory
+   (RSS) of client and workers for sweeps of 10^3, 10^4, 10^5 cheap cases
+   (:mod:`kaplantools.sweep.dask_benchmark`).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -69,11 +72,15 @@ NOTES = {
     "build_all": "kaplantools.fmu.build.build_fmu of every example that builds, one after the other; "
                  "examples that do not build are listed with the error and left out of the time",
     "loops": "1000-case OpenLoopPlant sweep (200 000 s, 200 output points), lean vs compiled loop, pool included",
+    "dask_sweep": "cluster already started (start-up timed apart): FMU scatter, case processes, all runs, "
+                  "rows streamed in case order into a CSV",
+    "dask_memory": "each case count in a fresh process and cluster; 100 s horizon, 2 output points; "
+                   "peak RSS (ru_maxrss) of the client and of the largest worker",
 }
 
 #: Sections of run_benchmarks, in the order they run.
 SECTIONS: tuple[str, ...] = ("build_all", "open_loop", "dam_level_control", "sweep", "pool_startup",
-                             "sweep_large", "scaling", "loops", "waterway", "cosim_integrators")
+                             "sweep_large", "scaling", "loops", "waterway", "cosim_integrators", "dask")
 
 
 @dataclass(frozen=True)
@@ -82,6 +89,9 @@ class BenchmarkConfig:
     repeats: int = 5
     sweep_cases: int = 200
     large_sweep_cases: int = 1000
+    dask_workers: int = 2
+    #: Case counts of the memory measurement; () skips it.
+    dask_memory_cases: tuple[int, ...] = (1000, 10000, 100000)
     build: bool = True
     """Build all example FMUs into ``fmu_dir`` (and time it); False reuses what is there."""
     workers: int = field(default_factory=default_workers)
@@ -291,6 +301,20 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
         from kaplantools.cosim_benchmark import bench_cosim_integrators
 
         results["cosim_integrators"] = bench_cosim_integrators(config.fmu_dir, config.repeats, log)
+    if "dask" in wanted:
+        from kaplantools.sweep.dask_benchmark import bench_dask_memory, bench_dask_sweep
+
+        log(f"sweep of {config.large_sweep_cases} cases on a dask LocalCluster of {config.dask_workers} workers")
+        # 1 worker and dask_workers workers: the scaling of the cluster sweep.
+        results["dask_sweep"] = {"runs": [
+            bench_dask_sweep(_fmu_path(config.fmu_dir, OPEN_LOOP),
+                             random_cases(config.large_sweep_cases, SWEEP_RANGES, seed=1),
+                             ("dam.h", "penstock.Q", "turbine.M_in"), 200000.0, 1000.0, count, config.repeats)
+            for count in sorted({1, config.dask_workers})]}
+        if config.dask_memory_cases:
+            log(f"peak memory of dask sweeps of {list(config.dask_memory_cases)} cases")
+            results["dask_memory"] = bench_dask_memory(_fmu_path(config.fmu_dir, OPEN_LOOP), config.dask_memory_cases,
+                                                       config.dask_workers)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -378,6 +402,18 @@ def format_table(results: Mapping[str, Any]) -> str:
                 rows.append((f"sweep {sec['cases']} cases, {name.split('_')[1]} worker(s)",
                              f"{value['median_s']:.2f} s = {value['runs_per_s']:.1f} runs/s "
                              f"({value['failed_rows']} failed rows)"))
+    for dask in results.get("dask_sweep", {}).get("runs", []):
+        if "median_s" in dask:
+            rows.append((f"dask LocalCluster sweep {dask['cases']} cases, {dask['workers']} worker(s)",
+                         f"{dask['median_s']:.2f} s = {dask['runs_per_s']:.1f} runs/s ({dask['failed_rows']} failed"
+                         f" rows; cluster start-up {dask['cluster_startup_s']:.1f} s)"))
+        else:
+            rows.append(("dask LocalCluster sweep", f"n/a ({dask['unavailable']})"))
+    for run in results.get("dask_memory", {}).get("runs", []):
+        if "client_peak_rss_mb" in run:
+            rows.append((f"dask sweep of {run['cases']} cheap cases: peak RSS client / worker",
+                         f"{run['client_peak_rss_mb']:.0f} MB / {run['worker_peak_rss_mb']:.0f} MB "
+                         f"({run['runs_per_s']:.0f} runs/s)"))
     startup = results.get("pool_startup", {})
     if "median_s" in startup:
         rows.append((f"worker pool start-up ({startup['workers']} workers)", f"{startup['median_s']:.2f} s"))
