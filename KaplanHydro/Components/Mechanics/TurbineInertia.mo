@@ -13,6 +13,9 @@ model TurbineInertia "Rotating mass of turbine and generator rotor with mechanic
   parameter KaplanHydro.Units.AngularVelocity w_start = 0
     "Start value (guess) of the speed; with a turbine on the shaft eq 3.24 determines the speed"
     annotation (Dialog(tab="Initialization"));
+  parameter Boolean fix_w_start = false
+    "Start at w_start; set true when no turbine ties the speed to the flow (e.g. a hill-chart turbine)"
+    annotation (Evaluate=true, Dialog(tab="Initialization"), choices(checkBox=true));
 
   KaplanHydro.Interfaces.Flange_a flange_a "Flange towards the turbine"
     annotation (Placement(transformation(extent={{-110,-10},{-90,10}})));
@@ -20,7 +23,7 @@ model TurbineInertia "Rotating mass of turbine and generator rotor with mechanic
     annotation (Placement(transformation(extent={{90,-10},{110,10}})));
 
   KaplanHydro.Units.Angle phi(start=phi_start, fixed=fix_phi_start) "Rotor angle";
-  KaplanHydro.Units.AngularVelocity w(start=w_start) "Rotor angular velocity";
+  KaplanHydro.Units.AngularVelocity w(start=w_start, fixed=fix_w_start) "Rotor angular velocity";
   KaplanHydro.Units.AngularAcceleration a "Rotor angular acceleration";
   KaplanHydro.Units.Torque M_j "Inertia torque J*dw/dt (eq 3.26)";
   KaplanHydro.Units.Torque M_f "Mechanical friction torque (eq 3.25)";
@@ -73,7 +76,9 @@ torque opposing the motion.</li>
 <code>fix_phi_start = false</code> on all but one of several rigidly coupled inertias); the speed
 <code>w</code> is not, because with a turbine on the shaft eq 3.24 already
 determines it from the penstock flow. Fixing it too would over-determine the start;
-<code>w_start</code> is only a start value for the solver.</li>
+<code>w_start</code> is only a start value for the solver. With a turbine whose speed is free
+(<a href=\"modelica://KaplanHydro.Components.Turbines.HillChartKaplanTurbine\">HillChartKaplanTurbine</a>)
+the speed is a state of the rotor: set <code>fix_w_start = true</code> to start at <code>w_start</code>.</li>
 <li>The thesis's J = 12 385 kg&middot;m<sup>2</sup> is used as printed; recomputing
 2&middot;M<sub>gen</sub>/w<sup>2</sup> from its rounded M<sub>gen</sub> and w gives 12 397 kg&middot;m<sup>2</sup>.</li>
 </ul>

@@ -1,0 +1,1 @@
+"""Kaplan unit data: the reference unit, the default hill chart, the on-cam table, their Modelica records."""
