@@ -21,6 +21,11 @@ from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.paths import LIBRARY_PACKAGE, REPO_ROOT
 
 COMPARED = ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in"]
+# Examples without the thesis plant's dam and penstock compare their own states and outputs.
+COMPARED_BY_MODEL = {
+    "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
+    "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
+}
 # Top-level inputs cannot be driven in rumoca's native simulator; this example is
 # OpenLoopPlant with its set-points as inputs, so it is compared with OpenLoopPlant.
 NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant"}
@@ -113,7 +118,8 @@ def _native(model: str, stop_time: float, points: int):
 def test_fmu_trajectories_match_native_simulation(fmus: BuiltFmus, model: str) -> None:
     stop_time = experiment_stop_time(model)
     points = 200
-    fmu = simulate_fmu(fmus.path(model), stop_time, output_interval=stop_time / points, outputs=COMPARED, rtol=1e-6)
+    compared = COMPARED_BY_MODEL.get(model, COMPARED)
+    fmu = simulate_fmu(fmus.path(model), stop_time, output_interval=stop_time / points, outputs=compared, rtol=1e-6)
     native = _native(model, stop_time, points)
     t_native = np.asarray(native.time)
     # At an event both simulators record the left and the right limit at (almost)
@@ -122,7 +128,7 @@ def test_fmu_trajectories_match_native_simulation(fmus: BuiltFmus, model: str) -
     near_fmu = np.isclose(t_native[:, None], fmu.time[None, :], rtol=0, atol=1e-6 * stop_time).sum(axis=1) > 1
     keep = ~(near | near_fmu)
     assert keep.sum() >= 50
-    for name in COMPARED:
+    for name in compared:
         ref = np.asarray(native[name])[keep]
         got = np.interp(t_native[keep], fmu.time, fmu[name])
         floor = 1e-6 * np.max(np.abs(ref))

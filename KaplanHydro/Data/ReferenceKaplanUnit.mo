@@ -4,7 +4,7 @@ record ReferenceKaplanUnit "Rated data of a medium-head Kaplan unit: 30 MW at 20
   parameter KaplanHydro.Units.Height H_r = 20 "Rated net head" annotation (Dialog(group="Rated point"));
   parameter KaplanHydro.Units.Efficiency eta_r = 0.92 "Turbine efficiency at the rated point" annotation (Dialog(group="Rated point"));
   parameter KaplanHydro.Units.VolumeFlowRate Q_r = 166.37
-    "Rated flow P_r/(rho*g*H_r*eta_r) with the Environment's default rho and g"
+    "Rated flow P_r/(rho*g*H_r*eta_r) with the default density and gravity of the Environment"
     annotation (Dialog(group="Rated point"));
   parameter Real n_r = 3000/22 "Rated speed [rpm]: synchronous speed of a 50 Hz generator with 22 pole pairs"
     annotation (Dialog(group="Rated point"));
@@ -19,7 +19,7 @@ record ReferenceKaplanUnit "Rated data of a medium-head Kaplan unit: 30 MW at 20
     annotation (Dialog(group="Water passage"));
   parameter KaplanHydro.Units.Area A_water = 34 "Equivalent cross-section of the water passage"
     annotation (Dialog(group="Water passage"));
-  parameter KaplanHydro.Units.Time Tw = 1.498 "Water starting time L_water*Q_r/(g*A_water*H_r) with the Environment's default g"
+  parameter KaplanHydro.Units.Time Tw = 1.498 "Water starting time L_water*Q_r/(g*A_water*H_r) with the default gravity of the Environment"
     annotation (Dialog(group="Water passage"));
   parameter Real n11_r = n_r*D/sqrt(H_r) "Rated unit speed [rpm with D in m and H in m] (143.3)"
     annotation (Dialog(group="Runner"));

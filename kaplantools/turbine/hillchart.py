@@ -103,7 +103,8 @@ class HillChart:
             self._interp[name] = RegularGridInterpolator(axes, getattr(self, name), method="linear")
         ax1 = self.n11 if name == "kT" else self.y
         x1, x2 = np.broadcast_arrays(np.clip(x1, ax1[0], ax1[-1]), np.clip(x2, self.b[0], self.b[-1]))
-        return self._interp[name](np.stack([x1, x2], axis=-1))
+        out = self._interp[name](np.stack([x1, x2], axis=-1))
+        return out.reshape(x1.shape)
 
     def Q11(self, y, b):
         """Bilinear in the table, clamped at the edges (as KaplanHydro.Functions.Interpolate2D)."""

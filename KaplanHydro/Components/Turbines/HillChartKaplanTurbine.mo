@@ -23,6 +23,12 @@ model HillChartKaplanTurbine "Kaplan turbine from its hill chart: flow and torqu
   KaplanHydro.Interfaces.Flange_b flange "Turbine shaft"
     annotation (Placement(transformation(extent={{-10,-110},{10,-90}})));
 
+protected
+  // A positive diameter in the equations, so that D <= 0 is reported by its assert, not by a failed solve.
+  parameter KaplanHydro.Units.Length D_pos = max(D, 1e-6) "Runner diameter used in the equations"
+    annotation (Dialog(tab="Advanced"));
+
+public
   KaplanHydro.Units.Height H_net "Net head across the turbine, dp/(rho*g)";
   KaplanHydro.Units.AngularVelocity w "Angular velocity of the runner";
   Real n "Speed [rpm]";
@@ -63,16 +69,16 @@ equation
   H_net = dp/(environment.rho*environment.g);
   w = der(flange.phi);
   n = w*60/(2*3.141592653589793);
-  n11 = n*D/sqrt(max(abs(H_net), H_small));
+  n11 = n*D_pos/sqrt(max(abs(H_net), H_small));
   Q11 = max(KaplanHydro.Functions.Interpolate2D(y_in, b_in, chart.y, chart.b, chart.Q11), Q11_min);
   // Q = Q11*D^2*sqrt(H) for H >= 0, mirrored for H < 0; solved for the head so that a flow given
   // by a penstock determines the head explicitly.
-  H_net = Q*abs(Q)/(Q11*D^2)^2;
+  H_net = Q*abs(Q)/(Q11*D_pos^2)^2;
   eta_ref = KaplanHydro.Functions.Interpolate2D(y_in, b_in, chart.y, chart.b, chart.eta_ref);
   kT = KaplanHydro.Functions.Interpolate2D(n11, b_in, chart.n11, chart.b, chart.kT);
   // Unit torque, not efficiency over speed: finite at standstill (n11 = 0).
   cT = eta_ref*Q11/(2*3.141592653589793*chart.n11_ref/60)*kT;
-  M_in = environment.rho*environment.g*D^3*H_net*cT;
+  M_in = environment.rho*environment.g*D_pos^3*H_net*cT;
   flange.tau = -M_in;
 
   P_shaft = M_in*w;
