@@ -17,7 +17,8 @@ model KaplanEfficiencyCurve "Steady efficiency against flow at rated head and sp
     annotation (Placement(transformation(extent={{-100,0},{-80,20}})));
   KaplanHydro.Components.Waterway.Dam dam(A=1e9, h_start=unit.H_r) "Head pond large enough to hold the head at H_r"
     annotation (Placement(transformation(extent={{-70,0},{-50,20}})));
-  KaplanHydro.Components.Turbines.HillChartKaplanTurbine turbine(D=unit.D, chart=chart) "Runner"
+  KaplanHydro.Components.Turbines.HillChartKaplanTurbine turbine(D=unit.D, chart=chart, Q(start=30))
+    "Runner; the start value of the flow (near the first sweep's 30 m3/s) starts the solver for Q from the head"
     annotation (Placement(transformation(extent={{-20,-10},{0,10}})));
   KaplanHydro.Components.Waterway.Tailwater tailwater annotation (Placement(transformation(extent={{20,-10},{40,10}})));
   KaplanHydro.Components.Mechanics.TurbineInertia inertia(J=unit.J, Km=0, fix_w_start=true, w_start=unit.w_r)
@@ -25,7 +26,7 @@ model KaplanEfficiencyCurve "Steady efficiency against flow at rated head and sp
   KaplanHydro.Components.Mechanics.GridGenerator generator(w_sync=unit.w_r, k_sync=1.5e8)
     "Very stiff grid: 0.1 % speed rise at rated torque" annotation (Placement(transformation(extent={{20,-50},{40,-30}})));
   KaplanHydro.Components.Turbines.Combinator combinator(cam=cam) annotation (Placement(transformation(extent={{-60,40},{-40,60}})));
-  Integer sweep "1: on-cam Kaplan, 2: propeller, 3: fixed gate with the blades swept";
+  Real sweep "1: on-cam Kaplan, 2: propeller, 3: fixed gate with the blades swept (a Real: the FMU route takes continuous models)";
   Real s "Position within the current sweep, 0 to 1";
   KaplanHydro.Units.VolumeFlowRate Q_relative "Flow relative to the rated flow";
 
@@ -39,8 +40,8 @@ equation
   s = min(max((time - (sweep - 1)*T_sweep)/T_sweep, 0), 1);
   combinator.gate = turbine.y_in;
   combinator.head = turbine.H_net;
-  turbine.y_in = if sweep < 3 then y_low + (1 - y_low)*s else y_fixed;
-  turbine.b_in = if sweep == 1 then combinator.blade elseif sweep == 2 then b_propeller else s;
+  turbine.y_in = if sweep < 2.5 then y_low + (1 - y_low)*s else y_fixed;
+  turbine.b_in = if sweep < 1.5 then combinator.blade elseif sweep < 2.5 then b_propeller else s;
   Q_relative = turbine.Q/unit.Q_r;
 
   annotation (

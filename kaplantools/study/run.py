@@ -10,6 +10,7 @@ from kaplantools.study.claims import evaluate_claims
 from kaplantools.control.report import control_markdown, run_design_study, write_figures
 from kaplantools.control.simulation import Backend
 from kaplantools.study.experiments import EXPERIMENTS, run_experiments
+from kaplantools.study.kaplan import kaplan_markdown, run_kaplan_study, write_kaplan_figures
 from kaplantools.study.report import plot_experiment, write_report, write_results_json
 from kaplantools.simulation.simulators import fmu_simulator, native_simulator
 
@@ -39,6 +40,9 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         progress("[4.2] identifying the level loop, designing the PI, running the closed loop")
     control_study = run_design_study(backend=Backend(simulator), fmu_dir=fmu_dir / "control")
     control_numbers = control_study.to_dict()
+    if progress is not None:
+        progress("[Kaplan] efficiency curves and the double-regulation step")
+    kaplan_results = run_kaplan_study(run)
     elapsed = time.perf_counter() - started
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -46,11 +50,13 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         staging = Path(staging_name)
         figures = {exp.key: plot_experiment(exp, results[exp.key], staging) for exp in EXPERIMENTS}
         control_figures = write_figures(control_study, staging)
+        kaplan_figures = write_kaplan_figures(kaplan_results, staging)
         write_results_json(results, claims, staging / "results.json",
                            {"control": control_numbers, "simulator": simulator, "wall_time_s": elapsed})
         backend = "FMUs in fmpy (Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator"
         write_report(results, claims, figures, staging / "report.md", PREAMBLE + f" Simulated with {backend}.",
-                     appendix=control_markdown(control_numbers, control_figures))
+                     appendix=control_markdown(control_numbers, control_figures) + "\n\n"
+                     + kaplan_markdown(kaplan_results, kaplan_figures))
         for produced in sorted(staging.iterdir()):
             produced.replace(out_dir / produced.name)
     if progress is not None:
