@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rumoca
-from scipy.optimize import minimize_scalar
+from scipy.optimize import brentq, minimize_scalar
 
 from kaplantools.paths import LIBRARY_DIR
 from kaplantools.simulation.native import NativeSimulationError, simulate_compiled, simulate_native
@@ -69,7 +69,9 @@ def test_default_chart_peak_and_runaway() -> None:
         n_run = c.runaway_ratio * float(c.n11_opt(b))
         assert 2.5 <= n_run / UNIT.n11_r <= 3.1
         assert n_run < CHART.n11[-1]  # the chart reaches beyond runaway
-        assert float(CHART.speed_ratio(n_run, b)) == pytest.approx(0.0, abs=1e-2)
+        # The interpolated chart's runaway (kT = 0) lies within 3 % of the construction's.
+        n_chart = brentq(lambda n: float(CHART.speed_ratio(n, b)), CHART.n11[1], CHART.n11[-1])
+        assert n_chart == pytest.approx(n_run, rel=0.03)
         assert float(CHART.speed_ratio(CHART.n11[-1], b)) < 0  # braking beyond runaway
 
 
@@ -108,7 +110,7 @@ end ChartNodes;
 """
 
 
-@pytest.mark.parametrize("iy, ib, in11", [(3, 2, 5), (6, 4, 5), (9, 7, 3), (5, 6, 9), (7, 5, 0)])
+@pytest.mark.parametrize("iy, ib, in11", [(3, 2, 3), (6, 4, 3), (7, 7, 2), (5, 6, 6), (7, 5, 0)])
 def test_turbine_reproduces_the_chart_exactly_at_its_nodes(iy: int, ib: int, in11: int) -> None:
     """Expected: the analytic construction at the node (the tables are sampled from it)."""
     y, b, n11 = CHART.y[iy], CHART.b[ib], CHART.n11[in11]
@@ -324,7 +326,7 @@ end Bad;
     ("D=-1", r"HillChartKaplanTurbine: runner diameter D = -1"),
     ("D=0", r"HillChartKaplanTurbine: runner diameter D = 0"),
     ("chart(b={0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.6, 0.875, 1.0})", r"HillChartKaplanTurbine: chart axis b is not strictly increasing"),
-    ("chart(n11={0, 40, 80, 110, 130, 143.3, 160, 150, 240, 300, 360, 420, 480})", r"HillChartKaplanTurbine: chart axis n11 is not strictly increasing"),
+    ("chart(n11={0, 60, 110, 143.3, 180, 170, 300, 380, 480})", r"HillChartKaplanTurbine: chart axis n11 is not strictly increasing"),
     ("chart(n11_ref=100)", r"HillChartKaplanTurbine: chart efficiency eta = 1\.\d+ exceeds 1"),
 ])
 def test_bad_turbine_input_is_refused_naming_the_component(modifier: str, message: str) -> None:

@@ -60,9 +60,9 @@ equation
 unit</a> (30 MW, 20 m) on a stiff grid: at t = 20 s the gate command steps from 0.6 to 0.7. The gate
 servo moves in about 1 s; the <a href=\"modelica://KaplanHydro.Components.Turbines.Combinator\">cam</a>
 raises the blade command at once, but the blade servo (T = 10 s) follows slowly. While the blades
-lag, the unit runs off-cam: the turbine's efficiency <code>turbine.eta</code> dips from 0.928 to
-0.924 right after the gate step and recovers to 0.928 as the blades reach the cam, while the power
-rises in two stages, 20.3 &rarr; 22.1 MW with the gate and on to 23.5 MW with the blades.</p>
+lag, the unit runs off-cam: the turbine's efficiency <code>turbine.eta</code> dips from 0.926 to
+0.922 right after the gate step and recovers to 0.926 as the blades reach the cam, while the power
+rises in two stages, 20.2 &rarr; 21.3 MW with the gate and on to 23.3 MW with the blades.</p>
 <p>The start is a steady state computed from the parameters: gate y_op = 0.6 and head H_r = 20 m are
 nodes of the cam, so the blades start on the cam at b_op, and the penstock flow starts at
 Q_op = Q11(y_op, b_op)&middot;D<sup>2</sup>&radic;H_r (the penstock has no friction, so the net head is the

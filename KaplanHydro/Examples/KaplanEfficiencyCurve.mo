@@ -7,7 +7,7 @@ model KaplanEfficiencyCurve "Steady efficiency against flow at rated head and sp
   parameter KaplanHydro.Data.CamTable cam "Cam of the unit" annotation (Dialog(group="Unit"));
   parameter KaplanHydro.Units.Time T_sweep = 100 "Duration of each of the three sweeps" annotation (Dialog(group="Sweeps"));
   parameter Real y_low = 0.15 "Gate opening at the start of the gate sweeps" annotation (Dialog(group="Sweeps"));
-  parameter Real b_propeller = 0.8376
+  parameter Real b_propeller = 0.8378
     "Fixed blade opening of the propeller: the on-cam setting at rated flow (kaplantools.turbine.performance)"
     annotation (Dialog(group="Sweeps"));
   parameter Real y_fixed = 0.7 "Gate opening of the blade sweep" annotation (Dialog(group="Sweeps"));
@@ -56,12 +56,12 @@ grid, and there is no water column, so every instant is a steady state):</p>
 <ol>
 <li>0&ndash;100 s, on-cam Kaplan: the gate opens from 0.15 to 1 and the blades follow the
 <a href=\"modelica://KaplanHydro.Components.Turbines.Combinator\">cam</a>;</li>
-<li>100&ndash;200 s, propeller: the same gate sweep with the blades fixed at b = 0.8376, the on-cam
+<li>100&ndash;200 s, propeller: the same gate sweep with the blades fixed at b = 0.8378, the on-cam
 setting at rated flow;</li>
 <li>200&ndash;300 s, fixed gate 0.7 with the blades swept from 0 to 1.</li>
 </ol>
 <p>Plot <code>turbine.eta</code> against <code>Q_relative</code> for each value of <code>sweep</code>. From the
-chart (<code>kaplantools.turbine.performance</code>): on-cam 0.898, 0.918, 0.925, 0.919 and propeller
-0.511, 0.710, 0.847, 0.919 at 30, 50, 70, 100 % of the rated flow; on-cam peak 0.927.</p>
+chart (<code>kaplantools.turbine.performance</code>): on-cam 0.902, 0.916, 0.926, 0.918 and propeller
+0.503, 0.709, 0.846, 0.918 at 30, 50, 70, 100 % of the rated flow; on-cam peak 0.926.</p>
 </html>"));
 end KaplanEfficiencyCurve;

@@ -149,8 +149,8 @@ def validate_chart(chart: HillChart, component: str = "HillChart") -> None:
         raise ChartError(f"{component}: unit discharge Q11 = {np.min(chart.q11):.4g} < 0")
 
 
-N11_NODES = (0.0, 40.0, 80.0, 110.0, 130.0, 143.3, 160.0, 190.0, 240.0, 300.0, 360.0, 420.0, 480.0)
-GATE_NODES = tuple(round(0.1 * i, 10) for i in range(11))
+N11_NODES = (0.0, 60.0, 110.0, 143.3, 180.0, 240.0, 300.0, 380.0, 480.0)
+GATE_NODES = tuple(0.125 * i for i in range(9))
 BLADE_NODES = tuple(0.125 * i for i in range(9))
 N11_REF = 143.3  # the reference unit's rated unit speed, a node of the n11 axis
 
