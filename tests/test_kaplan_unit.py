@@ -271,7 +271,7 @@ def test_ieee_small_step_matches_the_linearisation() -> None:
     tau = t[after] - t0
     lin = At * dG * (1 - (1 + 2 * (q0 - q_nl) / q0) * np.exp(-tau / (0.5 * q0 * Tw)))
     err = np.max(np.abs(pm[after] - pm0 - lin)) / (At * dG)
-    assert err < 5e-3  # measured 1.6e-3 relative to At*dG
+    assert err < 5e-3  # measured 4.0e-3 relative to At*dG (the O(dG/q0) non-linear remainder)
     assert np.max(np.abs(pm[t < t0] - pm0)) < 1e-12
     # Initial jump -2*At*(1 - q_nl/q0) per unit of gate step.
     first = pm[after][0] - pm0

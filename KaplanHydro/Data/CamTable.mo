@@ -28,7 +28,7 @@ blade[i, j] is the blade opening at (gate[i], head[j]).</p>
 (136.4 rpm, D = 4.7 m) by <code>kaplantools.turbine.cam.derive_cam</code>: at every node the
 chart's efficiency is evaluated at all blade nodes, the best node and its two neighbours are
 fitted by a parabola and its vertex is taken, so that the cam moves smoothly between the blade
-nodes instead of jumping from node to node. Below about 25 % gate the best blade opening is the
+nodes instead of jumping from node to node. Up to about 15 % gate the best blade opening is the
 flattest setting (0). For another runner or speed derive the table from its chart in the same way.</p>
 </html>"));
 end CamTable;

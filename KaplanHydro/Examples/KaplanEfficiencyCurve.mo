@@ -28,7 +28,7 @@ model KaplanEfficiencyCurve "Steady efficiency against flow at rated head and sp
   KaplanHydro.Components.Turbines.Combinator combinator(cam=cam) annotation (Placement(transformation(extent={{-60,40},{-40,60}})));
   Real sweep "1: on-cam Kaplan, 2: propeller, 3: fixed gate with the blades swept (a Real: the FMU route takes continuous models)";
   Real s "Position within the current sweep, 0 to 1";
-  KaplanHydro.Units.VolumeFlowRate Q_relative "Flow relative to the rated flow";
+  Real Q_relative(unit="1") "Flow relative to the rated flow";
 
 equation
   connect(source.port, dam.port_a) annotation (Line(points={{-80,10},{-76,10},{-76,14},{-70,14}}, color={0,127,255}));
