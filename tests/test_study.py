@@ -116,6 +116,11 @@ def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: 
     # The control test benches are built into (and reused from) the FMU folder given to reproduce.
     assert sorted(p.name.split("_")[0] for p in (fmu_dir / "control").glob("*.fmu")) == \
         ["DamLevelControl"] * 3 + ["GateStepResponse"]
+    # The Kaplan unit's section: efficiency curves (Kaplan against propeller) and the double-regulation step.
+    assert "## Double-regulated Kaplan unit" in text and "| 40%" not in text and "| 30% |" in text
+    for name in ("fig_kaplan_efficiency", "fig_kaplan_double_regulation"):
+        assert (out / f"{name}.png").stat().st_size > 10_000
+        assert f"({name}.png)" in text
     design = data["control"]["design"]
     assert design["thesis_model_design"]["K"] == pytest.approx(7.4, rel=0.01)  # thesis section 4.2.3
     assert design["thesis_model_design"]["Ti_s"] == pytest.approx(1467.7, rel=0.01)
