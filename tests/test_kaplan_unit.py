@@ -367,3 +367,18 @@ def test_python_chart_check_names_the_component_and_the_value() -> None:
     validate_chart(c, "MyChart")  # the default chart passes
     with pytest.raises(ChartError, match=r"HillChart: efficiency eta = 1\.0[0-9]* > 1"):
         HillChart(c.n11, c.y, c.b, c.n11_ref, c.q11, c.eta_ref * 1.1, c.kT)
+
+
+def test_load_rejection_overspeeds_towards_the_charts_runaway_speed() -> None:
+    """Breaker opens at 40 s with the gate held at 0.7: the free rotor accelerates towards the unit speed
+    where the chart's unit torque vanishes (kT = 0 at the final blade opening, found here by root search)."""
+    res = simulate_native("KaplanHydro.Examples.DoubleRegulationStep", 150.0, 0.5,
+                          params={"generator.t_disconnect": 40.0},
+                          outputs=["turbine.n11", "turbine.M_in", "bladeServo.x"])
+    n11, torque, blade = (np.asarray(res[n]) for n in ("turbine.n11", "turbine.M_in", "bladeServo.x"))
+    t = np.asarray(res.time)
+    n_run = brentq(lambda n: float(CHART.speed_ratio(n, blade[-1])), CHART.n11[1], CHART.n11[-1])
+    after = t > 41.0
+    assert np.all(np.diff(n11[after]) > 0) and np.all(torque[after] > 0)
+    assert 0.95 * n_run < n11[-1] < n_run  # measured 0.984 of the runaway 426 at 150 s
+    assert n11[-1] / UNIT.n11_r > 2.5
