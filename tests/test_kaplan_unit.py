@@ -42,7 +42,7 @@ def _at_start(compiled: rumoca.Model, name: str, outputs: list[str], params: dic
 # --- reference unit and generated records ------------------------------------------------------------------
 
 def test_reference_unit_has_realistic_water_starting_time_and_inertia() -> None:
-    # Issue bounds: Tw 1-3 s, H 2-5 s; values from Tw = L*Q/(g*A*H), H = J*w^2/(2*P).
+    # Bounds of real units: Tw 1-3 s, H 2-5 s (Kundur table 3.2 for H); values from Tw = L*Q/(g*A*H), H = J*w^2/(2*P).
     assert 1.0 <= UNIT.Tw <= 3.0
     assert 2.0 <= UNIT.H_inertia <= 5.0
     assert UNIT.J * UNIT.w_r**2 / (2 * UNIT.P_r) == pytest.approx(UNIT.H_inertia, rel=1e-12)
@@ -234,7 +234,7 @@ end CamNodes;
 # --- efficiency curves ------------------------------------------------------------------------------------
 
 def test_on_cam_is_flat_and_the_propeller_peaked() -> None:
-    """Issue criteria on the default chart: on-cam within 0.03 of its peak from 40 to 100 % flow,
+    """Design criteria of the default chart: on-cam within 0.03 of its peak from 40 to 100 % flow,
     propeller at least 0.10 below its own peak at 40 % flow."""
     fr = np.linspace(0.4, 1.0, 25)
     r = efficiency_curves(CHART, CAM, UNIT.n_r, UNIT.D, UNIT.H_r, UNIT.Q_r, fr)
