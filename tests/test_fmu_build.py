@@ -27,6 +27,9 @@ COMPARED_BY_MODEL = {
     # The mass oscillation (the penstock's pressure waves ride on it; test_waterway.py checks those).
     "KaplanHydro.Examples.SurgeTankOscillation": ["surgeTank.h", "tunnel.Q", "valve.Q"],
     "KaplanHydro.Examples.GateStepElastic": COMPARED + ["penstockElastic.Q", "penstockElastic.p[20]", "turbineElastic.w"],
+    # Examples without the thesis plant's dam and penstock compare their own states and outputs.
+    "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
+    "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
 }
 # Pressure waves have steep fronts where a solver's local error at rtol 1e-6 is a
 # visible share of the signal: both simulators run these examples at a tight tolerance.

@@ -123,6 +123,11 @@ def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: 
         assert f"({name}.png)" in text
     assert data["waterway_simulator"] == "native"
     assert len(data["waterway"]["checks"]) == 6 and all(c["passed"] for c in data["waterway"]["checks"])
+    # The Kaplan unit's section: efficiency curves (Kaplan against propeller) and the double-regulation step.
+    assert "## Double-regulated Kaplan unit" in text and "| 40%" not in text and "| 30% |" in text
+    for name in ("fig_kaplan_efficiency", "fig_kaplan_double_regulation"):
+        assert (out / f"{name}.png").stat().st_size > 10_000
+        assert f"({name}.png)" in text
     design = data["control"]["design"]
     assert design["thesis_model_design"]["K"] == pytest.approx(7.4, rel=0.01)  # thesis section 4.2.3
     assert design["thesis_model_design"]["Ti_s"] == pytest.approx(1467.7, rel=0.01)

@@ -10,6 +10,7 @@ from kaplantools.control.report import control_markdown, run_design_study, write
 from kaplantools.control.simulation import Backend
 from kaplantools.fmu.provenance import describe
 from kaplantools.library import short_name
+from kaplantools.study.kaplan import kaplan_markdown, run_kaplan_study, write_kaplan_figures
 from kaplantools.simulation.simulators import fmu_simulator, native_simulator
 from kaplantools.study.claims import evaluate_claims
 from kaplantools.study.experiments import EXPERIMENTS, PLANT_MODEL, run_experiments
@@ -46,9 +47,13 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
     control_numbers = control_study.to_dict()
     if progress is not None:
         progress(f"[waterway] water hammer, surge tank, rigid against elastic ({waterway_simulator})")
-    # Native by default: the FMU route compiles the elastic penstock's arrays only from the compiler work on.
+    # Native by default: its closed-form checks were established on rumoca's simulator; the FMUs of the
+    # waterway examples are compared with it in tests/test_fmu_build.py.
     waterway = run_waterway_study(fmu_simulator(fmu_dir / "waterway") if waterway_simulator == "fmu"
                                   else native_simulator)
+    if progress is not None:
+        progress("[Kaplan] efficiency curves and the double-regulation step")
+    kaplan_results = run_kaplan_study(run)
     elapsed = time.perf_counter() - started
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -57,6 +62,7 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         figures = {exp.key: plot_experiment(exp, results[exp.key], staging) for exp in EXPERIMENTS}
         control_figures = write_figures(control_study, staging)
         waterway_figures = write_waterway_figures(waterway, staging)
+        kaplan_figures = write_kaplan_figures(kaplan_results, staging)
         write_results_json(results, claims, staging / "results.json",
                            {"control": control_numbers, "waterway": waterway_numbers(waterway),
                             "simulator": simulator, "waterway_simulator": waterway_simulator, "wall_time_s": elapsed,
@@ -65,7 +71,8 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
                    "(Model Exchange, CVode)" if simulator == "fmu" else "rumoca's native simulator")
         write_report(results, claims, figures, staging / "report.md", PREAMBLE + f" Simulated with {backend}.",
                      appendix=control_markdown(control_numbers, control_figures) + "\n\n"
-                     + waterway_markdown(waterway, waterway_figures))
+                     + waterway_markdown(waterway, waterway_figures) + "\n\n"
+                     + kaplan_markdown(kaplan_results, kaplan_figures))
         for produced in sorted(staging.iterdir()):
             produced.replace(out_dir / produced.name)
     if progress is not None:
