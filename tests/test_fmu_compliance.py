@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus
-from kaplantools.fmu.compliance import (FMUCHECK_ENV, FmuCheckerNotFoundError, check_fmu, euler_step_limit,
+from kaplantools.fmu.compliance import (FMUCHECK_ENV, FmuCheckerNotFoundError, check_fmu, euler_check_step, euler_step_limit,
                                         find_fmucheck)
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation
@@ -40,7 +40,7 @@ def test_project_fmu_passes_the_checker_in_co_simulation(fmucheck_path: Path, fm
 @pytest.mark.parametrize("model", EXAMPLES)
 def test_project_fmu_passes_the_checker_in_model_exchange(fmucheck_path: Path, fmus: BuiltFmus, model: str) -> None:
     limit = euler_step_limit(fmus.path(model))
-    step = min(0.5 * limit, experiment_annotation(model)["StopTime"] / ME_STEPS)
+    step = min(euler_check_step(fmus.path(model), ME_STEPS), experiment_annotation(model)["StopTime"] / ME_STEPS)
     result = check_fmu(fmus.path(model), "me", ME_STEPS * step, step, checker=fmucheck_path)
     assert result.ok, "\n".join(result.error_lines()) or result.log[-2000:]
     assert np.all(np.isfinite(result.trajectories["dam.h"]))

@@ -10,7 +10,7 @@ from fmpy import read_model_description
 
 from omc_support import OmcFmus
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus
-from kaplantools.fmu.compliance import check_fmu, euler_step_limit
+from kaplantools.fmu.compliance import check_fmu, euler_check_step
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation, short_name
 from kaplantools.omc.compare import KEY_VARIABLES, comparison_grid, deviations, key_variables
@@ -52,7 +52,7 @@ def test_omc_fmu_passes_the_checker_in_co_simulation(fmucheck_path: Path, omc_fm
 
 @pytest.mark.parametrize("model", EXAMPLES)
 def test_omc_fmu_passes_the_checker_in_model_exchange(fmucheck_path: Path, omc_fmus: OmcFmus, model: str) -> None:
-    step = min(0.5 * euler_step_limit(omc_fmus.path(model)), experiment_annotation(model)["StopTime"] / ME_STEPS)
+    step = min(euler_check_step(omc_fmus.path(model), ME_STEPS), experiment_annotation(model)["StopTime"] / ME_STEPS)
     result = check_fmu(omc_fmus.path(model), "me", ME_STEPS * step, step, checker=fmucheck_path)
     assert result.ok, "\n".join(result.error_lines()) or result.log[-2000:]
 

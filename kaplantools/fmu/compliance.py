@@ -108,6 +108,39 @@ def euler_step_limit(fmu: Path) -> float:
     The Jacobian comes from finite differences of the derivatives (fmpy, Model Exchange); a model
     without states has no limit (inf).
     """
+    eigenvalues = state_eigenvalues(fmu)
+    fastest = float(np.abs(eigenvalues).max()) if eigenvalues.size else 0.0
+    return 2.0 / fastest if fastest > 0 else float("inf")
+
+
+def euler_check_step(fmu: Path, steps: int, growth: float = 2.0) -> float:
+    """The largest forward-Euler step at which no mode of the start point grows by more than ``growth`` in ``steps`` steps.
+
+    The real-axis limit 2/|lambda| is not enough for a Model Exchange check of N steps: an undamped
+    or weakly damped oscillation (a frictionless pipe's acoustic modes, a surge tank) has
+    |1 + h*lambda| > 1 at every step h, and over N steps its amplitude grows by |1 + h*lambda|^N.
+    This step keeps that factor below ``growth`` for every eigenvalue (bisection on h), and never
+    exceeds half the real-axis limit. A model without states gives inf.
+    """
+    eigenvalues = state_eigenvalues(fmu)
+    if eigenvalues.size == 0 or not np.any(eigenvalues):
+        return float("inf")
+
+    def amplification(h: float) -> float:
+        return float(np.max(np.abs(1.0 + h * eigenvalues))) ** steps
+
+    high = 1.0 / float(np.abs(eigenvalues).max())  # half of 2/|lambda|
+    if amplification(high) <= growth:
+        return high
+    low = 0.0
+    for _ in range(100):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if amplification(mid) <= growth else (low, mid)
+    return low
+
+
+def state_eigenvalues(fmu: Path) -> np.ndarray:
+    """Eigenvalues of the FMU's state Jacobian at its start point (finite differences, Model Exchange)."""
     from ctypes import c_double
     import shutil
 
@@ -126,7 +159,7 @@ def euler_step_limit(fmu: Path) -> float:
         model.enterContinuousTimeMode()
         n = md.numberOfContinuousStates
         if n == 0:
-            return float("inf")
+            return np.zeros(0)
         x0, f0 = (c_double * n)(), (c_double * n)()
         model.getContinuousStates(x0, n)
         model.getDerivatives(f0, n)
@@ -140,8 +173,7 @@ def euler_step_limit(fmu: Path) -> float:
             dx = (c_double * n)()
             model.getDerivatives(dx, n)
             jac[:, j] = (np.array(dx) - slope) / h
-        fastest = float(np.abs(np.linalg.eigvals(jac)).max())
-        return 2.0 / fastest if fastest > 0 else float("inf")
+        return np.linalg.eigvals(jac)
     finally:
         try:
             model.terminate()
