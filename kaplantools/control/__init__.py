@@ -5,12 +5,10 @@ Pipeline: :mod:`.simulation` (test-bench variants on FMUs or natively) → :mod:
 and closed-loop runs) → :mod:`.design` (PI loop shaping, eqs 4.2–4.8) → :mod:`.plots` →
 :mod:`.report` (``run_design_study``, figures and the report chapter).
 
-The names below are imported from their modules on first use, so that importing one
-module of this package does not load the others."""
+The names below are imported from their modules on first use (:mod:`kaplantools.lazy`)."""
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from kaplantools.lazy import lazy_exports
 
 _EXPORTS: dict[str, str] = {
     "Backend": ".simulation",
@@ -31,10 +29,4 @@ _EXPORTS: dict[str, str] = {
     "control_markdown": ".report",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(_EXPORTS[name], __name__), name)
+__all__, __getattr__ = lazy_exports(__name__, _EXPORTS)

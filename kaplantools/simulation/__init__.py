@@ -5,12 +5,10 @@ with one signature, and the one result type every simulator returns.
 - :mod:`.simulators`: ``native_simulator`` and ``fmu_simulator`` behind one call signature.
 - :mod:`.trajectories`: ``Trajectories`` (time and named signals) and response-time helpers.
 
-The names below are imported from their modules on first use, so that importing one
-module of this package does not load the others."""
+The names below are imported from their modules on first use (:mod:`kaplantools.lazy`)."""
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from kaplantools.lazy import lazy_exports
 
 _EXPORTS: dict[str, str] = {
     "NativeSimulationError": ".native",
@@ -24,10 +22,4 @@ _EXPORTS: dict[str, str] = {
     "time_to_extremum_fraction": ".trajectories",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(_EXPORTS[name], __name__), name)
+__all__, __getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -5,12 +5,10 @@ numbers) → :mod:`.report` (figures, results.json, report.md) → :mod:`.run` (
 written through a staging folder). :mod:`.plant_equations` holds the closed-form steady state of the
 thesis plant that claims, tests and the control identification compare with.
 
-The names below are imported from their modules on first use, so that importing one
-module of this package does not load the others."""
+The names below are imported from their modules on first use (:mod:`kaplantools.lazy`)."""
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from kaplantools.lazy import lazy_exports
 
 _EXPORTS: dict[str, str] = {
     "EXPERIMENTS": ".experiments",
@@ -28,10 +26,4 @@ _EXPORTS: dict[str, str] = {
     "steady_torque": ".plant_equations",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(_EXPORTS[name], __name__), name)
+__all__, __getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -7,12 +7,10 @@ On a cluster: :mod:`.dask_engine` (dask.distributed tasks, cases in killable :mo
 children for the time limit) → :mod:`.csv_stream` (rows written as they arrive, each case once).
 Inflow scenarios and plant indicators: :mod:`.inflow`; the example study: :mod:`.inflow_study`.
 
-The names below are imported from their modules on first use, so that importing one
-module of this package does not load the others."""
+The names below are imported from their modules on first use (:mod:`kaplantools.lazy`)."""
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from kaplantools.lazy import lazy_exports
 
 _EXPORTS: dict[str, str] = {
     "SweepSpec": ".spec",
@@ -49,10 +47,4 @@ _EXPORTS: dict[str, str] = {
     "seasonal_hydrograph": ".inflow",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(_EXPORTS[name], __name__), name)
+__all__, __getattr__ = lazy_exports(__name__, _EXPORTS)
