@@ -1051,6 +1051,11 @@ static fmi2Status cs_integrate(Instance *c, double t_end) {
         if (!forced && t1 >= t_stop - event_time_tol(t_stop)) {
             h_try = t_stop - t;
             t1 = t_stop; /* land exactly */
+            /* Landing here also reaches a crossing bracket (a crossing at a time event, located
+             * to within the event-time resolution of t_stop), or the gap is below that resolution:
+             * a rejected step would land here again with the same size and loop for ever, so this
+             * is the step past the located crossing, taken whatever its error estimate. */
+            if (t1 >= bracket || h_try <= event_time_tol(t_stop)) forced = 1;
         }
         int clipped = h_try < h;
         if (h_try < 1e-15 * fmax(1.0, fabs(t)) && !forced && t1 != t_stop)
