@@ -32,9 +32,11 @@ def test_project_fmu_passes_the_checker_in_co_simulation(fmucheck_path: Path, fm
     assert result.ok, "\n".join(result.error_lines()) or result.log[-2000:]
     assert result.trajectories is not None
     assert result.trajectories.time[-1] == pytest.approx(exp["StopTime"])
-    # The checker's run is the FMU's own Co-Simulation; it ends where fmpy's Model Exchange run ends.
-    me = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=["dam.h"])
-    assert result.trajectories["dam.h"][-1] == pytest.approx(me["dam.h"][-1], rel=1e-4)
+    # The checker's run is the FMU's own Co-Simulation; it ends where fmpy's Model Exchange run ends,
+    # compared at the first state (every example has one; not every example has a dam).
+    state = first_state(fmus.path(model))
+    me = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=[state])
+    assert result.trajectories[state][-1] == pytest.approx(me[state][-1], rel=1e-4)
 
 
 @pytest.mark.parametrize("model", EXAMPLES)
@@ -43,7 +45,16 @@ def test_project_fmu_passes_the_checker_in_model_exchange(fmucheck_path: Path, f
     step = min(euler_check_step(fmus.path(model), ME_STEPS), experiment_annotation(model)["StopTime"] / ME_STEPS)
     result = check_fmu(fmus.path(model), "me", ME_STEPS * step, step, checker=fmucheck_path)
     assert result.ok, "\n".join(result.error_lines()) or result.log[-2000:]
-    assert np.all(np.isfinite(result.trajectories["dam.h"]))
+    assert np.all(np.isfinite(result.trajectories[first_state(fmus.path(model))]))
+
+
+def first_state(fmu: Path) -> str:
+    """Name of the FMU's first continuous state (the variable its first derivative is the derivative of)."""
+    from fmpy import read_model_description
+
+    derivatives = read_model_description(str(fmu)).derivatives
+    assert derivatives, f"{fmu.name} has no continuous state"
+    return derivatives[0].variable.derivative.name
 
 
 def test_euler_step_limit_is_set_by_the_blade_servo(fmus: BuiltFmus) -> None:
