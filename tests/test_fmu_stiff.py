@@ -204,15 +204,18 @@ def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_
             fmu.setReal([v.valueReference for v in knowns], list(values))
             return np.array(fmu.getReal(unknown_vrs))
 
-        for j, known in enumerate(knowns):
+        def compare(point: np.ndarray, j: int) -> tuple[np.ndarray, dict[int, str]]:
+            """The product d unknowns / d knowns[j] at ``point``; the entries where central differences disagree."""
+            known = knowns[j]
+            evaluate(point)
             exact = np.array(fmu.getDirectionalDerivative(unknown_vrs, [known.valueReference], [1.0]))
-            step = 1e-5 * max(abs(x[j]), 1.0)
-            up, down = x.copy(), x.copy()
+            step = 1e-5 * max(abs(point[j]), 1.0)
+            up, down = point.copy(), point.copy()
             up[j] += step
             down[j] -= step
             f_up, f_down = evaluate(up), evaluate(down)
             central = (f_up - f_down) / (2 * step)
-            evaluate(x)
+            evaluate(point)
             # 1e-6 of the entry itself or of the column's largest entry, whichever is larger: the
             # product runs through the numerical solution of the model's linear blocks, so an entry
             # that is zero in exact arithmetic can come out at round-off size relative to the column
@@ -220,9 +223,42 @@ def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_
             # themselves resolve nothing below about eps |f| / step (times 100 for safety).
             floor = 1e-6 * np.max(np.abs(exact))
             resolution = 100 * np.finfo(float).eps * np.maximum(np.abs(f_up), np.abs(f_down)) / step
+            bad = {i: f"{model} d {unknown.name} / d {known.name}: {exact[i]!r} vs central {central[i]!r}"
+                   for i, unknown in enumerate(unknowns)
+                   if abs(exact[i] - central[i]) > max(1e-6 * abs(exact[i]), floor, resolution[i])}
+            return exact, bad
+
+        for j, known in enumerate(knowns):
+            exact, bad = compare(x, j)
+            if bad:
+                # The examples start (and their steps end) exactly at table nodes (DoubleRegulationStep:
+                # gate 0.6 and 0.7 are nodes of the cam and of the hill chart). There piecewise-linear
+                # interpolation has a kink: the product takes one interval's slope per table, the
+                # central quotient averages both sides, and the derivative itself is undefined. Such a
+                # column passes only if it is a kink (the one-sided quotients at the point differ
+                # by far more than the tolerance) and the product agrees with central differences on
+                # both adjoining intervals, 6e-5 (relative) either side: farther than the 1e-5
+                # difference step, short of any neighbouring node. Not everywhere: off the consistent
+                # start point the algebraic solves add noise that swamps tiny entries.
+                offset = 6e-5 * max(abs(x[j]), 1.0)
+                step = 1e-5 * max(abs(x[j]), 1.0)
+                up, down = x.copy(), x.copy()
+                up[j] += step
+                down[j] -= step
+                f0, f_up, f_down = evaluate(x), evaluate(up), evaluate(down)
+                evaluate(x)
+                right, left = (f_up - f0) / step, (f0 - f_down) / step
+                kink = np.abs(right - left) > 1e-3 * np.maximum(np.abs(right), np.abs(left))
+                assert all(kink[i] for i in bad), (
+                    f"not a kink (one-sided quotients agree): {[bad[i] for i in bad if not kink[i]]}")
+                for side in (offset, -offset):
+                    shifted = x.copy()
+                    shifted[j] += side
+                    off_bad = compare(shifted, j)[1]
+                    assert not off_bad, f"{known.name} {side:+g} off the point: {list(off_bad.values())}"
+                evaluate(x)
+                exact = np.array(fmu.getDirectionalDerivative(unknown_vrs, [known.valueReference], [1.0]))
             for i, unknown in enumerate(unknowns):
-                assert abs(exact[i] - central[i]) <= max(1e-6 * abs(exact[i]), floor, resolution[i]), (
-                    f"{model} d {unknown.name} / d {known.name}: {exact[i]!r} vs central {central[i]!r}")
                 # ModelStructure is consistent: a non-zero derivative is a declared dependency.
                 declared = deps[unknown.name]
                 if exact[i] != 0.0 and declared is not None:
