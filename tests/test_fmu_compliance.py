@@ -89,3 +89,21 @@ def test_a_checker_error_makes_the_result_fail(fmucheck_path: Path, fmus: BuiltF
                 zout.writestr(item, zin.read(item))
     result = check_fmu(broken, "cs", 1000, 100, checker=fmucheck_path)
     assert not result.ok and (result.errors > 0 or result.returncode != 0)
+
+
+def test_enumerations_are_integer_ordinals_and_the_fmu_validates(fmus: BuiltFmus) -> None:
+    # WaterHammer: ElasticPenstock.friction (KaplanHydro.Types.PipeFriction, Coefficient = 1) and
+    # ValveClosure law (KaplanHydro.Types.ValveClosure) are enumerations. rumoca's export has no
+    # literal names, so they are Integer ordinals (layout.py), which FMI 2.0 and fmpy accept.
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    from kaplantools.fmu.layout import ENUMERATION_NOTE
+
+    fmu = fmus.path("KaplanHydro.Examples.WaterHammer")
+    assert validate_fmu(str(fmu)) == []
+    by_name = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    for name in ("penstock.friction", "valve.law"):
+        assert by_name[name].type == "Integer" and by_name[name].declaredType is None
+        assert ENUMERATION_NOTE in by_name[name].description
+    assert by_name["penstock.friction"].start == "1"  # friction = PipeFriction.Coefficient, the first literal

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 
 from .blt import CausalModel
+from .dae import Variable
 from .discrete import frozen_parameters
 from .errors import UnsupportedModelError
 from .system import Node, node_name
@@ -76,8 +77,21 @@ class FmuLayout:
         return {v.name: v for v in self.variables}
 
 
-# Enumerations are exposed by ordinal; declaring the enumeration type itself is not needed for simulation.
+# Enumerations are exposed as Integer, by their ordinal (Modelica's Integer(e): 1 = first literal).
+# FMI 2.0 would need a TypeDefinitions/EnumerationType with the literal names for an Enumeration
+# variable, and rumoca 0.10.2's DAE export carries neither the enumeration's type name nor its
+# literals (only value type "enumeration" and the ordinal); an Enumeration without items is what
+# the FMI Compliance Checker rejects ("Could not get item name for enum variable"). The variable's
+# description says that the number is an ordinal.
 _FMI_TYPE = {"real": "Real", "integer": "Integer", "boolean": "Boolean", "enumeration": "Integer"}
+ENUMERATION_NOTE = "enumeration, as its ordinal: 1 = the type's first literal"
+
+
+def _description(var: Variable) -> str | None:
+    """The variable's description; for an enumeration, with the note that its Integer is an ordinal."""
+    if var.value_type != "enumeration":
+        return var.description
+    return f"{var.description} ({ENUMERATION_NOTE})" if var.description else ENUMERATION_NOTE
 
 
 def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = None) -> FmuLayout:
@@ -120,7 +134,7 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
     for name, _, var, order in system.input_symbols():
         start = evaluate(system.start[var.index]) if order == 0 else 0.0
         unit = var.unit if order == 0 else _derivative_unit(var.unit, order)
-        desc = var.description if order == 0 else f"time derivative of {var.name} (0: piecewise-constant input)"
+        desc = _description(var) if order == 0 else f"time derivative of {var.name} (0: piecewise-constant input)"
         variables.append(ScalarVariable(vr, name, _FMI_TYPE.get(var.value_type, "Real"), "input",
                                         "continuous" if var.value_type == "real" else "discrete", None,
                                         start, unit, desc))
@@ -133,10 +147,10 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
         # A variable assigned only in when-branches starts at its start value; the others are computed.
         if index in held:
             variables.append(ScalarVariable(vr, var.name, ftype, causality, "discrete", "exact",
-                                            evaluate(system.start[index]), var.unit, var.description))
+                                            evaluate(system.start[index]), var.unit, _description(var)))
         else:
             variables.append(ScalarVariable(vr, var.name, ftype, causality, "discrete", "calculated", None,
-                                            var.unit, var.description))
+                                            var.unit, _description(var)))
         vr += 1
     independent: list[int] = []
     frozen = frozen_parameters(system)  # fixed by sample() when the FMU was built
@@ -149,16 +163,16 @@ def make_layout(model: CausalModel, model_name: str, x0: list[float] | None = No
             # fixed=false: the initialisation determines it (initialization.py).
             independent.append(k)
             variables.append(ScalarVariable(vr, var.name, ftype, "calculatedParameter", "fixed", "calculated", None,
-                                            var.unit, var.description))
+                                            var.unit, _description(var)))
         elif info.independent:
             independent.append(k)
             if (var.evaluable and not var.is_tunable) or var.index in frozen:
                 # Already folded into the flattened equations: changing it could not act.
-                variables.append(ScalarVariable(vr, var.name, ftype, "local", "constant", "exact", info.default, var.unit, var.description))
+                variables.append(ScalarVariable(vr, var.name, ftype, "local", "constant", "exact", info.default, var.unit, _description(var)))
             else:
-                variables.append(ScalarVariable(vr, var.name, ftype, "parameter", "fixed", "exact", info.default, var.unit, var.description))
+                variables.append(ScalarVariable(vr, var.name, ftype, "parameter", "fixed", "exact", info.default, var.unit, _description(var)))
         else:
-            variables.append(ScalarVariable(vr, var.name, ftype, "calculatedParameter", "fixed", "calculated", None, var.unit, var.description))
+            variables.append(ScalarVariable(vr, var.name, ftype, "calculatedParameter", "fixed", "calculated", None, var.unit, _description(var)))
         vr += 1
     exposed = {variables[k].name for k in range(len(variables))}
     others = [n for n in reduced.unknowns if node_name(dae, n) not in exposed]
