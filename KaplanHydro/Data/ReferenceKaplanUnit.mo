@@ -1,5 +1,6 @@
 within KaplanHydro.Data;
 record ReferenceKaplanUnit "Rated data of a medium-head Kaplan unit: 30 MW at 20 m, 136.4 rpm, D = 4.7 m, H = 3 s, Tw = 1.5 s"
+  extends KaplanHydro.Icons.Record;
   parameter KaplanHydro.Units.Power P_r = 30e6 "Rated shaft power" annotation (Dialog(group="Rated point"));
   parameter KaplanHydro.Units.Height H_r = 20 "Rated net head" annotation (Dialog(group="Rated point"));
   parameter KaplanHydro.Units.Efficiency eta_r = 0.92 "Turbine efficiency at the rated point" annotation (Dialog(group="Rated point"));
