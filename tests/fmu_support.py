@@ -14,6 +14,39 @@ from kaplantools.paths import LIBRARY_DIR
 
 EXAMPLES = example_models(LIBRARY_DIR)
 
+# Per-example key variables, native twins and tolerances, shared by the FMU and the OpenModelica tests.
+COMPARED = ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in"]
+# The waterway examples have no turbine (or a second, elastic plant): their own key variables.
+COMPARED_BY_MODEL = {
+    "KaplanHydro.Examples.WaterHammer": ["dam.h", "penstock.p[20]", "penstock.Q", "valve.Q"],
+    # The mass oscillation (the penstock's pressure waves ride on it; test_waterway.py checks those).
+    "KaplanHydro.Examples.SurgeTankOscillation": ["surgeTank.h", "tunnel.Q", "valve.Q"],
+    "KaplanHydro.Examples.GateStepElastic": COMPARED + ["penstockElastic.Q", "penstockElastic.p[20]", "turbineElastic.w"],
+    # Examples without the thesis plant's dam and penstock compare their own states and outputs.
+    "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
+    "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
+}
+# Pressure waves have steep fronts where a solver's local error at rtol 1e-6 is a
+# visible share of the signal: both simulators run these examples at a tight tolerance.
+# The tunnel flow of the surge-tank example oscillates through zero, where a deviation
+# relative to the value itself is meaningless: it is measured against the signal's range.
+RANGE_MEASURED = {"KaplanHydro.Examples.SurgeTankOscillation"}
+RTOL_BY_MODEL = {
+    "KaplanHydro.Examples.WaterHammer": 1e-9,
+    "KaplanHydro.Examples.GateStepElastic": 1e-9,
+}
+# Top-level inputs cannot be driven in rumoca's native simulator; this example is
+# OpenLoopPlant with its set-points as inputs, so it is compared with OpenLoopPlant.
+# Likewise DamLevelControlIO, run at its input's start value (Q_in = 110.665683 m3/s, Q_op of
+# DamLevelControl to nine digits), is compared with DamLevelControl.
+NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant",
+               "KaplanHydro.Examples.DamLevelControlIO": "KaplanHydro.Examples.DamLevelControl"}
+
+
+def compared_variables(model: str) -> list[str]:
+    """The key variables of ``model``: the thesis plant's states and torque, or the example's own."""
+    return list(COMPARED_BY_MODEL.get(model, COMPARED))
+
 
 @dataclass(frozen=True)
 class BuiltFmus:

@@ -13,39 +13,14 @@ import rumoca
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from fmu_support import EXAMPLES, BuiltFmus, built_fmus, experiment_stop_time
+from fmu_support import (COMPARED, COMPARED_BY_MODEL, EXAMPLES, NATIVE_TWIN, RANGE_MEASURED, RTOL_BY_MODEL, BuiltFmus,
+                         built_fmus, experiment_stop_time)
 from kaplantools.fmu import omc
 from kaplantools.fmu.build import resolve_tool
 from kaplantools.library import example_models, qualified_name, short_name
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.paths import LIBRARY_PACKAGE, REPO_ROOT
 
-COMPARED = ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in"]
-# The waterway examples have no turbine (or a second, elastic plant): their own key variables.
-COMPARED_BY_MODEL = {
-    "KaplanHydro.Examples.WaterHammer": ["dam.h", "penstock.p[20]", "penstock.Q", "valve.Q"],
-    # The mass oscillation (the penstock's pressure waves ride on it; test_waterway.py checks those).
-    "KaplanHydro.Examples.SurgeTankOscillation": ["surgeTank.h", "tunnel.Q", "valve.Q"],
-    "KaplanHydro.Examples.GateStepElastic": COMPARED + ["penstockElastic.Q", "penstockElastic.p[20]", "turbineElastic.w"],
-    # Examples without the thesis plant's dam and penstock compare their own states and outputs.
-    "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
-    "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
-}
-# Pressure waves have steep fronts where a solver's local error at rtol 1e-6 is a
-# visible share of the signal: both simulators run these examples at a tight tolerance.
-# The tunnel flow of the surge-tank example oscillates through zero, where a deviation
-# relative to the value itself is meaningless: it is measured against the signal's range.
-RANGE_MEASURED = {"KaplanHydro.Examples.SurgeTankOscillation"}
-RTOL_BY_MODEL = {
-    "KaplanHydro.Examples.WaterHammer": 1e-9,
-    "KaplanHydro.Examples.GateStepElastic": 1e-9,
-}
-# Top-level inputs cannot be driven in rumoca's native simulator; this example is
-# OpenLoopPlant with its set-points as inputs, so it is compared with OpenLoopPlant.
-# Likewise DamLevelControlIO, run at its input's start value (Q_in = 110.665683 m3/s, Q_op of
-# DamLevelControl to nine digits), is compared with DamLevelControl.
-NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant",
-               "KaplanHydro.Examples.DamLevelControlIO": "KaplanHydro.Examples.DamLevelControl"}
 
 
 @pytest.fixture(scope="session")

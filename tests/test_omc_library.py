@@ -4,10 +4,12 @@ The classes come from kaplantools.library (package.order), so a new class is che
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
 
+from fmu_support import compared_variables
 from kaplantools.library import example_models
 from kaplantools.omc.checks import LibraryCheck, check_library, checked_classes, harness_source
 from kaplantools.omc.messages import parse_messages, problems
@@ -50,9 +52,18 @@ def test_components_with_an_outer_environment_are_checked_inside_a_harness(libra
 def test_instantiate_model_gives_the_flat_example(library_check: LibraryCheck, name: str) -> None:
     flat, messages = library_check.instantiations[name]
     assert problems(list(messages)) == []
-    assert flat.startswith(f"class {name}") and f"end {name};" in flat
-    # Every example is a plant with the inner environment and a dam level.
-    assert "environment.g" in flat and "dam.h" in flat
+    # omc's flat model: the functions the example calls (flattened in front of it), then the example's class.
+    definitions = re.findall(r"^(\w+) ([\w.]+)\b.*?^end \2;$", flat, re.MULTILINE | re.DOTALL)
+    assert definitions and definitions[-1] == ("class", name), [d for d in definitions]
+    assert flat.rstrip().endswith(f"end {name};")
+    assert all(kind == "function" and fn.startswith("KaplanHydro.Functions.") for kind, fn in definitions[:-1])
+    # The example's own key variables (those its FMU and omc runs are compared on) are declared in it,
+    # and with a dam (Dam.mo reads g through its outer environment) the inner environment's g.
+    body = flat[flat.index(f"class {name}"):]
+    for variable in compared_variables(name):
+        assert re.search(rf"^  (?:\w+ )*\w[\w.]*(\[[^]]*\])? {re.escape(variable.split('[')[0])}\b", body, re.MULTILINE), variable
+    if re.search(r"^  (?:\w+ )*Real dam\.h\b", body, re.MULTILINE):
+        assert re.search(r"^  (?:\w+ )*Real environment\.g\b", body, re.MULTILINE), "the dam's outer environment"
 
 
 def test_message_parser_keeps_the_unit_explanation_with_its_warning() -> None:

@@ -48,9 +48,19 @@ class CheckResult:
 
     @property
     def equations_and_variables(self) -> tuple[int, int] | None:
-        text = (self.harness_summary if self.needs_inner else self.summary) or ""
-        m = re.search(r"has (\d+) equation\(s\) and (\d+) variable\(s\)", text)
-        return (int(m.group(1)), int(m.group(2))) if m else None
+        """checkModel's count of the class itself.
+
+        Also for a class that needs the inner: omc's own check of it completes with a default inner and
+        counts the class's top-level inputs as known, as the balance rule of Modelica 3 (section 4.7) does;
+        inside the harness the instance's unconnected inputs are unknowns without equations (one missing
+        equation per input, e.g. 21 of 23 for HillChartKaplanTurbine's y_in and b_in). The harness's count
+        is the fallback when the own check did not get as far as counting.
+        """
+        for text in (self.summary, self.harness_summary if self.needs_inner else None):
+            m = re.search(r"has (\d+) equation\(s\) and (\d+) variable\(s\)", text or "")
+            if m:
+                return int(m.group(1)), int(m.group(2))
+        return None
 
 
 @dataclass(frozen=True)
