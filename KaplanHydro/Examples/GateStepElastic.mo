@@ -30,7 +30,8 @@ model GateStepElastic
   KaplanHydro.Components.Turbines.KaplanTurbine turbineElastic(
     r=turbine.r, A=turbine.A, Cf=turbine.Cf, theta_fixed=turbine.theta_fixed)
     annotation (Placement(transformation(extent={{20,-76},{40,-56}})));
-  KaplanHydro.Components.Mechanics.TurbineInertia inertiaElastic(J=inertia.J, Km=inertia.Km, w_start=w_op)
+  KaplanHydro.Components.Mechanics.TurbineInertia inertiaElastic(J=inertia.J, Km=inertia.Km, w_start=w_op,
+    fix_w_start=true)
     "Starts at the speed of the operating point: with the pressure end of the elastic pipe at the turbine, eq 3.24 no longer fixes the speed from a flow state"
     annotation (Placement(transformation(extent={{20,-100},{40,-80}})));
   KaplanHydro.Components.Mechanics.GeneratorLoad generatorElastic(J=generator.J)
