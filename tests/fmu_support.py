@@ -4,11 +4,13 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Iterable
 
 import numpy as np
 import pytest
 
 from kaplantools.fmu.build import build_fmu
+from kaplantools.omc.compare import KEY_VARIABLES
 from kaplantools.library import example_models, experiment_annotation, short_name
 from kaplantools.paths import LIBRARY_DIR
 
@@ -46,6 +48,16 @@ NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.Ope
 def compared_variables(model: str) -> list[str]:
     """The key variables of ``model``: the thesis plant's states and torque, or the example's own."""
     return list(COMPARED_BY_MODEL.get(model, COMPARED))
+
+
+def recorded_key_variables(model: str, recorded: Iterable[str]) -> list[str]:
+    """The example's own key variables, which must all be recorded, and the set-points of
+    kaplantools.omc.compare.KEY_VARIABLES (gate angle, blade angle) that happen to be recorded too."""
+    recorded = set(recorded)
+    own = compared_variables(model)
+    missing = [n for n in own if n not in recorded]
+    assert not missing, f"{model}: {missing} not recorded"
+    return own + [n for n in KEY_VARIABLES if n not in own and n in recorded]
 
 
 @dataclass(frozen=True)

@@ -9,11 +9,11 @@ import pytest
 from fmpy import read_model_description
 
 from omc_support import OmcFmus
-from fmu_support import EXAMPLES, BuiltFmus, built_fmus
+from fmu_support import EXAMPLES, BuiltFmus, built_fmus, recorded_key_variables
 from kaplantools.fmu.compliance import check_fmu, euler_check_step
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation, short_name
-from kaplantools.omc.compare import KEY_VARIABLES, comparison_grid, deviations, key_variables
+from kaplantools.omc.compare import comparison_grid, deviations
 
 TIGHT = 1e-9
 ME_STEPS = 1000
@@ -41,7 +41,7 @@ def test_omc_fmu_passes_the_checker_in_co_simulation(fmucheck_path: Path, omc_fm
     # With --fmiFlags=s:cvode the CS part integrates with CVODE at the experiment's tolerance (1e-6),
     # so it meets the project FMU within the tolerance-limited bound of tests/test_omc_simulate.py.
     cs = result.trajectories
-    names = key_variables(cs)
+    names = recorded_key_variables(model, cs.names)
     ref = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names, rtol=TIGHT)
     grid = comparison_grid([cs, ref], 0.0, exp["StopTime"], exp["Interval"])
     for name in names:
@@ -62,7 +62,7 @@ def test_omc_fmu_agrees_with_the_project_fmu_within_1e_4_of_the_range(omc_fmus: 
                                                                       model: str) -> None:
     exp = experiment_annotation(model)
     recorded = {v.name for v in read_model_description(str(fmus.path(model))).modelVariables}
-    names = [n for n in KEY_VARIABLES if n in recorded]
+    names = recorded_key_variables(model, recorded)
     ours = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names, rtol=TIGHT)
     theirs = simulate_fmu(omc_fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names,
                           rtol=TIGHT)

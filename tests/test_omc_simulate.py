@@ -15,18 +15,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fmu_support import EXAMPLES, BuiltFmus, built_fmus
+from fmu_support import EXAMPLES, NATIVE_TWIN, BuiltFmus, built_fmus, recorded_key_variables
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation
 from kaplantools.simulation.native import simulate_native
-from kaplantools.omc.compare import comparison_grid, deviations, key_variables
+from kaplantools.omc.compare import comparison_grid, deviations
 from kaplantools.omc.simulation import OmcSimulation, simulate_models
 from kaplantools.simulation.trajectories import Trajectories
 
 TIGHT = 1e-9
-# Top-level inputs cannot be driven in rumoca's native simulator; OpenLoopPlantIO is OpenLoopPlant
-# with its set-points as inputs at the same start values (OpenLoopPlantIO.mo).
-NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant"}
+# Top-level inputs cannot be driven in rumoca's native simulator: an example with inputs is compared with
+# its native twin (tests/fmu_support.py NATIVE_TWIN, shared with tests/test_fmu_build.py).
+
 
 
 @pytest.fixture(scope="session")
@@ -62,7 +62,7 @@ def test_example_simulates_in_omc_with_its_experiment(omc_runs, model: str) -> N
 @pytest.mark.parametrize("model", EXAMPLES)
 def test_omc_at_the_experiment_tolerance_agrees_with_native_and_fmu(omc_runs, fmus: BuiltFmus, model: str) -> None:
     omc = omc_runs[(model, None)].trajectories
-    names = key_variables(omc)
+    names = recorded_key_variables(model, omc.names)
     assert names, f"{model}: none of the key variables recorded"
     exp = experiment_annotation(model)
     bound = 1000 * exp.get("Tolerance", 1e-6)
@@ -77,7 +77,7 @@ def test_omc_at_the_experiment_tolerance_agrees_with_native_and_fmu(omc_runs, fm
 @pytest.mark.parametrize("model", EXAMPLES)
 def test_omc_agrees_with_native_and_fmu_within_1e_4_of_the_range(omc_runs, fmus: BuiltFmus, model: str) -> None:
     omc = omc_runs[(model, TIGHT)].trajectories
-    names = key_variables(omc)
+    names = recorded_key_variables(model, omc.names)
     exp = experiment_annotation(model)
     for label, ref in _references(model, fmus, names, TIGHT).items():
         grid = comparison_grid([omc, ref], 0.0, exp["StopTime"], exp["Interval"])
