@@ -10,24 +10,17 @@ import numpy as np
 import pytest
 
 from kaplantools.fmu.build import build_fmu
-from kaplantools.omc.compare import KEY_VARIABLES
+from kaplantools.omc.compare import (KEY_VARIABLES_BY_EXAMPLE, NATIVE_TWIN, PLANT_KEY_VARIABLES,
+                                     example_key_variables)
 from kaplantools.library import example_models, experiment_annotation, short_name
 from kaplantools.paths import LIBRARY_DIR
 
 EXAMPLES = example_models(LIBRARY_DIR)
 
-# Per-example key variables, native twins and tolerances, shared by the FMU and the OpenModelica tests.
-COMPARED = ["dam.h", "penstock.Q", "turbine.w", "turbine.M_in"]
-# The waterway examples have no turbine (or a second, elastic plant): their own key variables.
-COMPARED_BY_MODEL = {
-    "KaplanHydro.Examples.WaterHammer": ["dam.h", "penstock.p[20]", "penstock.Q", "valve.Q"],
-    # The mass oscillation (the penstock's pressure waves ride on it; test_waterway.py checks those).
-    "KaplanHydro.Examples.SurgeTankOscillation": ["surgeTank.h", "tunnel.Q", "valve.Q"],
-    "KaplanHydro.Examples.GateStepElastic": COMPARED + ["penstockElastic.Q", "penstockElastic.p[20]", "turbineElastic.w"],
-    # Examples without the thesis plant's dam and penstock compare their own states and outputs.
-    "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
-    "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
-}
+# Per-example key variables and native twins (kaplantools.omc.compare) and tolerances, shared by the FMU
+# and the OpenModelica tests.
+COMPARED = list(PLANT_KEY_VARIABLES)
+COMPARED_BY_MODEL = KEY_VARIABLES_BY_EXAMPLE
 # Pressure waves have steep fronts where a solver's local error at rtol 1e-6 is a
 # visible share of the signal: both simulators run these examples at a tight tolerance.
 # The tunnel flow of the surge-tank example oscillates through zero, where a deviation
@@ -37,12 +30,6 @@ RTOL_BY_MODEL = {
     "KaplanHydro.Examples.WaterHammer": 1e-9,
     "KaplanHydro.Examples.GateStepElastic": 1e-9,
 }
-# Top-level inputs cannot be driven in rumoca's native simulator; this example is
-# OpenLoopPlant with its set-points as inputs, so it is compared with OpenLoopPlant.
-# Likewise DamLevelControlIO, run at its input's start value (Q_in = 110.665683 m3/s, Q_op of
-# DamLevelControl to nine digits), is compared with DamLevelControl.
-NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant",
-               "KaplanHydro.Examples.DamLevelControlIO": "KaplanHydro.Examples.DamLevelControl"}
 
 
 def compared_variables(model: str) -> list[str]:
@@ -54,10 +41,9 @@ def recorded_key_variables(model: str, recorded: Iterable[str]) -> list[str]:
     """The example's own key variables, which must all be recorded, and the set-points of
     kaplantools.omc.compare.KEY_VARIABLES (gate angle, blade angle) that happen to be recorded too."""
     recorded = set(recorded)
-    own = compared_variables(model)
-    missing = [n for n in own if n not in recorded]
+    missing = [n for n in compared_variables(model) if n not in recorded]
     assert not missing, f"{model}: {missing} not recorded"
-    return own + [n for n in KEY_VARIABLES if n not in own and n in recorded]
+    return example_key_variables(model, recorded)
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,32 @@ from ..simulation.trajectories import Trajectories
 #: and the two set-points a controller or an input drives.
 KEY_VARIABLES: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.w", "turbine.M_in", "gate.delta", "turbine.theta")
 
+#: The thesis plant's states and its torque, compared for every example that has no entry below.
+PLANT_KEY_VARIABLES: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.w", "turbine.M_in")
+#: Per example, where it differs: the waterway examples have no turbine (or a second, elastic plant): their own key variables.
+KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
+    "KaplanHydro.Examples.WaterHammer": ["dam.h", "penstock.p[20]", "penstock.Q", "valve.Q"],
+    # The mass oscillation (the penstock's pressure waves ride on it; test_waterway.py checks those).
+    "KaplanHydro.Examples.SurgeTankOscillation": ["surgeTank.h", "tunnel.Q", "valve.Q"],
+    "KaplanHydro.Examples.GateStepElastic": [*PLANT_KEY_VARIABLES, "penstockElastic.Q", "penstockElastic.p[20]", "turbineElastic.w"],
+    # Examples without the thesis plant's dam and penstock compare their own states and outputs.
+    "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
+    "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
+}
+#: Top-level inputs cannot be driven in rumoca's native simulator: an example with inputs is compared with
+#: its twin without them. OpenLoopPlantIO is OpenLoopPlant with its set-points as inputs.
+#: Likewise DamLevelControlIO, run at its input's start value (Q_in = 110.665683 m3/s, Q_op of
+#: DamLevelControl to nine digits), is compared with DamLevelControl.
+NATIVE_TWIN: dict[str, str] = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant",
+                               "KaplanHydro.Examples.DamLevelControlIO": "KaplanHydro.Examples.DamLevelControl"}
+
+
+def example_key_variables(model: str, recorded: Iterable[str] | None = None) -> list[str]:
+    """The example's own key variables, then those of KEY_VARIABLES (set-points) among ``recorded``."""
+    own = list(KEY_VARIABLES_BY_EXAMPLE.get(model, PLANT_KEY_VARIABLES))
+    recorded = set(recorded) if recorded is not None else set()
+    return own + [n for n in KEY_VARIABLES if n not in own and n in recorded]
+
 
 def key_variables(*results: Trajectories, candidates: Sequence[str] = KEY_VARIABLES) -> list[str]:
     """The candidates every result recorded."""

@@ -15,13 +15,11 @@ from ..fmu.omc import build_with_omc
 from ..fmu.simulate import simulate_fmu
 from ..library import example_models, experiment_annotation
 from ..simulation.native import simulate_native
-from .compare import KEY_VARIABLES, comparison_grid, deviations, key_variables
+from .compare import NATIVE_TWIN, comparison_grid, deviations, example_key_variables
 from .simulation import simulate_models
 
 TIGHT = 1e-9
 ME_STEPS = 1000
-#: Top-level inputs cannot be driven in rumoca's native simulator; OpenLoopPlantIO is OpenLoopPlant with inputs.
-NATIVE_TWIN = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant"}
 
 
 def crosscheck(models: Sequence[str] | None = None, omc: Path | None = None,
@@ -50,14 +48,14 @@ def crosscheck(models: Sequence[str] | None = None, omc: Path | None = None,
                                    "project_fmu_build_s": project_build}
             for label, tol in (("experiment", None), ("tight", TIGHT)):
                 omc_run = runs[(model, tol)].trajectories
-                names = key_variables(omc_run)
+                names = example_key_variables(model, omc_run.names)
                 native = simulate_native(NATIVE_TWIN.get(model, model), stop, interval, outputs=names, rtol=tol)
                 fmu = simulate_fmu(ours, stop, output_interval=interval, outputs=names,
                                    rtol=tol or exp.get("Tolerance", 1e-6))
                 for ref_label, ref in (("native", native), ("project_fmu", fmu)):
                     grid = comparison_grid([omc_run, ref], 0.0, stop, interval)
                     row[f"omc_vs_{ref_label}_{label}"] = deviations(ref, omc_run, names, grid)
-            names = key_variables(runs[(model, None)].trajectories)
+            names = example_key_variables(model, runs[(model, None)].trajectories.names)
             a = simulate_fmu(ours, stop, output_interval=interval, outputs=names, rtol=TIGHT)
             b = simulate_fmu(omc_fmus[model], stop, output_interval=interval, outputs=names, rtol=TIGHT)
             row["omc_fmu_vs_project_fmu_me_tight"] = deviations(a, b, names, comparison_grid([a, b], 0.0, stop, interval))
