@@ -38,10 +38,12 @@ NATIVE_TWIN: dict[str, str] = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHy
 
 
 def example_key_variables(model: str, recorded: Iterable[str] | None = None) -> list[str]:
-    """The example's own key variables, then those of KEY_VARIABLES (set-points) among ``recorded``."""
+    """The example's own key variables, then the set-points of KEY_VARIABLES (gate and blade angle) among
+    ``recorded``. Not the plant's other states: an example with its own list leaves them out on purpose
+    (KaplanEfficiencyCurve's 1e9 m2 head pond holds dam.h constant to within solver noise)."""
     own = list(KEY_VARIABLES_BY_EXAMPLE.get(model, PLANT_KEY_VARIABLES))
     recorded = set(recorded) if recorded is not None else set()
-    return own + [n for n in KEY_VARIABLES if n not in own and n in recorded]
+    return own + [n for n in KEY_VARIABLES if n not in own and n not in PLANT_KEY_VARIABLES and n in recorded]
 
 
 def key_variables(*results: Trajectories, candidates: Sequence[str] = KEY_VARIABLES) -> list[str]:
