@@ -4,15 +4,46 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Iterable
 
 import numpy as np
 import pytest
 
 from kaplantools.fmu.build import build_fmu
+from kaplantools.omc.compare import (KEY_VARIABLES_BY_EXAMPLE, NATIVE_TWIN, PLANT_KEY_VARIABLES,
+                                     example_key_variables)
 from kaplantools.library import example_models, experiment_annotation, short_name
 from kaplantools.paths import LIBRARY_DIR
 
 EXAMPLES = example_models(LIBRARY_DIR)
+
+# Per-example key variables and native twins (kaplantools.omc.compare) and tolerances, shared by the FMU
+# and the OpenModelica tests.
+COMPARED = list(PLANT_KEY_VARIABLES)
+COMPARED_BY_MODEL = KEY_VARIABLES_BY_EXAMPLE
+# Pressure waves have steep fronts where a solver's local error at rtol 1e-6 is a
+# visible share of the signal: both simulators run these examples at a tight tolerance.
+# The tunnel flow of the surge-tank example oscillates through zero, where a deviation
+# relative to the value itself is meaningless: it is measured against the signal's range.
+RANGE_MEASURED = {"KaplanHydro.Examples.SurgeTankOscillation"}
+RTOL_BY_MODEL = {
+    "KaplanHydro.Examples.WaterHammer": 1e-9,
+    "KaplanHydro.Examples.GateStepElastic": 1e-9,
+}
+
+
+def compared_variables(model: str) -> list[str]:
+    """The key variables of ``model``: the thesis plant's states and torque, or the example's own."""
+    return list(COMPARED_BY_MODEL.get(model, COMPARED))
+
+
+def recorded_key_variables(model: str, recorded: Iterable[str]) -> list[str]:
+    """The example's own key variables, which must all be recorded, and the set-points of
+    kaplantools.omc.compare.KEY_VARIABLES (gate angle, blade angle) that happen to be recorded too."""
+    recorded = set(recorded)
+    missing = [n for n in compared_variables(model) if n not in recorded]
+    assert not missing, f"{model}: {missing} not recorded"
+    return example_key_variables(model, recorded)
 
 
 @dataclass(frozen=True)
