@@ -1,6 +1,6 @@
 within KaplanHydro.Components.Waterway;
 model Valve "Valve with a closure law: Q = tau*Q_nominal*sqrt(dp/dp_nominal), regularised at dp = 0"
-  extends KaplanHydro.Interfaces.PartialTwoPort(dp(start=dp_nominal));
+  extends KaplanHydro.Interfaces.PartialTwoPort;
   import KaplanHydro.Types.ValveClosure;
 
   parameter KaplanHydro.Units.VolumeFlowRate Q_nominal = 40 "Flow at full opening and the nominal pressure drop"
@@ -103,10 +103,5 @@ reverse drop), infinitely differentiable, linear for |&Delta;p| &lt;&lt; &Delta;
 (&Delta;p<sub>s</sub>/&Delta;p)<sup>2</sup>/4 of the square-root law above it (2.5e-7 relative at &Delta;p =
 &Delta;p<sub>nominal</sub> with the default 1e-3).</p>
 <p><code>V_passed</code> integrates the flow through the valve, for mass balances.</p>
-<h4>Start value</h4>
-<p>Where the valve's flow law is solved for &Delta;p (a nonlinear equation system, e.g. with a reservoir
-and a pipe upstream), the solver starts from &Delta;p = &Delta;p<sub>nominal</sub>: the open valve at its
-nominal flow, the regime the examples start in. The default zero would start on the linear
-regularisation stretch, far from the operating point.</p>
 </html>"));
 end Valve;
