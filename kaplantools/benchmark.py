@@ -203,17 +203,23 @@ def bench_sweep(fmu_dir: Path, n_cases: int, workers: Sequence[int], repeats: in
     cases = random_cases(n_cases, SWEEP_RANGES, seed=1)
     result: dict[str, Any] = {"cases": n_cases, "stop_time": stop_time, "output_interval": interval}
     for count in workers:
-        outcome: dict[str, int] = {}
-
-        def sweep() -> None:
-            rows = run_cases(factory, cases, outputs, stop_time, workers=count)
-            outcome["failed"] = sum(not r.ok for r in rows)
-
-        timing = median_time(sweep, repeats)
-        timing["runs_per_s"] = n_cases / timing["median_s"]
-        timing["failed_rows"] = outcome["failed"]
-        result[f"workers_{count}"] = timing
+        result[f"workers_{count}"] = time_sweep(factory, cases, outputs, stop_time, count, repeats)
     return result
+
+
+def time_sweep(factory: FmuRunnerFactory, cases: Sequence[Mapping[str, float]], outputs: Sequence[str],
+               stop_time: float, workers: int, repeats: int) -> dict[str, Any]:
+    """:func:`median_time` of a whole sweep on ``workers``, with its runs/s and failed rows (of the last repeat)."""
+    outcome: dict[str, int] = {}
+
+    def sweep() -> None:
+        rows = run_cases(factory, cases, outputs, stop_time, workers=workers)
+        outcome["failed"] = sum(not r.ok for r in rows)
+
+    timing = median_time(sweep, repeats)
+    timing["runs_per_s"] = len(cases) / timing["median_s"]
+    timing["failed_rows"] = outcome["failed"]
+    return timing
 
 
 def bench_pool_startup(fmu_dir: Path, workers: int, repeats: int) -> dict[str, Any]:

@@ -8,29 +8,18 @@ that figure is given next to it.
 """
 from __future__ import annotations
 
-import statistics
 import tempfile
 import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from kaplantools.benchmark import time_sweep
 from kaplantools.sweep.compiled import COUNTERS, CompiledRunner
-from kaplantools.sweep.engine import run_cases
 from kaplantools.sweep.runners import FmuRunnerFactory
 from kaplantools.sweep.spec import random_cases
 
 OUTPUTS: tuple[str, ...] = ("dam.h", "penstock.Q", "turbine.M_in")
-
-
-def _timed(fn, repeats: int) -> dict[str, Any]:  # noqa: ANN001
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        samples.append(time.perf_counter() - start)
-    return {"median_s": statistics.median(samples), "min_s": min(samples), "max_s": max(samples),
-            "repeats": repeats}
 
 
 def floor(fmu: Path, cases: Sequence[dict[str, float]], stop_time: float, interval: float,
@@ -74,16 +63,7 @@ def bench_loops(fmu: Path, n_cases: int, workers: Sequence[int], repeats: int, r
     for driver in drivers:
         factory = FmuRunnerFactory(fmu, stop_time, interval, OUTPUTS, None, driver)
         for count in workers:
-            outcome: dict[str, int] = {}
-
-            def sweep() -> None:
-                rows = run_cases(factory, cases, OUTPUTS, stop_time, workers=count)
-                outcome["failed"] = sum(not r.ok for r in rows)
-
-            timing = _timed(sweep, repeats)
-            timing["runs_per_s"] = n_cases / timing["median_s"]
-            timing["failed_rows"] = outcome["failed"]
-            result[f"{driver}_workers_{count}"] = timing
+            result[f"{driver}_workers_{count}"] = time_sweep(factory, cases, OUTPUTS, stop_time, count, repeats)
     if "lean" in drivers and "compiled" in drivers:
         result["speedup"] = {f"workers_{count}": result[f"lean_workers_{count}"]["median_s"]
                              / result[f"compiled_workers_{count}"]["median_s"] for count in workers}
