@@ -52,12 +52,37 @@ def _with_known_open(models: list[str]) -> list:
             if m in OMC_CS_KNOWN_OPEN else m for m in models]
 
 
-@pytest.mark.parametrize("model", _with_known_open(EXAMPLES))
-def test_omc_fmu_passes_the_checker_in_co_simulation(fmucheck_path: Path, omc_fmus: OmcFmus, fmus: BuiltFmus,
-                                                     model: str) -> None:
-    exp = experiment_annotation(model)
-    result = check_fmu(omc_fmus.path(model), "cs", exp["StopTime"], exp["Interval"], checker=fmucheck_path)
+class _CsChecks:
+    """fmuCheck's Co-Simulation run of an omc-built FMU at the experiment's interval, once per example."""
+
+    def __init__(self, checker: Path, omc_fmus: OmcFmus) -> None:
+        self._checker, self._fmus, self._runs = checker, omc_fmus, {}
+
+    def __getitem__(self, model: str):
+        if model not in self._runs:
+            exp = experiment_annotation(model)
+            self._runs[model] = check_fmu(self._fmus.path(model), "cs", exp["StopTime"], exp["Interval"],
+                                          checker=self._checker)
+        return self._runs[model]
+
+
+@pytest.fixture(scope="module")
+def omc_cs_checks(fmucheck_path: Path, omc_fmus: OmcFmus) -> _CsChecks:
+    return _CsChecks(fmucheck_path, omc_fmus)
+
+
+@pytest.mark.parametrize("model", EXAMPLES)
+def test_omc_fmu_passes_the_checker_in_co_simulation(omc_cs_checks: _CsChecks, model: str) -> None:
+    result = omc_cs_checks[model]
     assert result.ok, "\n".join(result.error_lines()) or result.log[-2000:]
+
+
+@pytest.mark.parametrize("model", _with_known_open(EXAMPLES))
+def test_omc_co_simulation_meets_the_project_fmu_within_the_tolerance_bound(omc_cs_checks: _CsChecks, fmus: BuiltFmus,
+                                                                            model: str) -> None:
+    exp = experiment_annotation(model)
+    result = omc_cs_checks[model]
+    assert result.ok
     # With --fmiFlags=s:cvode the CS part integrates with CVODE at the experiment's tolerance (1e-6),
     # so it meets the project FMU within the tolerance-limited bound of tests/test_omc_simulate.py.
     cs = result.trajectories
