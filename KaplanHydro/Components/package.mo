@@ -1,5 +1,5 @@
 within KaplanHydro;
-package Components "Plant components grouped by job: Waterway, Turbines, Mechanics"
+package Components "Plant components grouped by job: Waterway, Turbines, Mechanics, Electrical"
   extends KaplanHydro.Icons.Package;
 
   annotation (Documentation(info="<html>
@@ -9,7 +9,10 @@ package Components "Plant components grouped by job: Waterway, Turbines, Mechani
 <li><a href=\"modelica://KaplanHydro.Components.Waterway\">Waterway</a>: WaterSource, Dam,
 Penstock, ElasticPenstock, SurgeTank, Valve, Tailwater.</li>
 <li><a href=\"modelica://KaplanHydro.Components.Turbines\">Turbines</a>: WicketGate, KaplanTurbine.</li>
-<li><a href=\"modelica://KaplanHydro.Components.Mechanics\">Mechanics</a>: TurbineInertia, GeneratorLoad.</li>
+<li><a href=\"modelica://KaplanHydro.Components.Mechanics\">Mechanics</a>: TurbineInertia, GeneratorLoad,
+GridGenerator, ShaftPower.</li>
+<li><a href=\"modelica://KaplanHydro.Components.Electrical\">Electrical</a>: SynchronousGenerator, IslandLoad,
+InfiniteBus, Breaker.</li>
 </ul>
 <p>Default parameters are those of thesis tables 3.1&ndash;3.2 and section 3.2.3.</p>
 <h4>Moved classes</h4>
