@@ -19,9 +19,9 @@ model InfiniteBus "Infinite bus seen by a classical machine: P = E*V/X*sin(delta
     annotation (Dialog(group="Disturbance"));
   parameter KaplanHydro.Units.Time t_step = 1e9 "Time of the bus-angle step (default: never)"
     annotation (Dialog(group="Disturbance"));
-  final parameter KaplanHydro.Units.Angle delta_start = asin(min(max(P_start*X/(E*V), -1), 1))
+  final parameter KaplanHydro.Units.Angle delta_start = asin(min(max(P_start*X_pos/EV_pos, -1), 1))
     "Start angle of the internal voltage against the bus";
-  final parameter Real K_s(unit="1") = E*V/X*cos(delta_start)
+  final parameter Real K_s(unit="1") = E*V/X_pos*cos(delta_start)
     "Synchronising power coefficient at the start [pu of P_base per rad]";
 
   KaplanHydro.Interfaces.ElectricalPort port "Terminals of the machine (power into the bus)"
@@ -33,6 +33,14 @@ model InfiniteBus "Infinite bus seen by a classical machine: P = E*V/X*sin(delta
   KaplanHydro.Units.Power P "Power taken from the machine, port.P";
   KaplanHydro.Units.PerUnit P_pu "P in per unit of P_base";
   KaplanHydro.Units.Frequency f "Frequency of the machine at the port";
+
+protected
+  // A positive reactance and voltage product, so that X <= 0, E <= 0 or V <= 0 are reported by their asserts,
+  // not by a division by zero.
+  parameter KaplanHydro.Units.PerUnit X_pos = max(X, 1e-9) "Reactance used in the equations"
+    annotation (Dialog(tab="Advanced"));
+  parameter Real EV_pos(unit="1") = max(E*V, 1e-9) "Product of the voltages used in the start angle"
+    annotation (Dialog(tab="Advanced"));
 
 equation
   assert(P_base > 0, "InfiniteBus: power base P_base = " + String(P_base) + " W must be positive");
@@ -48,7 +56,7 @@ equation
   der(delta) = 2*3.141592653589793*(f - f_n);
   delta_bus = if time < t_step then 0 else delta_step;
   // Classical model with the damping term K_D*dw (Kundur section 12.3).
-  P_pu = E*V/X*sin(delta - delta_bus) + D*(f - f_n)/f_n;
+  P_pu = E*V/X_pos*sin(delta - delta_bus) + D*(f - f_n)/f_n;
   P = P_base*P_pu;
   port.P = P;
 

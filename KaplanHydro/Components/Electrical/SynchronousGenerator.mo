@@ -27,7 +27,8 @@ model SynchronousGenerator "Synchronous generator as rotor inertia with the elec
   parameter Boolean fix_phi_start = true
     "Start at phi_start; set false when another rigidly coupled rotor already fixes the angle"
     annotation (Evaluate=true, Dialog(tab="Initialization"), choices(checkBox=true));
-  final parameter KaplanHydro.Units.AngularVelocity w_r = 2*3.141592653589793*f_r/max(p, 1)
+  // max() keeps the bases finite for f_r <= 0 or p < 1, so that their asserts report them, not a division by zero.
+  final parameter KaplanHydro.Units.AngularVelocity w_r = 2*3.141592653589793*max(f_r, 1e-6)/max(p, 1)
     "Rated (synchronous) mechanical speed 2*pi*f_r/p, the speed base";
 
   KaplanHydro.Interfaces.Flange_a flange_a "Shaft, towards the turbine"
@@ -46,6 +47,11 @@ model SynchronousGenerator "Synchronous generator as rotor inertia with the elec
   KaplanHydro.Units.Power P_friction "Friction loss Km*w^2";
   Real E_kin(unit="J") "Kinetic energy of the rotor J*w^2/2";
 
+protected
+  // A positive inertia in the equations, so that H <= 0 or J <= 0 is reported by its assert, not by a failed solve.
+  parameter KaplanHydro.Units.Inertia J_pos = max(J, 1e-6) "Moment of inertia used in the equations"
+    annotation (Dialog(tab="Advanced"));
+
 equation
   assert(P_r > 0, "SynchronousGenerator: rated power P_r = " + String(P_r) + " W must be positive");
   assert(f_r > 0, "SynchronousGenerator: rated frequency f_r = " + String(f_r) + " Hz must be positive");
@@ -59,7 +65,7 @@ equation
   w = der(phi);
   // Swing equation in SI (Kundur section 3.9, before normalisation): turbine torque minus electrical
   // torque minus friction accelerates the rotor.
-  J*der(w) = flange_a.tau - tau_el - Km*w;
+  J_pos*der(w) = flange_a.tau - tau_el - Km*w;
   tau_el = P_el/max(w, w_small);
   port.P = -P_el;
   f = p*w/(2*3.141592653589793);
@@ -67,7 +73,7 @@ equation
   dw = (w - w_r)/w_r;
   P_mech = flange_a.tau*w;
   P_friction = Km*w^2;
-  E_kin = 0.5*J*w^2;
+  E_kin = 0.5*J_pos*w^2;
 
   annotation (
     defaultComponentName="generator",
