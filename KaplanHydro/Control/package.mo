@@ -11,6 +11,7 @@ anti-windup scheme (<a href=\"modelica://KaplanHydro.Types.AntiWindup\">Types.An
 <li><a href=\"modelica://KaplanHydro.Control.Constant\">Constant</a>,
 <a href=\"modelica://KaplanHydro.Control.Step\">Step</a> and
 <a href=\"modelica://KaplanHydro.Control.Ramp\">Ramp</a>: setpoint and test-signal sources.</li>
+<li><a href=\"modelica://KaplanHydro.Control.Governors\">Governors</a>: speed governors of hydro units in per unit.</li>
 </ul>
 <p>All blocks are written without <code>when</code> clauses, <code>reinit</code> or
 initial equations, with plain <code>if</code>/<code>min</code>/<code>max</code> expressions only, so

@@ -1,0 +1,135 @@
+within KaplanHydro.Control.Governors;
+block DroopPIDGovernor "PID speed governor with permanent droop and rate- and position-limited gate servo"
+  parameter KaplanHydro.Units.PerUnit Rp = 0.04 "Permanent droop (speed change per gate change; 0: isochronous)"
+    annotation (Dialog(group="Permanent droop and regulator"));
+  parameter Real Kp = 1.163 "Proportional gain [pu gate per pu speed]"
+    annotation (Dialog(group="Permanent droop and regulator"));
+  parameter Real Ki = 0.105 "Integral gain [pu gate per pu speed and second]"
+    annotation (Dialog(group="Permanent droop and regulator"));
+  parameter Real Kd = 0 "Derivative gain [pu gate per pu speed per second]"
+    annotation (Dialog(group="Permanent droop and regulator"));
+  parameter KaplanHydro.Units.Time Td = 0.01 "Time constant of the derivative's low-pass filter"
+    annotation (Dialog(group="Permanent droop and regulator"));
+  parameter KaplanHydro.Units.Time Ta = 0.3 "Time constant of the gate servo's position loop"
+    annotation (Dialog(group="Gate servo"));
+  parameter KaplanHydro.Units.PerUnit g_min = 0 "Lowest gate opening"
+    annotation (Dialog(group="Gate servo"));
+  parameter KaplanHydro.Units.PerUnit g_max = 1 "Highest gate opening"
+    annotation (Dialog(group="Gate servo"));
+  parameter Real rate_open = 0.1 "Largest opening rate [pu/s], positive"
+    annotation (Dialog(group="Gate servo"));
+  parameter Real rate_close = 0.1 "Largest closing rate [pu/s], positive"
+    annotation (Dialog(group="Gate servo"));
+  parameter KaplanHydro.Units.Time Tt = if Kp > 0 and Ki > 0 then Kp/Ki else 1
+    "Tracking time constant of the back-calculation anti-windup (default Kp/Ki)"
+    annotation (Dialog(tab="Advanced"));
+  parameter KaplanHydro.Units.PerUnit g_start = 0.5
+    "Gate opening at the start, also the gate reference of the droop (speed deviation 0 at this gate)"
+    annotation (Dialog(tab="Initialization"));
+
+  KaplanHydro.Interfaces.RealInput dw "Speed deviation (w - w_r)/w_r [pu]"
+    annotation (Placement(transformation(extent={{-140,-20},{-100,20}})));
+  KaplanHydro.Interfaces.RealOutput gate "Gate opening [pu], within [g_min, g_max]"
+    annotation (Placement(transformation(extent={{100,-10},{120,10}})));
+
+  Real e "Control error -dw - Rp*(gate - g_start) [pu]";
+  Real I(start=g_start, fixed=true) "Integral part of the regulator output [pu]";
+  Real x_d(start=0, fixed=true) "Low-pass filtered error for the derivative part [pu]";
+  Real D "Derivative part Kd*s/(1 + s*Td) applied to e [pu]";
+  Real v "Unlimited regulator output Kp*e + I + D [pu]";
+  Real c "Gate setpoint: regulator output limited to [g_min, g_max] [pu]";
+  Real g(start=g_start, fixed=true) "Gate servo position [pu]";
+  Real vg "Gate speed [pu/s]";
+
+protected
+  final parameter KaplanHydro.Units.Time Ta_used = if Ta > 0 then Ta else 1
+    "Ta where it is valid (keeps the equations finite until the assert on Ta reports)";
+  final parameter KaplanHydro.Units.Time Td_used = if Td > 0 then Td else 1
+    "Td where it is valid (keeps the equations finite until the assert on Td reports)";
+
+equation
+  assert(Rp >= 0, "DroopPIDGovernor: permanent droop Rp = " + String(Rp) + " must not be negative (0 is isochronous)");
+  assert(Kp >= 0 and Ki >= 0 and Kd >= 0, "DroopPIDGovernor: gains Kp = " + String(Kp) + ", Ki = " + String(Ki)
+    + ", Kd = " + String(Kd) + " must not be negative");
+  assert(Td > 0, "DroopPIDGovernor: derivative filter time constant Td = " + String(Td) + " s must be positive");
+  assert(Ta > 0, "DroopPIDGovernor: servo time constant Ta = " + String(Ta) + " s must be positive");
+  assert(Tt > 0, "DroopPIDGovernor: tracking time constant Tt = " + String(Tt) + " s must be positive");
+  assert(rate_open > 0, "DroopPIDGovernor: opening rate rate_open = " + String(rate_open) + " pu/s must be positive");
+  assert(rate_close > 0, "DroopPIDGovernor: closing rate rate_close = " + String(rate_close) + " pu/s must be positive");
+  assert(g_max > g_min, "DroopPIDGovernor: gate limits g_min = " + String(g_min) + " and g_max = " + String(g_max)
+    + " must satisfy g_min < g_max");
+  assert(g_start >= g_min and g_start <= g_max, "DroopPIDGovernor: start gate g_start = " + String(g_start)
+    + " lies outside [g_min, g_max] = [" + String(g_min) + ", " + String(g_max) + "]");
+
+  // Speed error with the permanent droop fed back from the gate position.
+  e = -dw - Rp*(g - g_start);
+  // PID regulator; the derivative is Kd*s/(1 + s*Td) written with the filter state x_d = e/(1 + s*Td).
+  Td_used*der(x_d) = e - x_d;
+  D = Kd*(e - x_d)/Td_used;
+  v = Kp*e + I + D;
+  c = min(max(v, g_min), g_max);
+  // Back-calculation anti-windup: (c - v) is zero inside the limits.
+  der(I) = Ki*e + (c - v)/Tt;
+  // Gate servo: first-order position loop with rate limits; it follows a limited setpoint and so stays within the limits.
+  vg = min(max((c - g)/Ta_used, -rate_close), rate_open);
+  der(g) = vg;
+  gate = g;
+
+  annotation (
+    defaultComponentName="governor",
+    Icon(coordinateSystem(preserveAspectRatio=true, extent={{-100,-100},{100,100}}),
+      graphics={
+        Rectangle(extent={{-100,-100},{100,100}}, lineColor={0,0,127}, fillColor={255,255,255},
+          fillPattern=FillPattern.Solid),
+        Text(extent={{-90,70},{90,20}}, textString="PID", textColor={0,0,127}),
+        Text(extent={{-90,0},{90,-40}}, textString="Rp=%Rp", textColor={0,0,0}),
+        Line(points={{-60,-70},{-20,-70},{20,-50},{60,-50}}, color={0,0,127}),
+        Text(extent={{-150,150},{150,110}}, textString="%name", textColor={0,0,255})}),
+    Documentation(info="<html>
+<p>Speed governor of a hydro unit in per unit: a PID regulator with permanent droop fed back from the gate
+position and a gate servomotor with rate and position limits. The structure is that of the governor part of
+the MATLAB/Simscape &quot;Hydraulic Turbine and Governor&quot; block (with the droop taken from the gate
+position), which follows the IEEE Working Group report &quot;Hydraulic turbine and turbine control models for
+system dynamic studies&quot; (IEEE Trans. Power Systems 7(1), 1992); see also Kundur, Power System Stability and
+Control, section 9.2. The turbine is not part of this block: connect <code>gate</code> to a turbine model, e.g.
+<a href=\"modelica://KaplanHydro.Components.Turbines.IEEEHydroTurbine\">IEEEHydroTurbine</a>.</p>
+<h4>Equations</h4>
+<ul>
+<li>error e = &minus;&Delta;&omega; &minus; R<sub>p</sub>&middot;(g &minus; g_start): the speed reference is the rated speed
+and the gate reference is the start gate g_start;</li>
+<li>regulator v = K<sub>p</sub>&middot;e + I + D, with dI/dt = K<sub>i</sub>&middot;e + (c &minus; v)/T<sub>t</sub> and
+D = K<sub>d</sub>&middot;s/(1 + s&middot;T<sub>d</sub>)&middot;e;</li>
+<li>gate setpoint c = min(max(v, g_min), g_max);</li>
+<li>gate servo dg/dt = min(max((c &minus; g)/T<sub>a</sub>, &minus;rate_close), rate_open).</li>
+</ul>
+<p>In steady state the integrator forces e = 0, so the gate settles at g = g_start &minus; &Delta;&omega;/R<sub>p</sub>
+(a permanent droop R<sub>p</sub> = 0.04 opens the gate fully for a speed drop of 4 %). R<sub>p</sub> = 0 gives
+isochronous control (&Delta;&omega; &rarr; 0 in steady state).</p>
+<h4>Limits and anti-windup</h4>
+<ul>
+<li><b>Position</b>: the regulator output is limited to [g_min, g_max] before it enters the servo. A first-order
+lag that starts inside the limits and follows a setpoint inside the limits never leaves them, so the gate stays in
+[g_min, g_max] without any event or clipping of a state.</li>
+<li><b>Rate</b>: the servo's speed is limited to rate_open (opening) and rate_close (closing), both positive numbers
+in pu/s (full stroke in 1/rate seconds).</li>
+<li><b>Anti-windup</b>: back-calculation on the position limit, dI/dt = K<sub>i</sub>&middot;e + (c &minus; v)/T<sub>t</sub>. Inside
+the limits c = v and the integrator is the plain one. On a limit with a constant error the integral part settles where
+K<sub>i</sub>&middot;e = (v &minus; c)/T<sub>t</sub>, i.e. I = c + e&middot;(K<sub>i</sub>T<sub>t</sub> &minus; K<sub>p</sub>) &minus; D; with the default
+T<sub>t</sub> = K<sub>p</sub>/K<sub>i</sub> the integral part stays at the limit, so the setpoint leaves the limit as soon as the error
+reverses. The scheme is continuous in time (no switching, no events). While only the <i>rate</i> limit is active the
+integrator is not held: the droop feedback from the actual gate position is then what limits its travel, as in the
+IEEE 1992 structure.</li>
+</ul>
+<h4>Start</h4>
+<p>The block starts at rest with &Delta;&omega; = 0: I = g = g_start, derivative filter 0, so c = v = g = g_start.</p>
+<h4>Differences from the MATLAB block and defaults</h4>
+<ul>
+<li>The MATLAB block's second-order servo (gain K<sub>a</sub> of the position loop, time constant T<sub>a</sub> of the
+velocity lag) is reduced here to its dominant first-order position loop with time constant T<sub>a</sub> &asymp; 1/K<sub>a</sub>
+(default 0.3 s for K<sub>a</sub> = 10/3), the rate limits acting on the gate speed as there.</li>
+<li>The defaults K<sub>p</sub> = 1.163, K<sub>i</sub> = 0.105, K<sub>d</sub> = 0 and T<sub>d</sub> = 0.01 s are the MATLAB block's
+published defaults; the permanent droop default is 4 %.</li>
+<li>The speed and gate references are fixed (rated speed, g_start); a reference change is a change of g_start.</li>
+</ul>
+</html>"));
+end DroopPIDGovernor;

@@ -1,0 +1,20 @@
+within KaplanHydro.Control;
+package Governors "Speed governors of hydro units: PID governor with droop, PSS/E HYGOV, Kaplan double-regulated governor"
+  extends KaplanHydro.Icons.Package;
+
+  annotation (Documentation(info="<html>
+<p>Speed governors in per unit, for the unit on an island or on a grid:</p>
+<ul>
+<li><a href=\"modelica://KaplanHydro.Control.Governors.DroopPIDGovernor\">DroopPIDGovernor</a>: PID governor
+with permanent droop on the gate position and a rate- and position-limited gate servo, in the style of the
+MATLAB/Simscape &quot;Hydraulic Turbine and Governor&quot; block (governor part only; its output is the gate
+opening, to be connected to a turbine model).</li>
+</ul>
+<p>Per-unit conventions: speed deviation &Delta;&omega; = (&omega; &minus; &omega;<sub>r</sub>)/&omega;<sub>r</sub>,
+gate opening in per unit of the full stroke, power in per unit of the turbine's rated power. A positive
+speed deviation (overspeed) closes the gate.</p>
+<p>All blocks use continuous <code>min</code>/<code>max</code> expressions for their limits and no
+<code>when</code> clauses, so that every simulation back end of the library runs them (see each block's
+description of its anti-windup).</p>
+</html>"));
+end Governors;
