@@ -28,6 +28,11 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
     # Examples without the thesis plant's dam and penstock compare their own states and outputs.
     "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
     "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
+    # The governed reference unit: rotor, water column, governor and blade servo states and the shaft power.
+    "KaplanHydro.Examples.IslandLoadStep": ["generator.w", "generator.P_mech", "penstock.Q", "governor.gate",
+                                            "governor.I", "bladeServo.x"],
+    "KaplanHydro.Examples.LoadRejectionGoverned": ["generator.w", "generator.P_mech", "generator.P_el", "penstock.Q",
+                                                   "penstock.p[10]", "governor.gate", "bladeServo.x"],
 }
 #: Top-level inputs cannot be driven in rumoca's native simulator: an example with inputs is compared with
 #: its twin without them. OpenLoopPlantIO is OpenLoopPlant with its set-points as inputs.
