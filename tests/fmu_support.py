@@ -25,10 +25,14 @@ COMPARED_BY_MODEL = KEY_VARIABLES_BY_EXAMPLE
 # visible share of the signal: both simulators run these examples at a tight tolerance.
 # The tunnel flow of the surge-tank example oscillates through zero, where a deviation
 # relative to the value itself is meaningless: it is measured against the signal's range.
-RANGE_MEASURED = {"KaplanHydro.Examples.SurgeTankOscillation"}
+# So is the load rejection's: after the gate has closed the leakage flow rings through zero
+# with the pressure waves of the elastic water passage (at rtol 1e-6 the waves' fronts deviate
+# by 1e-3 of the pressure's range, at 1e-9 by 2e-6).
+RANGE_MEASURED = {"KaplanHydro.Examples.SurgeTankOscillation", "KaplanHydro.Examples.LoadRejectionGoverned"}
 RTOL_BY_MODEL = {
     "KaplanHydro.Examples.WaterHammer": 1e-9,
     "KaplanHydro.Examples.GateStepElastic": 1e-9,
+    "KaplanHydro.Examples.LoadRejectionGoverned": 1e-9,
 }
 
 

@@ -44,6 +44,13 @@ OMC_CS_KNOWN_OPEN = {
     # penstockElastic.p[20] deviates 196 Pa on the wave fronts, bound 147 Pa: pointwise values on a
     # front measure timing, which issue-style checks compare by peaks and arrival times instead.
     "KaplanHydro.Examples.GateStepElastic": "omc CS pressure on wave fronts beyond the pointwise bound",
+    # The same one-step-late time event as IEEETurbineGateStep, seen in the rotor speed: the load step at t = 10 s
+    # (0.1 pu) acting one 0.1 s step late shifts the speed by 0.1*0.1/(2H) = 1.7e-3 pu; measured 1.8e-3 of
+    # generator.w's size, bound 1e-3.
+    "KaplanHydro.Examples.IslandLoadStep": "omc CS reacts to the load step one communication step late",
+    # The breaker opening at t = 5 s one 0.05 s step late: the rotor accelerates at 1/(2H) = 0.17 pu/s for
+    # 0.05 s longer before the gate closes, 8e-3 pu; measured 4.8e-3 of generator.w's size, bound 1e-3.
+    "KaplanHydro.Examples.LoadRejectionGoverned": "omc CS reacts to the breaker opening one communication step late",
 }
 
 

@@ -1,7 +1,10 @@
 within KaplanHydro.Examples;
 model LoadRejectionGoverned
   "Reference Kaplan unit at near full load on a grid: the breaker opens, the governor closes the gate at its rate limit (overspeed and water hammer)"
-  extends KaplanHydro.Examples.BaseClasses.PartialGovernedKaplanUnit(y_op=0.9, generator(Km=Km));
+  // The turbine's flow is an iteration variable of the start (the elastic pipe gives the turbine a pressure, not a
+  // flow): it starts at Q_op, where it is.
+  extends KaplanHydro.Examples.BaseClasses.PartialGovernedKaplanUnit(y_op=0.9, generator(Km=Km),
+    turbine(Q(start=Q_op)));
 
   parameter KaplanHydro.Units.Time t_open = 5 "Time at which the breaker opens" annotation (Dialog(group="Load rejection"));
   parameter KaplanHydro.Units.RotationalDampingConstant Km = 0.005*unit.P_r/unit.w_r^2

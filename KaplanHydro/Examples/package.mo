@@ -14,6 +14,8 @@ inflow as top-level inputs, for FMU export and external drivers.</li>
 step of the gate angle (thesis Figs 4.3&ndash;4.4), for identifying the level dynamics.</li>
 <li><code>DamLevelControl</code>: the dam level closed by the limited PI controller acting on
 the wicket gate (thesis chapter 4, Figs 4.6&ndash;4.9).</li>
+<li><code>IslandLoadStep</code>, <code>LoadRejectionGoverned</code>: the governed reference Kaplan unit on an island
+(10 % load step) and on a grid whose breaker opens at near full load (overspeed and water hammer).</li>
 </ul>
 <p>The parameter studies of thesis section 3.3 (Figs 3.13&ndash;3.20) are parameter variants
 of <code>OpenLoopPlant</code>; the Python tooling runs them through FMU start values.</p>
