@@ -104,3 +104,172 @@ def test_pid_governor_isochronous_is_allowed() -> None:
     """Rp = 0 is isochronous control: accepted, and with dw = 0 at rest."""
     r = _run(_pid("Rp=0"), "PIDTest", 10.0, 1.0, ["governor.gate"])
     assert np.max(np.abs(r["governor.gate"] - 0.5)) < 1e-9
+
+
+# --- HYGOV ----------------------------------------------------------------------------------------------------
+
+HYGOV_AT_REST = """
+model HygovAtRest
+  KaplanHydro.Control.Governors.HYGOV hygov({modifier});
+equation
+  hygov.SPEED = 0;
+end HygovAtRest;
+"""
+
+
+def _at_rest(**extra: str) -> str:
+    """HYGOV with the issue's start (P0 = 0.4, At = 1.2, qNL = 0.08, R = 0.05), modified by ``extra``."""
+    mods = {"P0": "0.4", "At": "1.2", "qNL": "0.08", "R": "0.05", **extra}
+    return HYGOV_AT_REST.replace("{modifier}", ", ".join(f"{k}={v}" for k, v in mods.items()))
+
+HYGOV_STATES = ["hygov.x", "hygov.c", "hygov.g", "hygov.turbine.q", "hygov.turbine.B"]
+
+
+def test_hygov_starts_from_p0_in_the_pss_e_steady_state_and_stays_at_rest() -> None:
+    """PSS/E initialisation with h0 = 1: q0 = P0/(At*h0) + qNL = 0.4/1.2 + 0.08 = 0.413333, gate = q0/sqrt(h0)
+    = q0, nref = R*gate = 0.05*0.413333 = 0.0206667. With SPEED = 0 every state stays put (1e-9)."""
+    q0 = 0.4 / 1.2 + 0.08
+    r = _run(_at_rest(), "HygovAtRest", 50.0, 0.5, HYGOV_STATES + ["hygov.nref", "hygov.PMECH", "hygov.turbine.h"])
+    assert q0 == pytest.approx(0.413333, abs=5e-7)
+    assert r["hygov.nref"][0] == pytest.approx(0.05 * q0, abs=1e-12)
+    assert 0.05 * q0 == pytest.approx(0.0206667, abs=5e-8)
+    for name, value in (("hygov.c", q0), ("hygov.g", q0), ("hygov.turbine.q", q0), ("hygov.x", 0.0),
+                        ("hygov.turbine.B", 0.0), ("hygov.PMECH", 0.4), ("hygov.turbine.h", 1.0)):
+        assert np.max(np.abs(r[name] - value)) < 1e-9, name
+
+
+ISLAND = """
+model HygovIsland
+  parameter Real H = 3 "inertia constant [s]";
+  parameter Real dP = 0.05 "load step [pu]";
+  parameter Real D_load = 0 "frequency dependence of the load [pu/pu]";
+  parameter Real P_start = 0.6;
+  KaplanHydro.Control.Governors.HYGOV hygov(P0=P_start, R=0.05{modifier});
+  Real dw(start=0, fixed=true) "speed deviation [pu]";
+  Real P_load "load [pu]";
+equation
+  P_load = P_start + (if time < 1 then 0 else dP) + D_load*dw;
+  2*H*der(dw) = hygov.PMECH - P_load;
+  hygov.SPEED = dw;
+end HygovIsland;
+"""
+
+
+@pytest.mark.parametrize("Dturb, D_load", [(0.0, 0.0), (0.5, 0.0), (0.5, 1.0)])
+def test_hygov_steady_state_droop_on_an_island(Dturb: float, D_load: float) -> None:
+    """Per-unit island: 2H d(dw)/dt = PMECH - P_load - D_load*dw, load step dP at t = 1 s.
+
+    Steady state: the filter and the compensator are at rest, so x = 0 and e = 0:
+    nref0 - dw - R*c = 0 with nref0 = R*g0, hence dg = -dw/R. The head returns to h = 1 (q = g), so
+    PMECH = At*(g - qNL) - Dturb*g*dw and dPm = At*dg - Dturb*g*dw. Power balance dPm = dP + D_load*dw:
+        -At*dw/R - Dturb*g*dw - D_load*dw = dP  =>  dw = -dP/(At/R + Dturb*g + D_load),
+    with g = g0 to first order (g0 - dw/R exactly, solved below as a quadratic); for Dturb = D_load = 0 it is
+    -R*dP/At: the frequency does not recover (droop). Expected: the linearised formula within 1 %, and the exact
+    root of the steady equations within 1e-4 relative."""
+    P0, R, At, qNL, dP = 0.6, 0.05, 1.2, 0.08, 0.05
+    g0 = P0 / At + qNL
+    modifier = f", Dturb={Dturb}"
+    r = _run(ISLAND.replace("{modifier}", modifier), "HygovIsland", 400.0, 0.5, ["dw", "hygov.c", "hygov.PMECH"],
+             params={"D_load": D_load, "dP": dP}, rtol=1e-9)
+    dw_end = r["dw"][-1]
+    linear = -dP / (At / R + Dturb * g0 + D_load)
+    # Exact: -At*dw/R - Dturb*(g0 - dw/R)*dw - D_load*dw = dP, i.e. (Dturb/R)*dw^2 - (At/R + Dturb*g0 + D_load)*dw - dP = 0.
+    a, b, c = Dturb / R, -(At / R + Dturb * g0 + D_load), -dP
+    exact = -c / b if a == 0 else (-b - np.sqrt(b * b - 4 * a * c)) / (2 * a)
+    exact = exact if abs(exact) < 0.1 else (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)
+    assert dw_end == pytest.approx(linear, rel=0.01)
+    assert dw_end == pytest.approx(exact, rel=1e-4)
+    assert np.ptp(r["dw"][-40:]) < 1e-6 * abs(exact)  # settled over the last 20 s
+    if Dturb == 0 and D_load == 0:
+        assert dw_end == pytest.approx(-R * dP / At, rel=1e-4)
+
+
+TURBINE_PART = """
+model HygovTurbinePart
+  parameter Real G1 = 0.6 "gate after the step";
+  KaplanHydro.Control.Governors.HYGOV hygov(P0=0.4, Tw=1.5, At=1.2, qNL=0.08);
+  KaplanHydro.Components.Turbines.IEEEHydroTurbine turbine(Tw=hygov.turbine.Tw, f_p=hygov.turbine.f_p,
+    At=hygov.turbine.At, q_nl=hygov.turbine.q_nl, Dt=hygov.turbine.Dt, use_kaplan=hygov.turbine.use_kaplan,
+    G_start=hygov.turbine.G_start);
+equation
+  hygov.SPEED = 0;
+  turbine.G = if time < 10 then hygov.gate0 else G1;
+  turbine.dw = 0;
+end HygovTurbinePart;
+"""
+
+
+@pytest.mark.parametrize("G1", [0.6, 0.3])
+def test_hygov_turbine_part_gate_step_matches_the_rigid_column_closed_form(G1: float) -> None:
+    """The turbine class with exactly the parameters of HYGOV's turbine part (f_p = 0, Tw = 1.5, At = 1.2,
+    qNL = 0.08, start gate 0.413333), gate stepped directly (no Tg servo). Closed form of
+    Tw dq/dt = 1 - (q/G)^2 with G constant: q = G tanh(t'/(Tw G) + atanh(q0/G)) when opening and
+    q = G coth(t'/(Tw G) + acoth(q0/G)) when closing (t' = t - 10 s); PMECH = At (q/G)^2 (q - qNL)."""
+    Tw, At, qNL = 1.5, 1.2, 0.08
+    G0 = 0.4 / At + qNL
+    r = _run(TURBINE_PART, "HygovTurbinePart", 25.0, 0.01, ["turbine.q", "turbine.Pm"],
+             params={"G1": G1})
+    t = r["time"]
+    after = t > 10 + 1e-6
+    s = (t[after] - 10) / (Tw * G1)
+    if G0 < G1:
+        exact = G1 * np.tanh(s + np.arctanh(G0 / G1))
+    else:
+        exact = G1 / np.tanh(s + 0.5 * np.log((G0 / G1 + 1) / (G0 / G1 - 1)))
+    assert np.max(np.abs(r["turbine.q"][after] - exact)) < 1e-6
+    assert np.max(np.abs(r["turbine.Pm"][after] - At * (exact / G1) ** 2 * (exact - qNL))) < 1e-5
+    assert np.max(np.abs(r["turbine.q"][~after] - G0)) < 1e-9
+
+
+RATE = """
+model HygovRate
+  KaplanHydro.Control.Governors.HYGOV hygov(P0=0.4, R=0.05, use_nref_in=true);
+equation
+  hygov.SPEED = 0;
+  hygov.nref_in = if time < 1 then 0 elseif time < 10 then 0.5 else -0.5;
+end HygovRate;
+"""
+
+
+def test_hygov_velocity_limit_ramps_and_position_limit_does_not_wind_up() -> None:
+    """Reference step +0.5 pu at t = 1 s, reversed to -0.5 pu at t = 10 s, SPEED = 0.
+
+    The compensator asks for dc/dt = x/(r Tr) + (e - x)/(r Tf) >= (0.5 - R)/(r Tr) = 0.3 pu/s > VELM, so the
+    setpoint ramps at exactly VELM = 0.2 pu/s: c = gate0 + VELM (t - 1) up to the band next to GMAX (closed-form
+    ramp), then rests on GMAX = 1. At the reversal the rate becomes negative at once: c = GMAX - VELM (t - 10)
+    (no wind-up: the integrator state is the held setpoint), down to GMIN = 0. c never leaves [GMIN, GMAX]."""
+    VELM, gate0, band = 0.2, 0.4 / 1.2 + 0.08, 1e-3
+    r = _run(RATE, "HygovRate", 20.0, 0.01, ["hygov.c", "hygov.g"], rtol=1e-10)
+    t, c = r["time"], r["hygov.c"]
+    up = (t >= 1) & (gate0 + VELM * (t - 1) < 1 - 2 * band)
+    down = (t >= 10) & (1 - VELM * (t - 10) > 2 * band)
+    assert up.sum() > 250 and down.sum() > 450
+    assert np.max(np.abs(c[up] - (gate0 + VELM * (t[up] - 1)))) < 1e-6
+    assert np.max(np.abs(c[down] - (1 - VELM * (t[down] - 10)))) < 1e-6
+    assert np.min(c) >= -1e-9 and np.max(c) <= 1 + 1e-9
+    at_limit = (t > 5) & (t < 10)
+    assert np.max(np.abs(c[at_limit] - 1)) < 1e-6  # rests on GMAX
+    assert c[-1] == pytest.approx(0, abs=1e-6)  # and on GMIN at the end
+
+
+@pytest.mark.parametrize("modifier, message", [
+    ("R=-0.01", r"HYGOV: permanent droop R = -0\.01"),
+    ("Tw=0", r"HYGOV: water starting time Tw = 0"),
+    ("GMAX=0.5, GMIN=0.6", r"HYGOV: gate limits GMIN = 0\.6 and GMAX = 0\.5"),
+    ("VELM=0", r"HYGOV: gate velocity limit VELM = 0"),
+    ("Tg=0", r"HYGOV: gate servo time constant Tg = 0"),
+    ("Tf=-1", r"HYGOV: filter time constant Tf = -1"),
+    ("r=0", r"HYGOV: temporary droop r = 0"),
+    ("Tr=0", r"HYGOV: governor time constant Tr = 0"),
+    ("GMAX=0.4", r"HYGOV: start gate gate0 = 0\.41333\d* \(from P0 = 0\.4"),
+    ("GMIN=0.5", r"HYGOV: start gate gate0 = 0\.41333\d* \(from P0 = 0\.4"),
+])
+def test_hygov_bad_input_is_refused_naming_the_block(modifier: str, message: str) -> None:
+    with pytest.raises(NativeSimulationError, match=message):
+        _run(_at_rest(**dict(m.split("=") for m in modifier.split(", "))), "HygovAtRest", 1e-3, 1e-3, ["hygov.PMECH"])
+
+
+def test_hygov_isochronous_is_allowed() -> None:
+    """R = 0 is isochronous control: accepted, nref0 = 0, and at rest with SPEED = 0."""
+    r = _run(_at_rest(R="0"), "HygovAtRest", 10.0, 1.0, ["hygov.PMECH", "hygov.nref"])
+    assert np.max(np.abs(r["hygov.PMECH"] - 0.4)) < 1e-9 and np.max(np.abs(r["hygov.nref"])) < 1e-15

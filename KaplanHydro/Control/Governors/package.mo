@@ -9,6 +9,9 @@ package Governors "Speed governors of hydro units: PID governor with droop, PSS/
 with permanent droop on the gate position and a rate- and position-limited gate servo, in the style of the
 MATLAB/Simscape &quot;Hydraulic Turbine and Governor&quot; block (governor part only; its output is the gate
 opening, to be connected to a turbine model).</li>
+<li><a href=\"modelica://KaplanHydro.Control.Governors.HYGOV\">HYGOV</a>: the PSS/E hydro turbine-governor HYGOV
+(GovHydro1 of CGMES) with its PSS/E names: speed loop with permanent and transient droop, velocity- and
+position-limited gate setpoint without wind-up, gate servo, and the IEEE 1992 turbine with rigid water column.</li>
 </ul>
 <p>Per-unit conventions: speed deviation &Delta;&omega; = (&omega; &minus; &omega;<sub>r</sub>)/&omega;<sub>r</sub>,
 gate opening in per unit of the full stroke, power in per unit of the turbine's rated power. A positive
