@@ -273,3 +273,96 @@ def test_hygov_isochronous_is_allowed() -> None:
     """R = 0 is isochronous control: accepted, nref0 = 0, and at rest with SPEED = 0."""
     r = _run(_at_rest(R="0"), "HygovAtRest", 10.0, 1.0, ["hygov.PMECH", "hygov.nref"])
     assert np.max(np.abs(r["hygov.PMECH"] - 0.4)) < 1e-9 and np.max(np.abs(r["hygov.nref"])) < 1e-15
+
+
+# --- KaplanGovernor -------------------------------------------------------------------------------------------
+
+# GovHydro4 typical Kaplan tables, typed here from the model's typical values (independent of the Modelica text).
+GV = np.array([0.1, 0.4, 0.5, 0.7, 0.8, 0.9])
+PGV = np.array([0.0, 0.35, 0.468, 0.796, 0.917, 0.99])
+BGV = np.array([0.0, 0.0, 0.1, 0.667, 0.9, 1.0])
+
+KAPLAN = """
+model KaplanTest
+  parameter Real dn = 0 "reference change from t = 1 s";
+  parameter Real ds = 0 "speed deviation from t = 1 s";
+  KaplanHydro.Control.Governors.KaplanGovernor governor(P0=0.6, use_nref_in=true{modifier});
+equation
+  governor.SPEED = if time < 1 then 0 else ds;
+  governor.nref_in = if time < 1 then 0 else dn;
+end KaplanTest;
+"""
+
+KAPLAN_STATES = ["governor.x", "governor.c", "governor.g", "governor.turbine.q", "governor.turbine.B"]
+
+
+def _kaplan_start(P0: float = 0.6, At: float = 1.2, qNL: float = 0.08) -> tuple[float, float, float]:
+    """q0 = P0/At + qNL, gate0 = Pgv^-1(q0) by inverse linear interpolation, B0 = Bgv(gate0)."""
+    q0 = P0 / At + qNL
+    gate0 = float(np.interp(q0, PGV, GV))
+    return q0, gate0, float(np.interp(gate0, GV, BGV))
+
+
+def test_kaplan_governor_starts_at_rest_with_the_blades_on_the_cam() -> None:
+    """Start from P0 = 0.6: q0 = 0.58, gate0 = 0.5 + (0.58 - 0.468)/(0.796 - 0.468)*0.2 = 0.568293 (inverse of the
+    table's segment [0.5, 0.7]), B0 = Bgv(gate0) = 0.1 + 0.567*(gate0 - 0.5)/0.2. Nothing moves (1e-9)."""
+    q0, gate0, B0 = _kaplan_start()
+    assert gate0 == pytest.approx(0.5 + 0.112 / 0.328 * 0.2, abs=1e-12)
+    r = _run(KAPLAN.replace("{modifier}", ""), "KaplanTest", 50.0, 0.5, KAPLAN_STATES + ["governor.PMECH", "governor.nref"])
+    for name, value in (("governor.c", gate0), ("governor.g", gate0), ("governor.turbine.q", q0), ("governor.x", 0.0),
+                        ("governor.turbine.B", B0), ("governor.PMECH", 0.6), ("governor.nref", 0.05 * gate0)):
+        assert np.max(np.abs(r[name] - value)) < 1e-9, name
+
+
+@pytest.mark.parametrize("dn, ds", [(0.002, 0.0), (0.0, -0.002)])
+def test_kaplan_governor_steady_droop_follows_the_local_slope_of_the_power_table(dn: float, ds: float) -> None:
+    """Steady state: e = 0, so dg = (dn - ds)/R = 0.04 (R = 0.05). With the blades back on the cam and h = 1,
+    PMECH = At*(Pgv(g) - qNL) - Dturb*g*SPEED; g0 = 0.568 and g1 = 0.608 lie in the segment [0.5, 0.7], whose
+    slope dPgv/dG = (0.796 - 0.468)/0.2 = 1.64 (computed here from the typical table), so
+    dPMECH = At*1.64*dg - Dturb*g1*ds. 1500 s are 15 blade time constants (Tblade = 100 s)."""
+    R, At, Dturb = 0.05, 1.2, 0.5
+    _, gate0, _ = _kaplan_start()
+    slope = (PGV[3] - PGV[2]) / (GV[3] - GV[2])
+    dg = (dn - ds) / R
+    g1 = gate0 + dg
+    assert GV[2] < gate0 < g1 < GV[3]
+    r = _run(KAPLAN.replace("{modifier}", ""), "KaplanTest", 1500.0, 5.0, ["governor.g", "governor.PMECH",
+             "governor.turbine.B"], params={"dn": dn, "ds": ds})
+    assert r["governor.g"][-1] == pytest.approx(g1, abs=1e-6)
+    expected = 0.6 + At * slope * dg - Dturb * g1 * ds
+    assert r["governor.PMECH"][-1] == pytest.approx(expected, rel=1e-5)
+    assert r["governor.turbine.B"][-1] == pytest.approx(float(np.interp(g1, GV, BGV)), abs=1e-6)
+
+
+def test_kaplan_governor_blade_follows_the_cam_with_the_blade_time_constant() -> None:
+    """A fast speed loop (Tr = 1 s: the gate settles with r*Tr/R = 6 s) moves the gate by 0.04 after a reference
+    step; once the gate rests (t >= 150 s, checked), the blade obeys Tblade dB/dt = Bgv(g1) - B, so
+    B(t) = Bgv(g1) + (B(150) - Bgv(g1)) exp(-(t - 150)/Tblade) (closed-form exponential, Tblade = 100 s)."""
+    Tblade = 100.0
+    r = _run(KAPLAN.replace("{modifier}", ", Tr=1"), "KaplanTest", 600.0, 1.0, ["governor.g", "governor.turbine.B"],
+             params={"dn": 0.002})
+    t, g, B = r["time"], r["governor.g"], r["governor.turbine.B"]
+    settled = t >= 150
+    assert np.ptp(g[settled]) < 1e-9
+    B_cam = float(np.interp(g[-1], GV, BGV))
+    B150 = B[settled][0]
+    assert abs(B150 - B_cam) > 0.02  # far enough from the cam for the test to mean something
+    exact = B_cam + (B150 - B_cam) * np.exp(-(t[settled] - 150) / Tblade)
+    assert np.max(np.abs(B[settled] - exact)) < 1e-6
+
+
+@pytest.mark.parametrize("modifier, message", [
+    ("R=-0.05", r"KaplanGovernor: permanent droop R = -0\.05"),
+    ("Uo=0", r"KaplanGovernor: opening rate Uo = 0"),
+    ("Uc=0.2", r"KaplanGovernor: closing rate Uc = 0\.2 pu/s must be negative"),
+    ("Tw=0", r"KaplanGovernor: water starting time Tw = 0"),
+    ("Tblade=0", r"KaplanGovernor: blade servo time constant Tblade = 0"),
+    ("GMAX=0.2, GMIN=0.3", r"KaplanGovernor: gate limits GMIN = 0\.3 and GMAX = 0\.2"),
+    ("GMAX=0.55", r"KaplanGovernor: start gate gate0 = 0\.5682\d* \(from P0 = 0\.6\)"),
+    ("Pgv={0, 0.35, 0.3, 0.796, 0.917, 0.99}", r"KaplanGovernor: power-vs-gate table Pgv is not strictly increasing at node 3"),
+    ("P0=1.5", r"KaplanGovernor: start flow q0 = 1\.33\d* \(from P0 = 1\.5\) lies outside the power-vs-gate table"),
+])
+def test_kaplan_governor_bad_input_is_refused_naming_the_block(modifier: str, message: str) -> None:
+    with pytest.raises(NativeSimulationError, match=message):
+        _run(KAPLAN.replace("{modifier}", ", " + modifier).replace("P0=0.6, use_nref_in=true, P0=1.5",
+             "use_nref_in=true, P0=1.5"), "KaplanTest", 1e-3, 1e-3, ["governor.PMECH"])

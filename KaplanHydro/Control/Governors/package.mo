@@ -12,6 +12,9 @@ opening, to be connected to a turbine model).</li>
 <li><a href=\"modelica://KaplanHydro.Control.Governors.HYGOV\">HYGOV</a>: the PSS/E hydro turbine-governor HYGOV
 (GovHydro1 of CGMES) with its PSS/E names: speed loop with permanent and transient droop, velocity- and
 position-limited gate setpoint without wind-up, gate servo, and the IEEE 1992 turbine with rigid water column.</li>
+<li><a href=\"modelica://KaplanHydro.Control.Governors.KaplanGovernor\">KaplanGovernor</a>: double-regulated Kaplan
+turbine-governor in the style of the Kaplan option of GovHydro4: the speed loop of HYGOV, a gate servo with opening and
+closing rate limits, the blades following the cam with the blade servo, power from the power-versus-gate table.</li>
 </ul>
 <p>Per-unit conventions: speed deviation &Delta;&omega; = (&omega; &minus; &omega;<sub>r</sub>)/&omega;<sub>r</sub>,
 gate opening in per unit of the full stroke, power in per unit of the turbine's rated power. A positive
