@@ -29,6 +29,9 @@ RANGE_MEASURED = {"KaplanHydro.Examples.SurgeTankOscillation"}
 RTOL_BY_MODEL = {
     "KaplanHydro.Examples.WaterHammer": 1e-9,
     "KaplanHydro.Examples.GateStepElastic": 1e-9,
+    # The bus angle integrates 2*pi*(f - f_n) with f = 50 Hz: a local error of 1e-6 of the rotor speed drifts the
+    # angle by up to 3e-4 rad/s, a visible share of its swing (4.8e-4 relative measured at 1e-6, 2e-6 at 1e-9).
+    "KaplanHydro.Examples.GridConnectedHYGOV": 1e-9,
 }
 
 

@@ -366,3 +366,26 @@ def test_kaplan_governor_bad_input_is_refused_naming_the_block(modifier: str, me
     with pytest.raises(NativeSimulationError, match=message):
         _run(KAPLAN.replace("{modifier}", ", " + modifier).replace("P0=0.6, use_nref_in=true, P0=1.5",
              "use_nref_in=true, P0=1.5"), "KaplanTest", 1e-3, 1e-3, ["governor.PMECH"])
+
+
+# --- GridConnectedHYGOV ---------------------------------------------------------------------------------------
+
+def test_grid_connected_hygov_starts_at_rest_and_raises_the_power_by_at_dnref_over_r() -> None:
+    """The example: HYGOV (P0 = 0.6, R = 0.05, At = 1.2) on an infinite bus, speed reference +0.01 pu at t = 5 s.
+    Before the step every state rests (1e-9). On the stiff bus the speed returns to synchronous (the bus angle
+    settles), so in steady state e = 0 gives dg = dnref/R and, with h = 1 and dw = 0,
+    dPMECH = At*dnref/R = 1.2*0.01/0.05 = 0.24 pu (closed form). The slow mode r*Tr/R = 30 s has decayed to
+    0.4 % at 200 s, the example's stop time; within 1 %."""
+    from kaplantools.simulation.native import simulate_native
+    names = ["hygov.PMECH", "hygov.c", "hygov.g", "hygov.x", "hygov.turbine.q", "generator.dw", "grid.delta"]
+    res = simulate_native("KaplanHydro.Examples.GridConnectedHYGOV", 200.0, 0.1, outputs=names, rtol=1e-8)
+    t = np.asarray(res.time)
+    before = t < 5
+    for name in names:
+        v = np.asarray(res[name])
+        assert np.max(np.abs(v[before] - v[0])) < 1e-9, name
+    assert np.asarray(res["hygov.PMECH"])[0] == pytest.approx(0.6, abs=1e-12)
+    assert np.asarray(res["generator.dw"])[0] == pytest.approx(0.0, abs=1e-12)
+    dP = np.asarray(res["hygov.PMECH"])[-1] - 0.6
+    assert dP == pytest.approx(1.2 * 0.01 / 0.05, rel=0.01)
+    assert abs(np.asarray(res["generator.dw"])[-1]) < 1e-5

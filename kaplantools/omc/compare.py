@@ -28,6 +28,8 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
     # Examples without the thesis plant's dam and penstock compare their own states and outputs.
     "KaplanHydro.Examples.KaplanEfficiencyCurve": ["turbine.Q", "turbine.w", "turbine.M_in", "turbine.eta"],
     "KaplanHydro.Examples.IEEETurbineGateStep": ["turbine.q", "turbine.Pm", "kaplan.q", "kaplan.Pm", "kaplan.B"],
+    "KaplanHydro.Examples.GridConnectedHYGOV": ["hygov.PMECH", "hygov.c", "hygov.g", "hygov.turbine.q", "generator.w",
+                                                "grid.delta"],
 }
 #: Top-level inputs cannot be driven in rumoca's native simulator: an example with inputs is compared with
 #: its twin without them. OpenLoopPlantIO is OpenLoopPlant with its set-points as inputs.
