@@ -44,6 +44,10 @@ OMC_CS_KNOWN_OPEN = {
     # penstockElastic.p[20] deviates 196 Pa on the wave fronts, bound 147 Pa: pointwise values on a
     # front measure timing, which issue-style checks compare by peaks and arrival times instead.
     "KaplanHydro.Examples.GateStepElastic": "omc CS pressure on wave fronts beyond the pointwise bound",
+    # The same late reaction to the speed-reference step at t = 5 s: omc's CS trajectories are the project FMU's
+    # delayed by one communication step (0.1 s); hygov.c deviates 1.7e-2 at t = 5.1 s (bound 7.8e-4), and
+    # compared with the project FMU shifted by 0.1 s every key variable agrees within 1.4e-5 (grid.delta 1.5e-4).
+    "KaplanHydro.Examples.GridConnectedHYGOV": "omc CS reacts to the time event one communication step late",
 }
 
 
