@@ -51,6 +51,10 @@ OMC_CS_KNOWN_OPEN = {
     # The breaker opening at t = 5 s one 0.05 s step late: the rotor accelerates at 1/(2H) = 0.17 pu/s for
     # 0.05 s longer before the gate closes, 8e-3 pu; measured 4.8e-3 of generator.w's size, bound 1e-3.
     "KaplanHydro.Examples.LoadRejectionGoverned": "omc CS reacts to the breaker opening one communication step late",
+    # The same late reaction to the speed-reference step at t = 5 s: omc's CS trajectories are the project FMU's
+    # delayed by one communication step (0.1 s); hygov.c deviates 1.7e-2 at t = 5.1 s (bound 7.8e-4), and
+    # compared with the project FMU shifted by 0.1 s every key variable agrees within 1.4e-5 (grid.delta 1.5e-4).
+    "KaplanHydro.Examples.GridConnectedHYGOV": "omc CS reacts to the time event one communication step late",
 }
 
 

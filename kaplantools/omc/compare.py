@@ -33,6 +33,8 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
                                             "governor.I", "bladeServo.x"],
     "KaplanHydro.Examples.LoadRejectionGoverned": ["generator.w", "generator.P_mech", "generator.P_el", "penstock.Q",
                                                    "penstock.p[10]", "governor.gate", "bladeServo.x"],
+    "KaplanHydro.Examples.GridConnectedHYGOV": ["hygov.PMECH", "hygov.c", "hygov.g", "hygov.turbine.q", "generator.w",
+                                                "grid.delta"],
 }
 #: Top-level inputs cannot be driven in rumoca's native simulator: an example with inputs is compared with
 #: its twin without them. OpenLoopPlantIO is OpenLoopPlant with its set-points as inputs.
