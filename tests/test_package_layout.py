@@ -5,7 +5,8 @@ import importlib
 
 import pytest
 
-SUBPACKAGES = ["kaplantools.simulation", "kaplantools.study", "kaplantools.control", "kaplantools.sweep"]
+SUBPACKAGES = ["kaplantools.simulation", "kaplantools.study", "kaplantools.control", "kaplantools.sweep",
+               "kaplantools.governor"]
 
 
 @pytest.mark.parametrize("name", SUBPACKAGES)
