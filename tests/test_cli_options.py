@@ -33,7 +33,7 @@ def test_file_option_refuses_a_wrong_suffix(tmp_path: Path, script: str, suffix:
     assert f"does not end in {suffix}" in proc.stderr
 
 
-@pytest.mark.parametrize("script", ["reproduce.py", "build_fmus.py", "design_pi.py"])
+@pytest.mark.parametrize("script", ["reproduce.py", "build_fmus.py", "design_pi.py", "design_governor.py"])
 def test_folder_option_refuses_a_file(tmp_path: Path, script: str) -> None:
     existing = tmp_path / "notes"
     existing.write_text("not a folder\n")

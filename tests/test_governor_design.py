@@ -1,0 +1,202 @@
+"""Governor tuning (Kundur section 9.2) and the linearised HYGOV loop of kaplantools.governor.
+
+Expected values: Kundur's formulas computed by hand, the droop closed form derived in
+kaplantools.governor.linear (dw = -dP/(At/R + D)), and an independent numpy evaluation of the
+loop's product of factors; the island example is run on its FMU when the library has it.
+"""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import control
+import numpy as np
+import pytest
+
+from kaplantools.governor.design import PlantData, design_governor, settling_time, tuning_table_markdown
+from kaplantools.governor.island import IslandModelMissing, governor_start_values, has_example, simulate_island
+from kaplantools.governor.linear import (LoopParameters, load_disturbance, load_step_response, open_loop,
+                                         steady_speed_deviation)
+from kaplantools.governor.tuning import TuningRuleError, temporary_droop_settings
+from kaplantools.turbine.reference import reference_unit
+
+SCRIPT = Path(__file__).resolve().parent.parent / "scripts" / "design_governor.py"
+
+
+def test_kundur_rule_for_tw_2_h_5() -> None:
+    # Hand computation of Kundur's formulas: Rt = [2.3 - 0.15]*2/10 = 0.43, Tr = [5.0 - 0.5]*2 = 9.0 s.
+    s = temporary_droop_settings(2.0, 5.0)
+    assert s.Tm == 10.0
+    assert s.Rt == pytest.approx(0.43, rel=1e-12)
+    assert s.Tr == pytest.approx(9.0, rel=1e-12)
+    # HYGOV names and the PI equivalent of (1 + Tr s)/(r Tr s): Kp = 1/0.43, Ki = 1/(0.43*9).
+    assert s.r == s.Rt
+    assert s.Kp == pytest.approx(1 / 0.43, rel=1e-12)
+    assert s.Ki == pytest.approx(1 / 3.87, rel=1e-12)
+
+
+def test_pi_equivalent_equals_the_transient_droop_compensator() -> None:
+    # (1 + Tr s)/(r Tr s) and Kp + Ki/s are the same transfer function (coefficient comparison).
+    s = temporary_droop_settings(2.0, 5.0)
+    lag = control.tf([s.Tr, 1.0], [s.Rt * s.Tr, 0.0])
+    pi = control.tf([s.Kp, s.Ki], [1.0, 0.0])
+    w = np.logspace(-3, 2, 50)
+    assert np.allclose(lag(1j * w), pi(1j * w), rtol=1e-12)
+
+
+@pytest.mark.parametrize("Tw, H, setting", [(12.0, 5.0, "reset time Tr"), (11.0, 5.0, "reset time Tr"),
+                                             (17.0, 3.0, "temporary droop Rt")])
+def test_long_water_columns_are_refused(Tw: float, H: float, setting: str) -> None:
+    # Tr = [5.0 - (Tw - 1)*0.5]*Tw <= 0 from Tw = 11 s on; Rt <= 0 from Tw = 1 + 2.3/0.15 = 16.33 s on.
+    with pytest.raises(TuningRuleError, match=setting) as info:
+        temporary_droop_settings(Tw, H)
+    assert f"Tw = {Tw:g} s" in str(info.value) and f"H = {H:g} s" in str(info.value)
+    assert isinstance(info.value, ValueError)
+
+
+def test_just_below_the_limit_is_accepted() -> None:
+    # At Tw = 10.9 s the Tr bracket is 5.0 - 4.95 = 0.05 > 0: Tr = 0.545 s, still a setting.
+    assert temporary_droop_settings(10.9, 5.0).Tr == pytest.approx(0.05 * 10.9)
+
+
+@pytest.mark.parametrize("Tw, H, what", [(0.0, 5.0, "Tw must be positive"), (-1.0, 5.0, "Tw must be positive"),
+                                         (2.0, 0.0, "H must be positive"), (2.0, -3.0, "H must be positive")])
+def test_non_positive_starting_times_are_refused(Tw: float, H: float, what: str) -> None:
+    with pytest.raises(TuningRuleError, match=what) as info:
+        temporary_droop_settings(Tw, H)
+    assert f"Tw = {Tw:g} s, H = {H:g} s" in str(info.value)
+
+
+@pytest.mark.parametrize("Tw, H", [(2.0, 5.0), (round(reference_unit().Tw, 3), reference_unit().H_inertia)])
+def test_designed_loop_has_a_positive_phase_margin(Tw: float, H: float) -> None:
+    # The rule's purpose (Kundur 9.2): a stable isolated unit. Stability of the closed loop is checked
+    # independently of the margin computation by its poles.
+    design = design_governor(Tw, H)
+    m = design.margins
+    assert 0.0 < m.phase_margin_deg < 90.0
+    assert m.gain_margin > 1.0 and m.crossover_rad_per_s > 0.0
+    assert np.all(np.real(control.poles(load_disturbance(design.loop))) < 0.0)
+    row = tuning_table_markdown([design])
+    assert f"{m.phase_margin_deg:.4g}" in row and f"{design.settings.Rt:.4g}" in row
+
+
+def test_reference_unit_defaults_are_those_of_the_library_record() -> None:
+    # KaplanHydro/Data/ReferenceKaplanUnit.mo states Tw = 1.498 s and H_inertia = 3 s.
+    text = (Path(__file__).resolve().parent.parent / "KaplanHydro" / "Data" / "ReferenceKaplanUnit.mo").read_text()
+    assert "Tw = 1.498 " in text and "H_inertia = 3 " in text
+    assert round(reference_unit().Tw, 3) == 1.498 and reference_unit().H_inertia == 3.0
+
+
+@pytest.mark.parametrize("plant", [PlantData(), PlantData(R=0.04, D=1.5, At=1.2, q0=0.9, qNL=0.08),
+                                   PlantData(R=0.03, D=0.0, At=1.1, Tg=0.2)])
+def test_closed_loop_steady_deviation_is_the_droop_closed_form(plant: PlantData) -> None:
+    # dw(inf) = -dP/(At/R + D) (DC gains: governor 1/R, turbine At, rotor 1/D) against python-control's
+    # DC gain and the simulated step's end value.
+    design = design_governor(2.0, 5.0, PlantData(**{**plant.__dict__, "stop_time": 400.0}))
+    expected = -plant.dP / (plant.At / plant.R + plant.D)
+    assert design.steady_dw == pytest.approx(expected, rel=1e-12)
+    assert float(np.real(control.dcgain(load_disturbance(design.loop)))) * plant.dP == pytest.approx(expected, rel=1e-9)
+    assert design.step.dw[-1] == pytest.approx(expected, rel=1e-4)
+
+
+def test_isochronous_governor_returns_to_zero() -> None:
+    # R = 0: the compensator's integrator is not closed by a droop, so the speed error goes to zero.
+    s = temporary_droop_settings(2.0, 5.0)
+    p = LoopParameters(H=5.0, Tw=2.0, r=s.Rt, Tr=s.Tr, R=0.0)
+    assert steady_speed_deviation(p, 0.1) == 0.0
+    assert load_step_response(p, 0.1, 600.0).dw[-1] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_open_loop_phase_equals_an_independent_product_of_factors() -> None:
+    # Independent numpy evaluation at s = i*w of
+    #   governor F C/(1 + R F C), F = 1/(1 + Tf s), C = (1 + Tr s)/(r Tr s); servo 1/(1 + Tg s);
+    #   turbine At (1 - (q0 - qNL) Tw s)/(1 + q0 Tw s/2); rotor 1/(2 H s + D).
+    p = LoopParameters(H=5.0, Tw=2.0, r=0.43, Tr=9.0, R=0.05, Tg=0.5, Tf=0.05, At=1.1, q0=0.8, qNL=0.1, D=1.0)
+    for w in (0.05, 0.3, 2.0):
+        s = 1j * w
+        F, C = 1 / (1 + p.Tf * s), (1 + p.Tr * s) / (p.r * p.Tr * s)
+        L = (F * C / (1 + p.R * F * C)) / (1 + p.Tg * s) * p.At * (1 - (p.q0 - p.qNL) * p.Tw * s) \
+            / (1 + p.q0 * p.Tw * s / 2) / (2 * p.H * s + p.D)
+        value = complex(open_loop(p)(s))
+        assert np.angle(value) == pytest.approx(np.angle(L), abs=1e-9)
+        assert abs(value) == pytest.approx(abs(L), rel=1e-9)
+
+
+def test_kundur_classical_turbine_is_the_ieee_form_at_rated_flow() -> None:
+    # At = 1, q0 = 1, qNL = 0 reduce At(1 - (q0 - qNL)Tw s)/(1 + q0 Tw s/2) to (1 - Tw s)/(1 + Tw s/2) (Kundur 9.1).
+    from kaplantools.governor.linear import turbine
+
+    G = turbine(LoopParameters(H=3.0, Tw=1.5, r=0.5, Tr=7.0))
+    w = np.array([0.1, 1.0, 10.0])
+    assert np.allclose(G(1j * w), (1 - 1.5j * w) / (1 + 0.75j * w), rtol=1e-12)
+
+
+def test_settling_time_of_a_known_exponential() -> None:
+    # 1 - exp(-t/tau) stays within 2 % of its final value after t = tau*ln(50).
+    t = np.linspace(0.0, 20.0, 200001)
+    assert settling_time(t, 1 - np.exp(-t / 2.0), 1.0) == pytest.approx(2.0 * math.log(50.0), abs=1e-3)
+
+
+@pytest.mark.parametrize("bad, message", [({"R": -0.01}, "R = -0.01 must not be negative"),
+                                          ({"Tg": -1.0}, "Tg = -1.0 must not be negative"),
+                                          ({"q0": 0.05, "qNL": 0.08}, "q0 = 0.05 pu must exceed qNL")])
+def test_bad_loop_data_are_refused(bad: dict[str, float], message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        design_governor(2.0, 5.0, PlantData(**bad))
+
+
+def test_governor_start_values_are_the_hygov_equivalent_pi() -> None:
+    s = temporary_droop_settings(2.0, 5.0)
+    assert governor_start_values(s, R=0.04) == {"governor.Kp": 1 / 0.43, "governor.Ki": 1 / (0.43 * 9.0),
+                                                "governor.Kd": 0.0, "governor.Rp": 0.04}
+
+
+def test_island_run_refuses_a_model_the_library_does_not_have() -> None:
+    def never(*_: object) -> None:
+        raise AssertionError("must not simulate")
+
+    with pytest.raises(IslandModelMissing, match="KaplanHydro.Examples.NoSuchIsland"):
+        simulate_island(temporary_droop_settings(2.0, 5.0), never, model="KaplanHydro.Examples.NoSuchIsland")
+
+
+def _script(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=300)
+
+
+def test_cli_writes_table_figures_and_summary(tmp_path: Path) -> None:
+    out = tmp_path / "governor"
+    proc = _script("--Tw", "2", "--H", "5", "--no-fmu", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    header, row = proc.stdout.splitlines()[:2]
+    assert "phase margin" in header and "gain margin" in header and "crossover" in header
+    assert row.split()[:5] == ["2", "5", "10", "0.43", "9"]  # Tw, H, Tm, Rt, Tr by hand (see above)
+    assert sorted(p.name for p in out.iterdir()) == ["governor.json", "governor.md", "governor_bode.png",
+                                                     "governor_load_step.png"]
+    assert all((out / n).stat().st_size > 10_000 for n in ("governor_bode.png", "governor_load_step.png"))
+    data = json.loads((out / "governor.json").read_text())
+    assert data["settings"]["Rt"] == pytest.approx(0.43) and data["margins"]["phase_margin_deg"] > 0
+    assert "| 2 | 5 | 10 | 0.43 | 9 |" in (out / "governor.md").read_text()
+
+
+@pytest.mark.parametrize("args, message", [(["--Tw", "12", "--H", "5"], "reset time Tr"),
+                                           (["--Tw", "0"], "Tw must be positive"),
+                                           (["--H", "-1"], "H must be positive")])
+def test_cli_refuses_bad_settings_without_writing(tmp_path: Path, args: list[str], message: str) -> None:
+    out = tmp_path / "governor"
+    proc = _script(*args, "--no-fmu", "--out", str(out))
+    assert proc.returncode == 1
+    assert message in proc.stderr and "Traceback" not in proc.stderr
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(not has_example(), reason="the library has no KaplanHydro.Examples.IslandLoadStep")
+def test_island_load_step_on_the_fmu_settles_at_the_droop(tmp_path: Path) -> None:
+    from kaplantools.simulation.simulators import fmu_simulator
+
+    s = temporary_droop_settings(round(reference_unit().Tw, 3), reference_unit().H_inertia)
+    island = simulate_island(s, fmu_simulator(tmp_path), R=0.05)
+    assert island.nadir_Hz < island.f_rated
+    assert math.isfinite(island.settling_time_s)
