@@ -91,7 +91,8 @@ def test_reference_unit_defaults_are_those_of_the_library_record() -> None:
 
 
 @pytest.mark.parametrize("plant", [PlantData(), PlantData(R=0.04, D=1.5, At=1.2, q0=0.9, qNL=0.08),
-                                   PlantData(R=0.03, D=0.0, At=1.1, Tg=0.2)])
+                                   PlantData(R=0.03, D=0.0, At=1.1, Tg=0.2),
+                                   PlantData(R=0.04, D=1.0, Tf=0.0, Tg=0.3, droop_on_gate=True)])
 def test_closed_loop_steady_deviation_is_the_droop_closed_form(plant: PlantData) -> None:
     # dw(inf) = -dP/(At/R + D) (DC gains: governor 1/R, turbine At, rotor 1/D) against python-control's
     # DC gain and the simulated step's end value.
@@ -123,6 +124,16 @@ def test_open_loop_phase_equals_an_independent_product_of_factors() -> None:
         value = complex(open_loop(p)(s))
         assert np.angle(value) == pytest.approx(np.angle(L), abs=1e-9)
         assert abs(value) == pytest.approx(abs(L), rel=1e-9)
+
+
+def test_open_loop_with_the_droop_on_the_gate_position_equals_its_product_of_factors() -> None:
+    # DroopPIDGovernor structure: gate = F C S/(1 + R F C S) per -dw, S = 1/(1 + Tg s), evaluated in numpy.
+    p = LoopParameters(H=3.0, Tw=1.5, r=0.56, Tr=7.1, R=0.04, Tg=0.3, Tf=0.0, D=0.5, droop_on_gate=True)
+    for w in (0.02, 0.4, 3.0):
+        s = 1j * w
+        FCS = (1 + p.Tr * s) / (p.r * p.Tr * s) / (1 + p.Tg * s)
+        L = FCS / (1 + p.R * FCS) * (1 - p.Tw * s) / (1 + p.Tw * s / 2) / (2 * p.H * s + p.D)
+        assert complex(open_loop(p)(s)) == pytest.approx(L, rel=1e-9)
 
 
 def test_kundur_classical_turbine_is_the_ieee_form_at_rated_flow() -> None:

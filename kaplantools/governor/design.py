@@ -33,6 +33,8 @@ class PlantData:
     """No-load flow [pu]."""
     D: float = 0.0
     """Damping of rotor and load [pu power / pu speed]."""
+    droop_on_gate: bool = False
+    """Permanent droop from the gate position (DroopPIDGovernor) instead of the gate setpoint (HYGOV)."""
     dP: float = 0.1
     """Load step [pu of rating]."""
     stop_time: float = 100.0
@@ -99,7 +101,8 @@ def design_governor(Tw: float, H: float, plant: PlantData = PlantData()) -> Gove
     """
     settings = temporary_droop_settings(Tw, H)
     loop = LoopParameters(H=H, Tw=Tw, r=settings.Rt, Tr=settings.Tr, R=plant.R, Tg=plant.Tg, Tf=plant.Tf,
-                          At=plant.At, q0=plant.q0, qNL=plant.qNL, D=plant.D)
+                          At=plant.At, q0=plant.q0, qNL=plant.qNL, D=plant.D,
+                          droop_on_gate=plant.droop_on_gate)
     L = open_loop(loop)
     return GovernorDesign(settings=settings, loop=loop, plant=plant, margins=margins(L), bode=bode_data(L),
                           step=load_step_response(loop, plant.dP, plant.stop_time),

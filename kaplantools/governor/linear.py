@@ -11,7 +11,8 @@ Blocks, all in per unit on the unit's rating (speed deviation dw [pu], power [pu
 * filter           1/(1 + Tf s)
 * compensator      (1 + Tr s)/(r Tr s)  with the permanent droop R fed back from its output (the gate
   setpoint c) to its input, as in PSS/E HYGOV: c = F C (-dw - R c), so the governor is
-  Gg = F C/(1 + R F C).
+  Gg = F C/(1 + R F C). With ``droop_on_gate`` the droop is fed back from the gate position instead,
+  as in the library's DroopPIDGovernor: gate = F C Gservo/(1 + R F C Gservo) per -dw (same DC gain 1/R).
 
 The open loop is L = Gg * Gservo * Gturbine * Grotor (negative feedback of dw); a load step dP gives
 dw = -Grotor/(1 + L) * dP. At s = 0 the compensator's integrator makes Gg = 1/R, so the steady speed
@@ -52,6 +53,9 @@ class LoopParameters:
     """No-load flow [pu]."""
     D: float = 0.0
     """Damping of rotor and load, load frequency dependence plus Dturb*g0 [pu power / pu speed]."""
+    droop_on_gate: bool = False
+    """Feed the permanent droop back from the gate position (after the servo, as the library's
+    DroopPIDGovernor and the MATLAB governor do) instead of from the gate setpoint (HYGOV)."""
 
     def __post_init__(self) -> None:
         for name in ("H", "Tw", "r", "Tr"):
@@ -100,14 +104,23 @@ def governor(p: LoopParameters) -> control.TransferFunction:
     return control.minreal(control.feedback(forward, p.R), verbose=False) if p.R > 0 else forward
 
 
+def governor_and_servo(p: LoopParameters) -> control.TransferFunction:
+    """Gate position per negative speed deviation: Gg Gservo, or F C Gservo/(1 + R F C Gservo) with the
+    droop taken from the gate position."""
+    if p.droop_on_gate and p.R > 0:
+        forward = speed_filter(p) * compensator(p) * gate_servo(p)
+        return control.minreal(control.feedback(forward, p.R), verbose=False)
+    return governor(p) * gate_servo(p)
+
+
 def open_loop(p: LoopParameters) -> control.TransferFunction:
     """L = Gg Gservo Gturbine Grotor, the loop broken at the speed deviation."""
-    return governor(p) * gate_servo(p) * turbine(p) * rotor(p)
+    return governor_and_servo(p) * turbine(p) * rotor(p)
 
 
 def load_disturbance(p: LoopParameters) -> control.TransferFunction:
     """dw/dP_load = -Grotor/(1 + L) [pu speed per pu load]."""
-    return -control.minreal(control.feedback(rotor(p), governor(p) * gate_servo(p) * turbine(p)), verbose=False)
+    return -control.minreal(control.feedback(rotor(p), governor_and_servo(p) * turbine(p)), verbose=False)
 
 
 def steady_speed_deviation(p: LoopParameters, dP: float) -> float:
