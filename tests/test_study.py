@@ -17,6 +17,7 @@ from kaplantools.study.experiments import ExperimentResults, experiment, run_exp
 from kaplantools.study.plant_equations import DELTA_OPTIMAL, PlantParameters, steady_flow, steady_torque
 from kaplantools.simulation.simulators import fmu_simulator
 from kaplantools.study.run import reproduce
+from kaplantools.library import short_name
 from fmu_support import built_fmus
 
 PLANT = "KaplanHydro.Examples.OpenLoopPlant"
@@ -128,6 +129,17 @@ def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: 
     for name in ("fig_kaplan_efficiency", "fig_kaplan_double_regulation"):
         assert (out / f"{name}.png").stat().st_size > 10_000
         assert f"({name}.png)" in text
+    # The governor section: the tuning table always, and every governor example the library has (or its name).
+    assert "## Speed governors: tuning, island load step, load rejection, HYGOV" in text
+    assert "| 2 | 5 | 10 | 0.43 | 9 |" in text  # Kundur's rule by hand: Rt = 2.15*2/10, Tr = 4.5*2
+    from kaplantools.study.governor import available_examples
+    governor_figures = ["fig_governor_bode", "fig_governor_linear_step"] + [
+        {"IslandLoadStep": "fig_governor_island", "LoadRejectionGoverned": "fig_governor_load_rejection",
+         "GridConnectedHYGOV": "fig_governor_hygov"}[short_name(m)] for m in available_examples()]
+    for name in governor_figures:
+        assert (out / f"{name}.png").stat().st_size > 10_000
+        assert f"({name}.png)" in text
+    assert set(data["governor"]["examples"]) == {short_name(m) for m in available_examples()}
     design = data["control"]["design"]
     assert design["thesis_model_design"]["K"] == pytest.approx(7.4, rel=0.01)  # thesis section 4.2.3
     assert design["thesis_model_design"]["Ti_s"] == pytest.approx(1467.7, rel=0.01)

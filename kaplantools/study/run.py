@@ -10,6 +10,7 @@ from kaplantools.control.report import control_markdown, run_design_study, write
 from kaplantools.control.simulation import Backend
 from kaplantools.fmu.provenance import describe
 from kaplantools.library import short_name
+from kaplantools.study.governor import governor_markdown, governor_numbers, run_governor_study, write_governor_figures
 from kaplantools.study.kaplan import kaplan_markdown, run_kaplan_study, write_kaplan_figures
 from kaplantools.simulation.simulators import fmu_simulator, native_simulator
 from kaplantools.study.claims import evaluate_claims
@@ -54,6 +55,9 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
     if progress is not None:
         progress("[Kaplan] efficiency curves and the double-regulation step")
     kaplan_results = run_kaplan_study(run)
+    if progress is not None:
+        progress("[governor] tuning table, island load step, load rejection, HYGOV on a grid")
+    governor = run_governor_study(run)
     elapsed = time.perf_counter() - started
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -63,8 +67,10 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         control_figures = write_figures(control_study, staging)
         waterway_figures = write_waterway_figures(waterway, staging)
         kaplan_figures = write_kaplan_figures(kaplan_results, staging)
+        governor_figures = write_governor_figures(governor, staging)
         write_results_json(results, claims, staging / "results.json",
                            {"control": control_numbers, "waterway": waterway_numbers(waterway),
+                            "governor": governor_numbers(governor),
                             "simulator": simulator, "waterway_simulator": waterway_simulator, "wall_time_s": elapsed,
                             "fmu_tool": tool if simulator == "fmu" else None})
         backend = (f"the FMU of {PLANT_MODEL} {describe(fmu_dir / f'{short_name(PLANT_MODEL)}.fmu')}, in fmpy "
@@ -72,7 +78,8 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         write_report(results, claims, figures, staging / "report.md", PREAMBLE + f" Simulated with {backend}.",
                      appendix=control_markdown(control_numbers, control_figures) + "\n\n"
                      + waterway_markdown(waterway, waterway_figures) + "\n\n"
-                     + kaplan_markdown(kaplan_results, kaplan_figures))
+                     + kaplan_markdown(kaplan_results, kaplan_figures) + "\n\n"
+                     + governor_markdown(governor, governor_figures))
         for produced in sorted(staging.iterdir()):
             produced.replace(out_dir / produced.name)
     if progress is not None:
