@@ -23,7 +23,7 @@ def _label(design: GovernorDesign) -> str:
 def plot_bode(designs: Sequence[GovernorDesign], path: Path) -> Path:
     """|L| and arg L of each design, the gain crossover and the phase margin marked."""
     fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
-    for design in designs:
+    for i, design in enumerate(designs):
         b, m = design.bode, design.margins
         (line,) = ax_mag.loglog(b.omega, b.magnitude, label=_label(design))
         ax_phase.semilogx(b.omega, b.phase_deg, color=line.get_color())
@@ -33,13 +33,13 @@ def plot_bode(designs: Sequence[GovernorDesign], path: Path) -> Path:
             ax_mag.plot([wc], [1.0], "o", color=line.get_color())
             ax_phase.vlines(wc, -180.0, phase_at_wc, color=line.get_color(), linestyles=":")
             ax_phase.annotate(f"PM = {m.phase_margin_deg:.1f} deg\nwc = {wc:.3g} rad/s", (wc, phase_at_wc),
-                              textcoords="offset points", xytext=(8, 4), fontsize=8, color=line.get_color())
+                              textcoords="offset points", xytext=(8, 6 + 26 * i), fontsize=8, color=line.get_color())
         if math.isfinite(m.gain_margin) and math.isfinite(m.phase_crossover_rad_per_s):
             ax_mag.vlines(m.phase_crossover_rad_per_s, 1.0 / m.gain_margin, 1.0, color=line.get_color(),
                           linestyles="--")
             ax_mag.annotate(f"GM = {m.gain_margin:.2f} ({m.gain_margin_db:.1f} dB)",
                             (m.phase_crossover_rad_per_s, 1.0 / m.gain_margin), textcoords="offset points",
-                            xytext=(6, -12), fontsize=8, color=line.get_color())
+                            xytext=(6, -12 - 11 * i), fontsize=8, color=line.get_color())
     ax_mag.axhline(1.0, color="k", lw=0.6)
     ax_phase.axhline(-180.0, color="k", lw=0.6)
     ax_mag.set_ylabel("|L| [-]")
