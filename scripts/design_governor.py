@@ -42,8 +42,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=output_folder, default=None,
                         help="folder for the figures, governor.json and governor.md")
     parser.add_argument("--no-fmu", action="store_true", help="skip the island load step on the FMU")
-    parser.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR,
-                        help="where the island example's FMU is (built there if missing; default build/fmus)")
+    parser.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR / "governor",
+                        help="where the island example's tunable FMU is (built there if missing; default build/fmus/governor)")
     args = parser.parse_args(argv)
 
     plant = PlantData(R=args.R, Tg=args.Tg, Tf=args.Tf, At=args.At, q0=args.q0, qNL=args.qNL, D=args.D, dP=args.dP)
@@ -58,13 +58,17 @@ def main(argv: list[str] | None = None) -> int:
 
     island = None
     if not args.no_fmu:
-        from kaplantools.governor.island import IslandModelMissing, simulate_island
-        from kaplantools.simulation.simulators import fmu_simulator
+        from kaplantools.fmu.errors import FmuBuildError, FmuSimulationError
+        from kaplantools.governor.island import IslandModelMissing, simulate_island, tunable_simulator
 
         try:
-            island = simulate_island(design.settings, fmu_simulator(args.fmu_dir), R=args.R)
+            island = simulate_island(design.settings, tunable_simulator(args.fmu_dir), R=args.R)
         except IslandModelMissing as error:
             print(f"design_governor: {error}; run with --no-fmu for the linear design alone", file=sys.stderr)
+            return 1
+        except (FmuBuildError, FmuSimulationError) as error:
+            # A failed run is a result of the settings (or of the build), not a bug of the script: say why.
+            print(f"design_governor: island load step failed: {' '.join(str(error).split())}", file=sys.stderr)
             return 1
 
     print(tuning_table_text([design]))

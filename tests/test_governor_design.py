@@ -16,8 +16,9 @@ import control
 import numpy as np
 import pytest
 
-from kaplantools.governor.design import PlantData, design_governor, settling_time, tuning_table_markdown
-from kaplantools.governor.island import IslandModelMissing, governor_start_values, has_example, simulate_island
+from kaplantools.governor.design import F_RATED, PlantData, design_governor, settling_time, tuning_table_markdown
+from kaplantools.governor.island import (IslandModelMissing, IslandResult, governor_start_values, has_example,
+                                         simulate_island, tunable_simulator, tunable_source)
 from kaplantools.governor.linear import (LoopParameters, load_disturbance, load_step_response, open_loop,
                                          steady_speed_deviation)
 from kaplantools.governor.tuning import TuningRuleError, temporary_droop_settings
@@ -161,7 +162,7 @@ def test_bad_loop_data_are_refused(bad: dict[str, float], message: str) -> None:
 
 def test_governor_start_values_are_the_hygov_equivalent_pi() -> None:
     s = temporary_droop_settings(2.0, 5.0)
-    assert governor_start_values(s, R=0.04) == {"governor.Kp": 1 / 0.43, "governor.Ki": 1 / (0.43 * 9.0),
+    assert governor_start_values(s, R=0.04) == {"Kp_design": 1 / 0.43, "Ki_design": 1 / (0.43 * 9.0),
                                                 "governor.Kd": 0.0, "governor.Rp": 0.04}
 
 
@@ -203,11 +204,51 @@ def test_cli_refuses_bad_settings_without_writing(tmp_path: Path, args: list[str
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.skipif(not has_example(), reason="the library has no KaplanHydro.Examples.IslandLoadStep")
-def test_island_load_step_on_the_fmu_settles_at_the_droop(tmp_path: Path) -> None:
-    from kaplantools.simulation.simulators import fmu_simulator
+def test_tunable_model_extends_the_example_with_free_gains() -> None:
+    s = temporary_droop_settings(2.0, 5.0)
+    text = tunable_source("KaplanHydro.Examples.IslandLoadStep", s)
+    assert "extends KaplanHydro.Examples.IslandLoadStep(governor(Kp=Kp_design, Ki=Ki_design));" in text
+    assert f"Kp_design = {1 / 0.43!r}" in text and text.rstrip().endswith("end IslandLoadStepTunable;")
 
+
+@pytest.fixture(scope="module")
+def island(tmp_path_factory: pytest.TempPathFactory) -> IslandResult:
+    # The library's example (it must exist: a missing example fails here, it is not skipped).
+    assert has_example(), "the library has no KaplanHydro.Examples.IslandLoadStep"
     s = temporary_droop_settings(round(reference_unit().Tw, 3), reference_unit().H_inertia)
-    island = simulate_island(s, fmu_simulator(tmp_path), R=0.05)
-    assert island.nadir_Hz < island.f_rated
-    assert math.isfinite(island.settling_time_s)
+    return simulate_island(s, tunable_simulator(tmp_path_factory.mktemp("island_fmu")), R=0.04, stop_time=200.0,
+                           interval=0.1)
+
+
+def test_island_fmu_runs_with_the_designed_gains(island: IslandResult) -> None:
+    traj = island.trajectories
+    s = temporary_droop_settings(round(reference_unit().Tw, 3), reference_unit().H_inertia)
+    assert traj["governor.Kp"][0] == pytest.approx(s.Kp, rel=1e-12)
+    assert traj["governor.Ki"][0] == pytest.approx(s.Ki, rel=1e-12)
+    assert traj["governor.Rp"][0] == pytest.approx(0.04, rel=1e-12)
+    # At rest before the step at the generator's rated 50 Hz (the example starts in steady state).
+    assert np.max(np.abs(island.frequency[~island.after] - 50.0)) < 1e-6
+    assert island.t_step == 10.0
+
+
+def test_island_fmu_settles_at_the_pid_governors_droop(island: IslandResult) -> None:
+    # DroopPIDGovernor: the integrator drives e = -dw - Rp*(g - g_start) to zero, so in steady state
+    # dw = -Rp*(g_end - g_start) exactly (g_start = 0.6, the example's start gate); 1 % after 190 s.
+    traj = island.trajectories
+    dw_end = float(traj["generator.dw"][-1])
+    expected = -0.04 * (float(traj["governor.gate"][-1]) - 0.6)
+    assert dw_end < 0.0
+    assert dw_end == pytest.approx(expected, rel=0.01)
+    assert island.final_Hz == pytest.approx(50.0 * (1 + dw_end), rel=1e-9)  # f = p*w/(2 pi) = 50*(1 + dw)
+    assert math.isfinite(island.settling_time_s) and island.settling_time_s > 0
+
+
+def test_island_fmu_dip_is_near_the_linear_loops(island: IslandResult) -> None:
+    # The linear HYGOV-type loop (droop on the gate as in DroopPIDGovernor, Tg = Ta = 0.2 s, no filter,
+    # classical turbine with unit gain, no load damping, dP = 0.1 pu) is an independent model of the
+    # same unit; the Kaplan runner's gain differs from 1 (see PartialGovernedKaplanUnit), so the two
+    # nadirs agree only roughly: within 10 % (measured: about 1.5 %).
+    design = design_governor(round(reference_unit().Tw, 3), reference_unit().H_inertia,
+                             PlantData(R=0.04, Tg=0.2, Tf=0.0, droop_on_gate=True, dP=0.1))
+    linear_dip = -F_RATED * design.nadir_dw
+    assert island.f_rated - island.nadir_Hz == pytest.approx(linear_dip, rel=0.10)
