@@ -38,6 +38,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--q0", type=float, default=defaults.q0, help=f"operating flow [pu] (default {defaults.q0:g})")
     parser.add_argument("--qNL", type=float, default=defaults.qNL, help=f"no-load flow [pu] (default {defaults.qNL:g})")
     parser.add_argument("--D", type=float, default=defaults.D, help=f"load damping [pu/pu] (default {defaults.D:g})")
+    parser.add_argument("--droop-on-gate", action="store_true",
+                        help="feed the permanent droop back from the gate position (the library's DroopPIDGovernor) "
+                             "instead of the gate setpoint (HYGOV)")
     parser.add_argument("--dP", type=float, default=defaults.dP, help=f"load step [pu] (default {defaults.dP:g})")
     parser.add_argument("--out", type=output_folder, default=None,
                         help="folder for the figures, governor.json and governor.md")
@@ -46,7 +49,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="where the island example's tunable FMU is (built there if missing; default build/fmus/governor)")
     args = parser.parse_args(argv)
 
-    plant = PlantData(R=args.R, Tg=args.Tg, Tf=args.Tf, At=args.At, q0=args.q0, qNL=args.qNL, D=args.D, dP=args.dP)
+    plant = PlantData(R=args.R, Tg=args.Tg, Tf=args.Tf, At=args.At, q0=args.q0, qNL=args.qNL, D=args.D, dP=args.dP,
+                      droop_on_gate=args.droop_on_gate)
     try:
         design = design_governor(args.Tw, args.H, plant)
     except TuningRuleError as error:

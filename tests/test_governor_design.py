@@ -247,7 +247,7 @@ def test_island_fmu_dip_is_near_the_linear_loops(island: IslandResult) -> None:
     # The linear HYGOV-type loop (droop on the gate as in DroopPIDGovernor, Tg = Ta = 0.2 s, no filter,
     # classical turbine with unit gain, no load damping, dP = 0.1 pu) is an independent model of the
     # same unit; the Kaplan runner's gain differs from 1 (see PartialGovernedKaplanUnit), so the two
-    # nadirs agree only roughly: within 10 % (measured: about 1.5 %).
+    # nadirs agree only roughly: within 10 % (measured: linear 3.36 Hz, FMU 3.64 Hz, 8 %).
     design = design_governor(round(reference_unit().Tw, 3), reference_unit().H_inertia,
                              PlantData(R=0.04, Tg=0.2, Tf=0.0, droop_on_gate=True, dP=0.1))
     linear_dip = -F_RATED * design.nadir_dw
