@@ -2,7 +2,7 @@
 
 The stand-in trajectories are closed-form shapes whose extremes are known: x*exp(1 - x) has its
 largest value 1 at x = 1, so a frequency 50 - 0.5*x*exp(1 - x) Hz has its nadir at 49.5 Hz, a speed
-(1 + 0.3*x*exp(1 - x)) pu its maximum at 1.3 pu and a pressure p0*(1 + 0.2*x*exp(1 - x)) a rise of 20 %.
+(1 + 0.3*x*exp(1 - x)) pu its maximum at 1.3 pu and a pressure rise 0.2*x*exp(1 - x) its maximum at 20 %.
 The real examples run in tests/test_study.py's reproduce test.
 """
 from __future__ import annotations
@@ -53,11 +53,12 @@ def fake_run(model: str, stop: float, interval: float, start_values: Mapping[str
                   "turbine.P_shaft": 24e6 * gate / 0.6, "generator.P_el": 24e6 * one, "load.t_step": 10.0 * one,
                   "load.dP_step": 3e6 * one, "governor.Rp": 0.04 * one, "governor.g_start": 0.6 * one}
     elif model == REJECTION_MODEL:
-        values = {"generator.w": W_RATED * (1 + 0.3 * b), "governor.gate": 0.9 - 0.8 * (t > 10.0),
-                  "bladeServo.x": 0.8 - 0.5 * (t > 10.0), "turbine.p_in": 2e5 * (1 + 0.2 * b),
+        values = {"generator.w": W_RATED * (1 + 0.3 * b), "n_pu": 1 + 0.3 * b, "dh_pu": 0.2 * b,
+                  "governor.gate": np.clip(0.9 - 0.1 * (t - 10.0), 0.0, 0.9), "bladeServo.x": 0.8 - 0.5 * (t > 10.0),
                   "breaker.t_open": 10.0 * one}
     else:
-        values = {"hygov.PMECH": 0.4 + 0.1 * b, "generator.w": W_RATED * (1 + 0.001 * b), "grid.delta": 0.3 + 0.1 * b}
+        values = {"hygov.PMECH": 0.4 + 0.1 * b, "generator.w": W_RATED * (1 + 0.001 * b), "grid.delta": 0.3 + 0.1 * b,
+                  "hygov.At": 1.2 * one, "hygov.R": 0.05 * one, "dnref": 0.01 * one, "t_step": 10.0 * one}
     return Trajectories(t, values, model)
 
 
@@ -73,8 +74,12 @@ def test_section_reports_each_example_number(full, tmp_path: Path) -> None:
     assert island["final_dw_pu"] == pytest.approx(island["droop_dw_pu"], rel=1e-12)  # built to satisfy the droop
     rejection = numbers["examples"]["LoadRejectionGoverned"]
     assert rejection["w_max_pu"] == pytest.approx(1.3, abs=1e-6)
-    assert rejection["pressure_rise_pc"] == pytest.approx(20.0, abs=1e-4)
-    assert numbers["examples"]["GridConnectedHYGOV"]["PMECH_peak_pu"] == pytest.approx(0.5, abs=1e-6)
+    assert rejection["pressure_rise_max_pc"] == pytest.approx(20.0, abs=1e-4)
+    # 0.9 - 0.1*(t - 10) falls below 0.001 after t = 18.99 s: the first sample on the 0.05 s grid is 19.0 s.
+    assert rejection["t_gate_below_0.001_s"] == pytest.approx(19.0, abs=1e-9)
+    hygov = numbers["examples"]["GridConnectedHYGOV"]
+    assert hygov["PMECH_max_pu"] == pytest.approx(0.5, abs=1e-6)
+    assert hygov["dPMECH_closed_form_pu"] == pytest.approx(1.2 * 0.01 / 0.05)
     assert numbers["not_in_library"] == []
     json.dumps(numbers)  # serialisable for results.json (no inf or arrays)
 
@@ -87,7 +92,7 @@ def test_section_reports_each_example_number(full, tmp_path: Path) -> None:
     assert all(p.stat().st_size > 10_000 for p in figures)
     text = governor_markdown(full, figures)
     assert text.startswith("## Speed governors")
-    assert "nadir 49.500 Hz (dip 0.500 Hz)" in text and "largest speed 1.300 pu" in text and "rise of 20.0 %" in text
+    assert "nadir 49.500 Hz (dip 0.500 Hz)" in text and "largest speed 1.300 pu" in text and "pressure rise 20.0 %" in text
     # The tuning table: Kundur's Tw = 2 s, H = 5 s row (Rt = 0.43, Tr = 9 s by hand) and the reference unit's.
     assert "| 2 | 5 | 10 | 0.43 | 9 |" in text and "| 1.498 | 3 | 6 |" in text
     assert "Not simulated" not in text

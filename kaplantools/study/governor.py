@@ -34,8 +34,8 @@ HYGOV_MODEL = "KaplanHydro.Examples.GridConnectedHYGOV"
 OUTPUTS: dict[str, tuple[str, ...]] = {
     ISLAND_MODEL: ("generator.f", "generator.dw", "governor.gate", "turbine.P_shaft", "generator.P_el",
                    "load.t_step", "load.dP_step", "governor.Rp", "governor.g_start"),
-    REJECTION_MODEL: ("generator.w", "governor.gate", "bladeServo.x", "turbine.p_in", "breaker.t_open"),
-    HYGOV_MODEL: ("hygov.PMECH", "generator.w", "grid.delta"),
+    REJECTION_MODEL: ("generator.w", "n_pu", "dh_pu", "governor.gate", "bladeServo.x", "breaker.t_open"),
+    HYGOV_MODEL: ("hygov.PMECH", "generator.w", "grid.delta", "hygov.At", "hygov.R", "dnref", "t_step"),
 }
 
 #: Rated angular velocity of the reference unit [rad/s] (3000/22 rpm), the per-unit base of the speed.
@@ -96,25 +96,34 @@ def island_numbers(traj: Trajectories) -> dict[str, Any]:
 
 
 def rejection_numbers(traj: Trajectories) -> dict[str, Any]:
-    """Largest speed [pu of the rated 14.28 rad/s] and largest turbine-inlet pressure rise after the breaker opens."""
+    """Largest speed [pu of the rated 14.28 rad/s] and largest turbine-inlet pressure rise [% of the static head]
+    after the breaker opens (the example's n_pu = generator.w/w_r and dh_pu, the inlet pressure head over H_r, less 1)."""
     t = np.asarray(traj.time)
-    w = np.asarray(traj["generator.w"]) / W_RATED
-    p = np.asarray(traj["turbine.p_in"])
+    n = np.asarray(traj["n_pu"])
+    dh = np.asarray(traj["dh_pu"])
+    gate, blade = np.asarray(traj["governor.gate"]), np.asarray(traj["bladeServo.x"])
     t_open = _first(traj, "breaker.t_open")
-    before = t < t_open
-    p0 = float(p[before][-1]) if before.any() else float(p[0])
-    return {"t_open_s": t_open, "w_max_pu": float(np.max(w)), "t_w_max_s": float(t[np.argmax(w)]),
-            "w_end_pu": float(w[-1]), "p_before_Pa": p0, "p_max_Pa": float(np.max(p)),
-            "pressure_rise_pc": 100.0 * (float(np.max(p)) - p0) / p0,
-            "gate_start": float(np.asarray(traj["governor.gate"])[0]), "gate_end": float(np.asarray(traj["governor.gate"])[-1]),
-            "blade_start": float(np.asarray(traj["bladeServo.x"])[0]), "blade_end": float(np.asarray(traj["bladeServo.x"])[-1])}
+    closed = np.nonzero(gate <= max(float(gate.min()), 0.0) + 1e-3)[0]
+    return {"t_open_s": t_open, "w_max_pu": float(np.max(n)), "t_w_max_s": float(t[np.argmax(n)]),
+            "w_max_check_pu": float(np.max(np.asarray(traj["generator.w"]))) / W_RATED,
+            "w_end_pu": float(n[-1]), "pressure_rise_max_pc": 100.0 * float(np.max(dh)),
+            "t_pressure_max_s": float(t[np.argmax(dh)]), "pressure_rise_start_pc": 100.0 * float(dh[0]),
+            "gate_start": float(gate[0]), "gate_end": float(gate[-1]), "t_gate_below_0.001_s": float(t[closed[0]]),
+            "blade_start": float(blade[0]), "blade_end": float(blade[-1])}
 
 
 def hygov_numbers(traj: Trajectories) -> dict[str, Any]:
+    """PMECH before and after the speed-reference step, with the closed form At*dnref/R of its steady change."""
     pm = np.asarray(traj["hygov.PMECH"])
     w = np.asarray(traj["generator.w"]) / W_RATED
     delta = np.asarray(traj["grid.delta"])
-    return {"PMECH_start_pu": float(pm[0]), "PMECH_end_pu": float(pm[-1]), "PMECH_peak_pu": float(pm[np.argmax(np.abs(pm - pm[0]))]),
+    t = np.asarray(traj.time)
+    before = t < _first(traj, "t_step")
+    p0 = float(pm[before][-1]) if before.any() else float(pm[0])
+    return {"t_step_s": _first(traj, "t_step"), "dnref_pu": _first(traj, "dnref"),
+            "PMECH_start_pu": p0, "PMECH_end_pu": float(pm[-1]), "PMECH_min_pu": float(np.min(pm[~before])),
+            "PMECH_max_pu": float(np.max(pm)),
+            "dPMECH_closed_form_pu": _first(traj, "hygov.At") * _first(traj, "dnref") / _first(traj, "hygov.R"),
             "w_max_pu": float(np.max(w)), "w_min_pu": float(np.min(w)),
             "delta_start_rad": float(delta[0]), "delta_end_rad": float(delta[-1])}
 
@@ -166,14 +175,14 @@ def write_governor_figures(study: GovernorStudy, out_dir: Path) -> list[Path]:
                               ("turbine.P_shaft", 1e-6, "shaft power [MW]")], out_dir / "fig_governor_island.png"))
     if REJECTION_MODEL in runs:
         paths.append(_panels(runs[REJECTION_MODEL], "Load rejection with governor: overspeed and pressure rise",
-                             [("generator.w", 1.0 / W_RATED, "speed [pu of 14.28 rad/s]"),
-                              ("turbine.p_in", 1e-5, "turbine inlet pressure [bar]"),
+                             [("n_pu", 1.0, "speed [pu of 14.28 rad/s]"),
+                              ("dh_pu", 100.0, "inlet pressure rise [% of H_r]"),
                               ("governor.gate", 1.0, "gate [-]"), ("bladeServo.x", 1.0, "blade [-]")],
                              out_dir / "fig_governor_load_rejection.png"))
     if HYGOV_MODEL in runs:
         paths.append(_panels(runs[HYGOV_MODEL], "HYGOV on an infinite bus",
                              [("hygov.PMECH", 1.0, "PMECH [pu]"), ("generator.w", 1.0 / W_RATED, "speed [pu]"),
-                              ("grid.delta", 180.0 / math.pi, "bus angle delta [deg]")],
+                              ("grid.delta", 180.0 / math.pi, "rotor angle delta [deg]")],
                              out_dir / "fig_governor_hygov.png"))
     return paths
 
@@ -206,15 +215,17 @@ def governor_markdown(study: GovernorStudy, figures: list[Path]) -> str:
     if "LoadRejectionGoverned" in examples:
         n = examples["LoadRejectionGoverned"]
         lines.append(f"Load rejection (breaker opens at t = {n['t_open_s']:g} s): largest speed {n['w_max_pu']:.3f} pu "
-                     f"at t = {n['t_w_max_s']:.1f} s, {n['w_end_pu']:.3f} pu at the end; largest turbine-inlet pressure "
-                     f"{n['p_max_Pa'] / 1e5:.2f} bar, a rise of {n['pressure_rise_pc']:.1f} % over "
-                     f"{n['p_before_Pa'] / 1e5:.2f} bar; gate {n['gate_start']:.3f} -> {n['gate_end']:.3f}, "
-                     f"blade {n['blade_start']:.3f} -> {n['blade_end']:.3f}.")
+                     f"of the rated 14.28 rad/s at t = {n['t_w_max_s']:.1f} s, {n['w_end_pu']:.3f} pu at the end; largest "
+                     f"turbine-inlet pressure rise {n['pressure_rise_max_pc']:.1f} % of the static head at "
+                     f"t = {n['t_pressure_max_s']:.2f} s; gate {n['gate_start']:.3f} -> {n['gate_end']:.3f} (within 0.001 "
+                     f"of closed from t = {n['t_gate_below_0.001_s']:.1f} s), blade {n['blade_start']:.3f} -> {n['blade_end']:.3f}.")
     if "GridConnectedHYGOV" in examples:
         n = examples["GridConnectedHYGOV"]
-        lines.append(f"HYGOV on an infinite bus: PMECH {n['PMECH_start_pu']:.4f} -> {n['PMECH_end_pu']:.4f} pu "
-                     f"(extreme {n['PMECH_peak_pu']:.4f} pu), speed within [{n['w_min_pu']:.5f}, {n['w_max_pu']:.5f}] pu, "
-                     f"bus angle {n['delta_start_rad']:.4f} -> {n['delta_end_rad']:.4f} rad.")
+        lines.append(f"HYGOV on an infinite bus, speed reference +{n['dnref_pu']:g} pu at t = {n['t_step_s']:g} s: PMECH "
+                     f"{n['PMECH_start_pu']:.4f} -> {n['PMECH_end_pu']:.4f} pu (change {n['PMECH_end_pu'] - n['PMECH_start_pu']:.4f} pu "
+                     f"against the closed form At*dnref/R = {n['dPMECH_closed_form_pu']:.4f} pu; lowest {n['PMECH_min_pu']:.4f} pu "
+                     f"just after the step, the water column's inverse response), speed within [{n['w_min_pu']:.5f}, "
+                     f"{n['w_max_pu']:.5f}] pu, rotor angle {n['delta_start_rad']:.4f} -> {n['delta_end_rad']:.4f} rad.")
     if numbers["not_in_library"]:
         lines.append("Not simulated, the library has no example " + ", ".join(f"`{m}`" for m in numbers["not_in_library"])
                      + " (decided from the library's Examples package).")
