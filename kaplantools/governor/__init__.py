@@ -31,6 +31,9 @@ _EXPORTS: dict[str, str] = {
     "IslandModelMissing": ".island",
     "simulate_island": ".island",
     "governor_start_values": ".island",
+    "tunable_simulator": ".island",
+    "tunable_source": ".island",
+    "settling_time": ".design",
     "plot_bode": ".figures",
     "plot_load_steps": ".figures",
 }
