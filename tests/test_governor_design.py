@@ -48,6 +48,17 @@ def test_pi_equivalent_equals_the_transient_droop_compensator() -> None:
     assert np.allclose(lag(1j * w), pi(1j * w), rtol=1e-12)
 
 
+def test_hygov_governor_is_kundurs_temporary_droop_governor() -> None:
+    # Kundur 9.2, pilot valve neglected: gate/speed error = (1 + Tr s)/(R + (R + Rt) Tr s); HYGOV without
+    # its filter (Tf = 0) is the compensator with R around it, which must give the same transfer.
+    from kaplantools.governor.linear import governor
+
+    p = LoopParameters(H=5.0, Tw=2.0, r=0.43, Tr=9.0, R=0.04, Tf=0.0)
+    w = np.logspace(-4, 2, 40)
+    kundur = (1 + 9.0j * w) / (0.04 + (0.04 + 0.43) * 9.0j * w)
+    assert np.allclose(governor(p)(1j * w), kundur, rtol=1e-10)
+
+
 @pytest.mark.parametrize("Tw, H, setting", [(12.0, 5.0, "reset time Tr"), (11.0, 5.0, "reset time Tr"),
                                              (17.0, 3.0, "temporary droop Rt")])
 def test_long_water_columns_are_refused(Tw: float, H: float, setting: str) -> None:
