@@ -223,12 +223,16 @@ def test_tunable_model_extends_the_example_with_free_gains() -> None:
 
 
 @pytest.fixture(scope="module")
-def island(tmp_path_factory: pytest.TempPathFactory) -> IslandResult:
+def island_fmu_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("island_fmu")
+
+
+@pytest.fixture(scope="module")
+def island(island_fmu_dir: Path) -> IslandResult:
     # The library's example (it must exist: a missing example fails here, it is not skipped).
     assert has_example(), "the library has no KaplanHydro.Examples.IslandLoadStep"
     s = temporary_droop_settings(round(reference_unit().Tw, 3), reference_unit().H_inertia)
-    return simulate_island(s, tunable_simulator(tmp_path_factory.mktemp("island_fmu")), R=0.04, stop_time=200.0,
-                           interval=0.1)
+    return simulate_island(s, tunable_simulator(island_fmu_dir), R=0.04, stop_time=200.0, interval=0.1)
 
 
 def test_island_fmu_runs_with_the_designed_gains(island: IslandResult) -> None:
@@ -263,3 +267,16 @@ def test_island_fmu_dip_is_near_the_linear_loops(island: IslandResult) -> None:
                              PlantData(R=0.04, Tg=0.2, Tf=0.0, droop_on_gate=True, dP=0.1))
     linear_dip = -F_RATED * design.nadir_dw
     assert island.f_rated - island.nadir_Hz == pytest.approx(linear_dip, rel=0.10)
+
+
+def test_cli_runs_the_island_on_the_fmu(island: IslandResult, island_fmu_dir: Path, tmp_path: Path) -> None:
+    # Same FMU as the fixture (built there); the default run (reference unit, 100 s) with the example's 4 % droop.
+    out = tmp_path / "governor"
+    proc = _script("--R", "0.04", "--fmu-dir", str(island_fmu_dir), "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert "FMU KaplanHydro.Examples.IslandLoadStep: nadir" in proc.stdout
+    data = json.loads((out / "governor.json").read_text())
+    # Up to the nadir the 100 s run is the 200 s run of the fixture, within the solver tolerance (CVode,
+    # rtol 1e-6: measured 6.5e-6 Hz apart).
+    assert data["island"]["nadir_Hz"] == pytest.approx(island.nadir_Hz, abs=1e-4)
+    assert "Island load step on the FMU" in (out / "governor.md").read_text()
