@@ -85,6 +85,45 @@ def test_pid_governor_closes_at_the_rate_limit_and_does_not_wind_up() -> None:
     assert abs(r["governor.I"][np.searchsorted(t, 29.9)]) < 1e-3
 
 
+def test_pid_governor_two_stage_closing_law_ramps_at_the_fast_then_the_slow_rate() -> None:
+    """Two-stage closing law: the same 5 % overspeed as above drives the servo onto its closing limit from the first
+    instant (the setpoint is at g_min = 0 from t = 1.4 s on, long before the gate is near it). Closed-form ramps:
+    above g_break = 0.3 the gate falls at rate_close, g = g_start - rate_close*t, reaching g_break at
+    t_1 = (g_start - g_break)/rate_close = 2 s. In the band [g_break - dg, g_break] the limit is linear in g,
+    r = a + k*(g - g_break + dg) with a = rate_close_slow, k = (rate_close - rate_close_slow)/dg, so the gate crosses
+    the band in t_b = ln((dg + a/k)/(a/k))/k; below it falls at rate_close_slow,
+    g = g_break - dg - rate_close_slow*(t - t_1 - t_b), until (c - g)/Ta = -rate_close_slow at g = rate_close_slow*Ta."""
+    g_start, fast, slow, g_break, dg, Ta = 0.5, 0.1, 0.04, 0.3, 0.01, 0.3
+    r = _run(_pid(f"Kp=3, Ki=5, g_start={g_start}, rate_close={fast}, rate_close_slow={slow}, g_break={g_break}, "
+                  f"dg_break={dg}, Ta={Ta}"), "PIDTest", 12.0, 0.01, ["governor.gate", "governor.vg"],
+             params={"dw1": 0.05, "dw2": 0.05})
+    t, g, vg = r["time"], r["governor.gate"], r["governor.vg"]
+    t1 = (g_start - g_break) / fast
+    k = (fast - slow) / dg
+    tb = np.log((dg + slow / k) / (slow / k)) / k
+    upper = t <= t1
+    assert np.max(np.abs(g[upper] - (g_start - fast * t[upper]))) < 1e-6
+    np.testing.assert_allclose(vg[upper & (t > 0.01)], -fast, rtol=1e-6)
+    band = (t > t1) & (t < t1 + tb)
+    g_band = g_break - dg + slow / k * (np.exp(k * (t1 + tb - t[band])) - 1)  # the same solution written back from its end
+    assert np.max(np.abs(g[band] - g_band)) < 1e-6
+    lower = (t >= t1 + tb) & (g > slow * Ta + 0.01)
+    assert lower.sum() > 500  # about 6.7 s of slow ramp down to 0.022
+    assert np.max(np.abs(g[lower] - (g_break - dg - slow * (t[lower] - t1 - tb)))) < 1e-6
+    np.testing.assert_allclose(vg[lower], -slow, rtol=1e-6)
+
+
+def test_pid_governor_single_stage_closing_law_by_default_is_unchanged() -> None:
+    """Default g_break = g_min: the gate never goes below g_min, so the closing limit is rate_close exactly, also with a
+    slow rate given (the ramp of the single-rate test, g = g_start - rate_close*t, down to rate_close*Ta)."""
+    g_start, rate, Ta = 0.5, 0.1, 0.3
+    r = _run(_pid(f"Kp=3, Ki=5, g_start={g_start}, rate_close={rate}, rate_close_slow=0.02, Ta={Ta}"), "PIDTest", 8.0,
+             0.01, ["governor.gate"], params={"dw1": 0.05, "dw2": 0.05})
+    t, g = r["time"], r["governor.gate"]
+    ramp = t < (g_start - 0.05) / rate
+    assert np.max(np.abs(g[ramp] - (g_start - rate * t[ramp]))) < 1e-6
+
+
 @pytest.mark.parametrize("modifier, message", [
     ("Rp=-0.01", r"DroopPIDGovernor: permanent droop Rp = -0\.01"),
     ("rate_open=0", r"DroopPIDGovernor: opening rate rate_open = 0"),
@@ -94,6 +133,13 @@ def test_pid_governor_closes_at_the_rate_limit_and_does_not_wind_up() -> None:
     ("Ta=0", r"DroopPIDGovernor: servo time constant Ta = 0"),
     ("Td=0", r"DroopPIDGovernor: derivative filter time constant Td = 0"),
     ("Ki=-1", r"DroopPIDGovernor: gains Kp = 1\.163, Ki = -1"),
+    ("rate_close_slow=0", r"DroopPIDGovernor: slow closing rate rate_close_slow = 0 pu/s must be positive"),
+    ("rate_close_slow=0.2", r"DroopPIDGovernor: slow closing rate rate_close_slow = 0\.2 pu/s must not exceed the "
+                            r"closing rate rate_close = 0\.1"),
+    ("g_break=1.2", r"DroopPIDGovernor: break point of the closing law g_break = 1\.2 lies outside \[g_min, g_max\]"),
+    ("g_min=0.1, g_break=0.05, g_start=0.5",
+     r"DroopPIDGovernor: break point of the closing law g_break = 0\.05 lies outside \[g_min, g_max\]"),
+    ("dg_break=0", r"DroopPIDGovernor: width of the closing law's break band dg_break = 0"),
 ])
 def test_pid_governor_bad_input_is_refused_naming_the_block(modifier: str, message: str) -> None:
     with pytest.raises(NativeSimulationError, match=message):

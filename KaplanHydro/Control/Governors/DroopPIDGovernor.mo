@@ -18,8 +18,17 @@ block DroopPIDGovernor "PID speed governor with permanent droop and rate- and po
     annotation (Dialog(group="Gate servo"));
   parameter Real rate_open = 0.1 "Largest opening rate [pu/s], positive"
     annotation (Dialog(group="Gate servo"));
-  parameter Real rate_close = 0.1 "Largest closing rate [pu/s], positive"
+  parameter Real rate_close = 0.1 "Largest closing rate [pu/s], positive; above g_break where the closing law has two stages"
     annotation (Dialog(group="Gate servo"));
+  parameter KaplanHydro.Units.PerUnit g_break = g_min
+    "Break point of the closing law: below it the gate closes at rate_close_slow (g_min: a single stage)"
+    annotation (Dialog(group="Closing law"));
+  parameter Real rate_close_slow = rate_close
+    "Largest closing rate below the break point g_break [pu/s], positive and not above rate_close"
+    annotation (Dialog(group="Closing law"));
+  parameter KaplanHydro.Units.PerUnit dg_break = 0.01
+    "Width of the band below g_break over which the closing rate passes linearly from rate_close to rate_close_slow"
+    annotation (Dialog(group="Closing law"));
   parameter KaplanHydro.Units.Time Tt = if Kp > 0 and Ki > 0 then Kp/Ki else 1
     "Tracking time constant of the back-calculation anti-windup (default Kp/Ki)"
     annotation (Dialog(tab="Advanced"));
@@ -40,10 +49,14 @@ block DroopPIDGovernor "PID speed governor with permanent droop and rate- and po
   Real c "Gate setpoint: regulator output limited to [g_min, g_max] [pu]";
   Real g(start=g_start, fixed=true) "Gate servo position [pu]";
   Real vg "Gate speed [pu/s]";
+  Real s_fast "Weight of the fast closing rate: 1 at and above g_break, 0 below g_break - dg_break";
+  Real r_close "Closing rate limit at the present gate position [pu/s], positive";
 
 protected
   final parameter KaplanHydro.Units.Time Ta_used = if Ta > 0 then Ta else 1
     "Ta where it is valid (keeps the equations finite until the assert on Ta reports)";
+  final parameter KaplanHydro.Units.PerUnit dg_used = if dg_break > 0 then dg_break else 1
+    "dg_break where it is valid (keeps the equations finite until the assert on dg_break reports)";
   final parameter KaplanHydro.Units.Time Td_used = if Td > 0 then Td else 1
     "Td where it is valid (keeps the equations finite until the assert on Td reports)";
 
@@ -56,6 +69,14 @@ equation
   assert(Tt > 0, "DroopPIDGovernor: tracking time constant Tt = " + String(Tt) + " s must be positive");
   assert(rate_open > 0, "DroopPIDGovernor: opening rate rate_open = " + String(rate_open) + " pu/s must be positive");
   assert(rate_close > 0, "DroopPIDGovernor: closing rate rate_close = " + String(rate_close) + " pu/s must be positive");
+  assert(rate_close_slow > 0, "DroopPIDGovernor: slow closing rate rate_close_slow = " + String(rate_close_slow)
+    + " pu/s must be positive");
+  assert(rate_close_slow <= rate_close, "DroopPIDGovernor: slow closing rate rate_close_slow = " + String(rate_close_slow)
+    + " pu/s must not exceed the closing rate rate_close = " + String(rate_close) + " pu/s");
+  assert(g_break >= g_min and g_break <= g_max, "DroopPIDGovernor: break point of the closing law g_break = "
+    + String(g_break) + " lies outside [g_min, g_max] = [" + String(g_min) + ", " + String(g_max) + "]");
+  assert(dg_break > 0, "DroopPIDGovernor: width of the closing law's break band dg_break = " + String(dg_break)
+    + " must be positive");
   assert(g_max > g_min, "DroopPIDGovernor: gate limits g_min = " + String(g_min) + " and g_max = " + String(g_max)
     + " must satisfy g_min < g_max");
   assert(g_start >= g_min and g_start <= g_max, "DroopPIDGovernor: start gate g_start = " + String(g_start)
@@ -71,7 +92,12 @@ equation
   // Back-calculation anti-windup: (c - v) is zero inside the limits.
   der(I) = Ki*e + (c - v)/Tt;
   // Gate servo: first-order position loop with rate limits; it follows a limited setpoint and so stays within the limits.
-  vg = min(max((c - g)/Ta_used, -rate_close), rate_open);
+  // Two-stage closing law: rate_close above g_break, rate_close_slow below g_break - dg_break, linear in between
+  // (min/max only, no event). Written as rate_close minus a share of the difference, so that above g_break, and for a
+  // single stage (g_break = g_min, the gate never below it), the limit is rate_close exactly.
+  s_fast = min(max((g - g_break)/dg_used + 1, 0), 1);
+  r_close = rate_close - (rate_close - rate_close_slow)*(1 - s_fast);
+  vg = min(max((c - g)/Ta_used, -r_close), rate_open);
   der(g) = vg;
   gate = g;
 
@@ -100,7 +126,8 @@ and the gate reference is the start gate g_start;</li>
 <li>regulator v = K<sub>p</sub>&middot;e + I + D, with dI/dt = K<sub>i</sub>&middot;e + (c &minus; v)/T<sub>t</sub> and
 D = K<sub>d</sub>&middot;s/(1 + s&middot;T<sub>d</sub>)&middot;e;</li>
 <li>gate setpoint c = min(max(v, g_min), g_max);</li>
-<li>gate servo dg/dt = min(max((c &minus; g)/T<sub>a</sub>, &minus;rate_close), rate_open).</li>
+<li>gate servo dg/dt = min(max((c &minus; g)/T<sub>a</sub>, &minus;r<sub>close</sub>(g)), rate_open), with the closing law
+r<sub>close</sub>(g) = rate_close &minus; (rate_close &minus; rate_close_slow)&middot;(1 &minus; s), s = min(max((g &minus; g_break)/dg_break + 1, 0), 1).</li>
 </ul>
 <p>In steady state the integrator forces e = 0, so the gate settles at g = g_start &minus; &Delta;&omega;/R<sub>p</sub>
 (a permanent droop R<sub>p</sub> = 0.04 opens the gate fully for a speed drop of 4 %). R<sub>p</sub> = 0 gives
@@ -111,7 +138,7 @@ isochronous control (&Delta;&omega; &rarr; 0 in steady state).</p>
 lag that starts inside the limits and follows a setpoint inside the limits never leaves them, so the gate stays in
 [g_min, g_max] without any event or clipping of a state.</li>
 <li><b>Rate</b>: the servo's speed is limited to rate_open (opening) and rate_close (closing), both positive numbers
-in pu/s (full stroke in 1/rate seconds).</li>
+in pu/s (full stroke in 1/rate seconds); the closing rate may have two stages (below).</li>
 <li><b>Anti-windup</b>: back-calculation on the position limit, dI/dt = K<sub>i</sub>&middot;e + (c &minus; v)/T<sub>t</sub>. Inside
 the limits c = v and the integrator is the plain one. On a limit with a constant error the integral part settles where
 K<sub>i</sub>&middot;e = (v &minus; c)/T<sub>t</sub>, i.e. I = c + e&middot;(K<sub>i</sub>T<sub>t</sub> &minus; K<sub>p</sub>) &minus; D; with the default
@@ -119,6 +146,26 @@ T<sub>t</sub> = K<sub>p</sub>/K<sub>i</sub> the integral part stays at the limit
 reverses. The scheme is continuous in time (no switching, no events). While only the <i>rate</i> limit is active the
 integrator is not held: the droop feedback from the actual gate position is then what limits its travel, as in the
 IEEE 1992 structure.</li>
+</ul>
+<h4>Closing law</h4>
+<p>Governors of built units close the gate in two stages: fast from full opening down to a break point, slow from
+there to closed (the two-slope or &quot;cushioned&quot; closing law of the governor literature, e.g. IEEE Std 1207,
+Guide for the application of turbine governing systems for hydroelectric generating units, and the governor
+chapters of hydropower engineering textbooks). The reason is the turbine's flow characteristic: at large openings
+the flow changes little with the gate (small dQ/dy), so a fast closure costs little water hammer there and saves
+overspeed; near closed the flow changes most with the gate, and the same gate rate would make the flow, and with
+it the pressure at the turbine inlet, change fastest at the end of the stroke. The slow stage keeps the flow's rate
+of change, and so the pressure rise of the rigid column T<sub>w</sub>&middot;|dq/dt|, bounded there.</p>
+<ul>
+<li>Above <code>g_break</code> the closing rate is <code>rate_close</code>, below <code>g_break &minus; dg_break</code> it is
+<code>rate_close_slow</code> (0 &lt; rate_close_slow &le; rate_close), linear in the gate over the band of width
+<code>dg_break</code> (default 0.01) in between. The blend uses min/max only, like the position limit: the closing rate is
+a continuous function of the gate position, with no event and no switching.</li>
+<li>Defaults g_break = g_min and rate_close_slow = rate_close give the single-stage law: the gate does not go below g_min,
+so the weight s is 1 and the limit is rate_close exactly (the law is written so that s = 1 gives rate_close without
+round-off).</li>
+<li>The break point acts on the actual gate position, as a cushioning valve or a cam on the servomotor stroke does; it
+applies to closing only, opening is limited by rate_open alone.</li>
 </ul>
 <h4>Start</h4>
 <p>The block starts at rest with &Delta;&omega; = 0: I = g = g_start, derivative filter 0, so c = v = g = g_start.</p>
