@@ -146,6 +146,26 @@ def test_overspeed_and_pressure_rise_with_the_default_closing_law(rejection) -> 
 
 def test_a_faster_closure_trades_overspeed_for_pressure_rise(rejection) -> None:
     """The example's table: a 5 s closure keeps the speed below 1.5 pu but raises the pressure beyond 30 %."""
-    _, got = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu"], params={"governor.rate_close": 0.2})
+    _, got = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu"],
+                  params={"governor.rate_close": 0.2, "governor.g_break": 0.0})
     assert got["n_pu"].max() < 1.5
     assert got["dh_pu"].max() > 0.30
+
+
+def test_two_stage_closing_law_lowers_the_overspeed_at_the_same_pressure_limit(rejection) -> None:
+    """The example's two-stage table: fast 0.25 /s down to g_break = 0.6, then 0.1 /s (the default's rate). Expected:
+    the gate ramps at the fast rate above the break point and at the slow rate below it (the governor's closing law);
+    the pressure rise stays below the issue's 30 % of the static head, and the peak speed falls by more than 0.1 pu
+    below that of the single-rate law simulated alongside (the energy the runner delivers during the first stage
+    is cut). Both limits of the issue together are not reached with margin (see the example's Documentation)."""
+    law = {"governor.rate_close": 0.25, "governor.g_break": 0.6, "governor.rate_close_slow": 0.1}
+    t, got = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu", "governor.gate", "governor.vg"], params=law)
+    _, single = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu"])
+    g, vg = got["governor.gate"], got["governor.vg"]
+    fast = (t > T_OPEN + 0.5) & (g > 0.6) & (g < 0.75)
+    slow = (t > T_OPEN) & (g < 0.59) & (g > 0.1)
+    assert fast.sum() > 20 and slow.sum() > 300
+    np.testing.assert_allclose(vg[fast], -0.25, rtol=1e-6)
+    np.testing.assert_allclose(vg[slow], -0.1, rtol=1e-6)
+    assert got["dh_pu"].max() < 0.30
+    assert got["n_pu"].max() < single["n_pu"].max() - 0.1

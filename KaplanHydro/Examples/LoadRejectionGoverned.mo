@@ -62,9 +62,34 @@ the static head, cannot both be met by this unit: measured with this example,</p
 </table>
 <p>The Kaplan runner keeps delivering torque far above rated speed and its flow falls fastest in the last part of the
 stroke (at gate 0.1 the flow drops by 27 m<sup>3</sup>/s per second against 10 m<sup>3</sup>/s per second at the start), so a
-faster closure buys speed with pressure. Built units solve this with a two-stage closing law (fast down to a break point,
-slow near closed), which a single rate limit cannot express. The example keeps the 10 s closure, meets the pressure
-limit, and its test accepts a speed below 1.7 pu; the table's trade-off is tested too.</p>
+faster closure buys speed with pressure.</p>
+<h4>Two-stage closing law</h4>
+<p>Built units answer this with a two-stage closing law, fast down to a break point and slow near closed, which the
+governor offers (<code>governor.g_break</code>, <code>governor.rate_close_slow</code>; see
+<a href=\"modelica://KaplanHydro.Control.Governors.DroopPIDGovernor\">DroopPIDGovernor</a>). Measured with this example
+(rtol 1e-6; fast rate, break point, slow rate):</p>
+<table border=\"1\" cellspacing=\"0\" cellpadding=\"2\">
+<tr><th>rate_close [1/s]</th><th>g_break</th><th>rate_close_slow [1/s]</th><th>max speed [pu]</th><th>max pressure rise [% of H_r]</th></tr>
+<tr><td>0.15</td><td>0.45</td><td>0.09</td><td>1.569</td><td>24.5</td></tr>
+<tr><td>0.2</td><td>0.6</td><td>0.1</td><td>1.548</td><td>26.0</td></tr>
+<tr><td>0.25</td><td>0.6</td><td>0.1</td><td>1.525</td><td>26.9</td></tr>
+<tr><td>0.2</td><td>0.5</td><td>0.1</td><td>1.513</td><td>28.0</td></tr>
+<tr><td>0.22</td><td>0.52</td><td>0.105</td><td>1.498</td><td>29.4</td></tr>
+<tr><td>0.25</td><td>0.56</td><td>0.105</td><td>1.498</td><td>30.1</td></tr>
+<tr><td>0.3</td><td>0.55</td><td>0.115</td><td>1.465</td><td>34.4</td></tr>
+</table>
+<p>The two stages lower the overspeed by about 0.15 pu at the same pressure rise (1.52 pu against 1.67 pu at 27 %), but
+in a sweep of some 70 settings (fast rate 0.15&ndash;0.5 /s, break point 0.2&ndash;0.7, slow rate 0.04&ndash;0.12 /s) the two
+limits are met together only at their edge (1.498 pu with 29.4 %), without margin. The pressure peaks where a stage
+ends: at the break point (the fast stage decelerates the column hardest there) and just before closure (the slow stage
+sets it, 26 % at 0.1 /s, 29 % at 0.11 /s). The speed is bounded from below by what the runner delivers before the flow
+has gone: in the first second after the opening the shaft power rises above its start value (the speed and the
+rising pressure increase the runner's power per unit flow while the flow has barely moved), and the blades follow the
+cam at only 1/30 /s, so the rigid-column estimate of about 1.3 pu (flow falling at a constant 0.2 /s from the first
+instant, power proportional to the flow) is not reached. Meeting both limits with margin needs more than the gate's
+closing law (e.g. faster blade closing, a larger inertia, or a pressure relief valve). The example therefore keeps the
+single 10 s closure, which meets the pressure limit with margin; its test accepts a speed below 1.7 pu, the single-rate
+trade-off is tested, and so is the two-stage law's lower overspeed at the same pressure limit.</p>
 <p>After the opening the breaker passes no power; the infinite bus behind it keeps integrating its angle from the
 frequency the breaker reports (the generator's), which has no meaning for the dead bus and is not passed back.</p>
 </html>"));
