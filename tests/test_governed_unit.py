@@ -131,13 +131,15 @@ def test_energy_gained_by_the_rotor_equals_the_integral_of_mechanical_power_less
 
 
 def test_overspeed_and_pressure_rise_with_the_default_closing_law(rejection) -> None:
-    """Limits stated in the example: pressure rise < 30 % of the static head; with one 10 s closing rate the speed
-    exceeds 1.5 pu (it reaches 1.67 pu) and the test accepts < 1.7 pu. The gate closes at its rate limit 0.1 /s."""
+    """Limits stated in the example (its Documentation says why): pressure rise < 30 % of the static head (the issue's
+    limit) and speed < 1.55 pu (the issue's 1.5 pu is reached only at the edge of the closing-law table). The gate
+    closes at its two rate limits: 0.25 /s above the break point 0.6, 0.1 /s below it."""
     t, got = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu", "governor.gate", "governor.vg"])
-    assert got["n_pu"].max() < 1.7
+    assert got["n_pu"].max() < 1.55
     assert got["dh_pu"].max() < 0.30
-    closing = (t > T_OPEN + 1) & (got["governor.gate"] > 0.1)
-    np.testing.assert_allclose(got["governor.vg"][closing], -0.1, rtol=1e-6)
+    g, vg = got["governor.gate"], got["governor.vg"]
+    np.testing.assert_allclose(vg[(t > T_OPEN + 0.5) & (g > 0.6) & (g < 0.75)], -0.25, rtol=1e-6)
+    np.testing.assert_allclose(vg[(t > T_OPEN) & (g < 0.59) & (g > 0.1)], -0.1, rtol=1e-6)
     # The peak speed comes when the flow, and with it the runner's torque, has gone: at the end of the stroke.
     t_peak = t[got["n_pu"].argmax()]
     t_closed = t[np.argmax(got["governor.gate"] < 1e-3)]
@@ -160,7 +162,8 @@ def test_two_stage_closing_law_lowers_the_overspeed_at_the_same_pressure_limit(r
     is cut). Both limits of the issue together are not reached with margin (see the example's Documentation)."""
     law = {"governor.rate_close": 0.25, "governor.g_break": 0.6, "governor.rate_close_slow": 0.1}
     t, got = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu", "governor.gate", "governor.vg"], params=law)
-    _, single = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu"])
+    _, single = _run(rejection, REJECTION, 30.0, 0.01, ["n_pu", "dh_pu"],
+                     params={"governor.rate_close": 0.1, "governor.g_break": 0.0})
     g, vg = got["governor.gate"], got["governor.vg"]
     fast = (t > T_OPEN + 0.5) & (g > 0.6) & (g < 0.75)
     slow = (t > T_OPEN) & (g < 0.59) & (g > 0.1)

@@ -1,10 +1,11 @@
 within KaplanHydro.Examples;
 model LoadRejectionGoverned
-  "Reference Kaplan unit at near full load on a grid: the breaker opens, the governor closes the gate at its rate limit (overspeed and water hammer)"
+  "Reference Kaplan unit at near full load on a grid: the breaker opens, the governor closes the gate by its two-stage closing law (overspeed and water hammer)"
   // The turbine's flow is an iteration variable of the start (the elastic pipe gives the turbine a pressure, not a
   // flow): it starts at Q_op, where it is.
+  // Two-stage closing law: fast down to gate 0.6, where the flow reacts little to the gate, then the single-stage rate.
   extends KaplanHydro.Examples.BaseClasses.PartialGovernedKaplanUnit(y_op=0.9, generator(Km=Km),
-    turbine(Q(start=Q_op)));
+    turbine(Q(start=Q_op)), governor(rate_close=0.25, g_break=0.6, rate_close_slow=0.1));
 
   parameter KaplanHydro.Units.Time t_open = 5 "Time at which the breaker opens" annotation (Dialog(group="Load rejection"));
   parameter KaplanHydro.Units.RotationalDampingConstant Km = 0.005*unit.P_r/unit.w_r^2
@@ -44,18 +45,25 @@ blade servo are those of <a href=\"modelica://KaplanHydro.Examples.BaseClasses.P
 <p>The unit starts at rest: the grid takes the shaft power less the friction loss at the steady angle
 &delta;<sub>0</sub> = asin(P_start&middot;X/(E&middot;V)). When the breaker opens the rotor accelerates at first at 1/(2H) = 0.17 pu/s;
 within a fraction of a second the governor's proportional part drives the gate setpoint below the gate and the gate closes at its
-closing rate limit (0.1 /s, full stroke in 10 s), reaching zero at t = 14.1 s; the blades follow the cam at their own
-rate (1/30 /s). The speed rises until the runner's torque vanishes with the flow and peaks at
-<b>n = 1.669 pu (227.6 rpm) at t = 13.6 s</b>, well below the runaway speed of the chart (2.7&ndash;3.1 times the rated unit
-speed); afterwards only the friction brakes the free rotor. Decelerating the water column raises the pressure at the
-turbine inlet by up to <b>26.0 % of the static head</b> (variable <code>dh_pu</code>) at t = 13.4 s, just before the gate
-closes, where the flow falls fastest; the pressure waves (period 4L/a = 0.24 s) ride on this rigid-column surge.</p>
+closing rate limits: 0.25 /s down to the break point 0.6 (reached at t = 6.35 s), then 0.1 /s, reaching zero at t = 12.7 s;
+the blades follow the cam at their own rate (1/30 /s). The speed rises until the runner's torque vanishes with the flow
+and peaks at <b>n = 1.525 pu (208 rpm) at t = 11.9 s</b>, well below the runaway speed of the chart (2.7&ndash;3.1 times the
+rated unit speed); afterwards only the friction brakes the free rotor. Decelerating the water column raises the pressure
+at the turbine inlet by up to <b>26.9 % of the static head</b> (variable <code>dh_pu</code>) at t = 6.4 s, at the end of the
+fast stage; the pressure waves (period 4L/a = 0.24 s) ride on this rigid-column surge.</p>
+<h4>Limits</h4>
+<p>The default closing law keeps the pressure rise below 30 % of the static head and the speed below <b>1.55 pu</b>, not
+below the 1.5 pu often asked for: with this unit's low inertia (H = 3 s) a closure slow enough for the water column
+(T<sub>w</sub> = 1.5 s) lets the runner deliver about 1.8 times the rotor's rated kinetic energy before its torque is gone,
+and during the first second the shaft power even rises (29 &rarr; 32.5 MW) as speed and pressure grow while the flow has
+barely moved. Both 1.5 pu and 30 % are met only at the edge (1.498 pu at 29.4 %, table below), which leaves no margin for
+a real unit; a larger inertia (a flywheel, H &asymp; 4 s) or a pressure relief valve are the built answers.</p>
 <h4>Closing law and limits</h4>
-<p>With one closing rate the two design limits of a load rejection, speed below 1.5 pu and pressure rise below 30 % of
+<p>With one closing rate (<code>governor.g_break = 0</code>) the two design limits of a load rejection, speed below 1.5 pu and pressure rise below 30 % of
 the static head, cannot both be met by this unit: measured with this example,</p>
 <table border=\"1\" cellspacing=\"0\" cellpadding=\"2\">
 <tr><th>governor.rate_close [1/s]</th><th>full stroke</th><th>max speed [pu]</th><th>max pressure rise [% of H_r]</th></tr>
-<tr><td>0.1 (default)</td><td>10 s</td><td>1.67</td><td>26</td></tr>
+<tr><td>0.1</td><td>10 s</td><td>1.67</td><td>26</td></tr>
 <tr><td>0.125</td><td>8 s</td><td>1.59</td><td>33</td></tr>
 <tr><td>0.15</td><td>6.7 s</td><td>1.53</td><td>41</td></tr>
 <tr><td>0.2</td><td>5 s</td><td>1.44</td><td>58</td></tr>
@@ -72,7 +80,7 @@ governor offers (<code>governor.g_break</code>, <code>governor.rate_close_slow</
 <tr><th>rate_close [1/s]</th><th>g_break</th><th>rate_close_slow [1/s]</th><th>max speed [pu]</th><th>max pressure rise [% of H_r]</th></tr>
 <tr><td>0.15</td><td>0.45</td><td>0.09</td><td>1.569</td><td>24.5</td></tr>
 <tr><td>0.2</td><td>0.6</td><td>0.1</td><td>1.548</td><td>26.0</td></tr>
-<tr><td>0.25</td><td>0.6</td><td>0.1</td><td>1.525</td><td>26.9</td></tr>
+<tr><td>0.25</td><td>0.6</td><td>0.1</td><td>1.525 (default)</td><td>26.9 (default)</td></tr>
 <tr><td>0.2</td><td>0.5</td><td>0.1</td><td>1.513</td><td>28.0</td></tr>
 <tr><td>0.22</td><td>0.52</td><td>0.105</td><td>1.498</td><td>29.4</td></tr>
 <tr><td>0.25</td><td>0.56</td><td>0.105</td><td>1.498</td><td>30.1</td></tr>
