@@ -7,10 +7,26 @@ Other blocks use Newton's method (CasADi ``fast_newton``, which can be
 code-generated) started from the unknowns' start values.  The result is one CasADi function
 per block, chained in an MX graph whose inputs are time, states, inputs and
 parameters.
+
+A larger linear block whose matrix ``A`` does not depend on time need not be
+factorised on every evaluation: ``A`` is a function of the parameters and of
+the few states and inputs it reads (directly or through earlier blocks), the
+block's *key*; in the plants those are constant over long stretches (a blade
+angle held by its servomotor) or change at events only.  The block's solution
+``z = A⁻¹(-b)`` splits into ``z = c0 + G·b_V``: ``b_V`` are the rows of the
+right-hand side that vary (depend on time, states or inputs),
+``G = -A⁻¹[:, V]`` and ``c0`` the solution for the other, parameter-only, rows.
+``c0`` and ``G`` are the block's part of the *cache*, computed with the same QR
+once per parameter set and key (the FMU recomputes it when a parameter or a key
+value changes, so that every result stays a function of the current point
+alone).  :meth:`CausalModel.for_evaluation` gives the causal model in which such
+blocks read their cache from the parameter vector extended by it (the generated
+functions' ``p``); the plain model keeps the per-call QR and stays a function of
+time, states, inputs and parameters (initialisation, analysis, derivatives).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -20,11 +36,18 @@ from .index_reduction import ReducedSystem
 from .system import Node, node_name
 
 
+# A cached block costs n*(|V| + 1) numbers and as many multiply-adds per evaluation; beyond
+# this size the sparse QR of a large sparse block can be the cheaper one, so it is kept.
+MAX_CACHE_ENTRIES = 20000
+
+
 @dataclass(frozen=True)
 class Block:
     equations: list[int]
     unknowns: list[Node]
     linear: bool
+    # Linear, matrix of parameters only: solved from the parameter cache (see the module docstring).
+    cached: bool = False
 
 
 @dataclass
@@ -40,6 +63,21 @@ class CausalModel:
     values: dict[Node, ca.MX]
     # The same, plus time, inputs and parameters, keyed by the SX symbol's name.
     symbols: dict[str, ca.MX]
+    # The cache of the cached blocks as an MX expression of x, u and p (empty: none), and the
+    # positions in x and u of its key: the states and inputs it depends on.
+    cache: ca.MX = field(default_factory=lambda: ca.MX(0, 1))
+    cache_key_x: list[int] = field(default_factory=list)
+    cache_key_u: list[int] = field(default_factory=list)
+    # The model whose p is [parameters; cache] and whose cached blocks read the cache.
+    evaluation: "CausalModel | None" = None
+
+    @property
+    def n_cache(self) -> int:
+        return int(self.cache.numel())
+
+    def for_evaluation(self) -> "CausalModel":
+        """The model the run-time functions are generated from (``p`` extended by the cache)."""
+        return self.evaluation if self.evaluation is not None else self
 
     def state_derivatives(self) -> ca.MX:
         r = self.reduced
@@ -123,6 +161,21 @@ def _tarjan(n: int, succ: list[list[int]]) -> list[list[int]]:
     return out
 
 
+@dataclass
+class _Solve:
+    """How one block is solved: enough to build its solution again on other symbols."""
+
+    unknowns: list[Node]
+    others: list[ca.SX]  # the block's known symbols
+    kind: str  # "scalar", "qr", "newton"
+    fn: ca.Function  # scalar: the solution; qr: (A, b); newton: the root finder
+    constant: ca.DM | None = None  # scalar without knowns: its value; newton: the start point
+    # Cached qr blocks: the varying rows V, b_V as a function of the knowns, the offset in the cache.
+    varying: list[int] | None = None
+    varying_rhs: ca.Function | None = None
+    cache_offset: int = 0
+
+
 def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = None) -> CausalModel:
     system = reduced.system
     unknown_set = set(reduced.unknowns)
@@ -134,11 +187,85 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
 
     t = ca.MX.sym("t")
     x = ca.MX.sym("x", len(reduced.states))
-    inputs = system.known_symbols()
-    u = ca.MX.sym("u", len(inputs))
+    u = ca.MX.sym("u", len(system.known_symbols()))
     p = ca.MX.sym("p", len(system.p_sym))
+    varying = [s for s in (t, x, u) if s.numel()]
+    key_x: set[int] = set()
+    key_u: set[int] = set()
+
+    def depends_on_time_states_inputs(e: ca.MX) -> list[bool]:
+        rows = [False] * e.numel()
+        for s in varying:
+            rows = [a or b for a, b in zip(rows, ca.which_depends(e, s, 1, True))]
+        return rows
+
+    known, values = _known_symbols(reduced, t, x, u, p)
+    blocks: list[Block] = []
+    solves: list[_Solve] = []
+    cache_parts: list[ca.MX] = []
+    n_cache = 0
+    guess = start_guess or {}
+    for b, comp in enumerate(comps):
+        zs = [match[e] for e in comp]
+        z = ca.vertcat(*[system.node_sym[n] for n in zs])
+        r = ca.vertcat(*[reduced.equations[e] for e in comp])
+        others = [s for s in ca.symvar(r) if not ca.depends_on(z, s)]
+        args = [known[s.name()] for s in others]
+        jac = ca.jacobian(r, z)
+        linear = not ca.depends_on(jac, z)
+        cached = False
+        if linear and len(zs) == 1:
+            r0 = ca.substitute(r, z, ca.DM.zeros(z.shape))
+            sol = -r0 / jac
+            solve = _Solve(zs, others, "scalar", ca.Function(f"blk{b}", others, [sol]),
+                           constant=None if others else ca.evalf(sol))
+        elif linear:
+            # Numeric sparse QR at run time (code-generated by CasADi): a symbolic
+            # elimination of a badly scaled block (pressures ~1e5, flows ~1e-3..1e5)
+            # loses digits that Householder QR on the numbers keeps.
+            r0 = ca.substitute(r, z, ca.DM.zeros(z.shape))
+            solve = _Solve(zs, others, "qr", ca.Function(f"blk{b}", others, [jac, r0]))
+            # call() with a list: a Function without inputs called as f() would return a dict.
+            a_mx, b_mx = (ca.MX(m) for m in solve.fn.call(args))
+            a_vec = ca.vec(a_mx)
+            # A matrix of time changes on every call: nothing to keep.
+            if not ca.depends_on(a_vec, t):
+                rows = [i for i, v in enumerate(depends_on_time_states_inputs(b_mx)) if v]
+                size = len(zs) * (len(rows) + 1)
+                if size <= MAX_CACHE_ENTRIES:
+                    cached = True
+                    solve.varying, solve.cache_offset = rows, n_cache
+                    solve.varying_rhs = ca.Function(f"rhs{b}", others, [ca.vertcat(*[r0[i] for i in rows])])
+                    cache_parts.append(_cache_expression(a_mx, b_mx, rows))
+                    n_cache += size
+                    for sym, key in ((x, key_x), (u, key_u)):
+                        if sym.numel():
+                            key.update(i for i, d in enumerate(ca.which_depends(a_vec, sym, 1, False)) if d)
+        else:
+            g = ca.Function(f"res{b}", [z, ca.vertcat(*others)], [r])
+            rf = ca.rootfinder(f"newton{b}", "fast_newton", g, {"abstol": 1e-12, "max_iter": 100})
+            z0 = ca.DM([guess.get(n, 0.0) for n in zs])
+            solve = _Solve(zs, others, "newton", rf, constant=z0)
+        _assign(solve, _solve_plain(solve, known), known, values, system)
+        solves.append(solve)
+        blocks.append(Block(equations=comp, unknowns=zs, linear=linear, cached=cached))
+    missing = [node_name(system.dae, n) for n in reduced.unknowns if n not in values]
+    if missing:
+        raise StructuralError(f"unsolved unknowns: {missing}")
+    model = CausalModel(reduced=reduced, blocks=blocks, t=t, x=x, u=u, p=p, values=values, symbols=known)
+    if n_cache:
+        model.cache = ca.vertcat(*cache_parts)
+        model.cache_key_x, model.cache_key_u = sorted(key_x), sorted(key_u)
+        model.evaluation = _evaluation_model(model, solves, n_cache)
+    return model
+
+
+def _known_symbols(reduced: ReducedSystem, t: ca.MX, x: ca.MX, u: ca.MX, p: ca.MX
+                   ) -> tuple[dict[str, ca.MX], dict[Node, ca.MX]]:
+    """Time, inputs, parameters and states by symbol name, and the states as nodes."""
+    system = reduced.system
     known: dict[str, ca.MX] = {system.time.name(): t}
-    for k, (_, sym, _, _) in enumerate(inputs):
+    for k, (_, sym, _, _) in enumerate(system.known_symbols()):
         known[sym.name()] = u[k]
     for k, i in enumerate(system.p_sym):
         known[system.p_sym[i].name()] = p[k]
@@ -146,43 +273,73 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
     for k, s in enumerate(reduced.states):
         known[system.node_sym[s].name()] = x[k]
         values[s] = x[k]
+    return known, values
 
-    blocks = []
-    guess = start_guess or {}
-    for b, comp in enumerate(comps):
-        zs = [match[e] for e in comp]
-        z = ca.vertcat(*[system.node_sym[n] for n in zs])
-        r = ca.vertcat(*[reduced.equations[e] for e in comp])
-        others = [s for s in ca.symvar(r) if not ca.depends_on(z, s)]
-        jac = ca.jacobian(r, z)
-        linear = not ca.depends_on(jac, z)
-        if linear and len(zs) == 1:
-            r0 = ca.substitute(r, z, ca.DM.zeros(z.shape))
-            sol = -r0 / jac
-            f = ca.Function(f"blk{b}", others, [sol])
-            res = f(*[known[s.name()] for s in others]) if others else ca.MX(ca.evalf(sol))
-        elif linear:
-            # Numeric sparse QR at run time (code-generated by CasADi): a symbolic
-            # elimination of a badly scaled block (pressures ~1e5, flows ~1e-3..1e5)
-            # loses digits that Householder QR on the numbers keeps.
-            r0 = ca.substitute(r, z, ca.DM.zeros(z.shape))
-            f = ca.Function(f"blk{b}", others, [jac, r0])
-            # call() with a list: a Function without inputs called as f() would return a dict.
-            a_mx, b_mx = (ca.MX(m) for m in f.call([known[s.name()] for s in others]))
-            res = ca.solve(a_mx, -b_mx, "qr")
+
+def _solve_plain(solve: _Solve, known: dict[str, ca.MX]) -> ca.MX:
+    """The block's solution on the symbols ``known``, factorising a linear block on every call."""
+    args = [known[s.name()] for s in solve.others]
+    if solve.kind == "scalar":
+        return solve.fn(*args) if args else ca.MX(solve.constant)
+    if solve.kind == "qr":
+        a_mx, b_mx = (ca.MX(m) for m in solve.fn.call(args))
+        return ca.solve(a_mx, -b_mx, "qr")
+    return solve.fn(solve.constant, ca.vertcat(*args))
+
+
+def _assign(solve: _Solve, res: ca.MX, known: dict[str, ca.MX], values: dict[Node, ca.MX], system) -> None:
+    for k, n in enumerate(solve.unknowns):
+        values[n] = res[k] if len(solve.unknowns) > 1 else res
+        known[system.node_sym[n].name()] = values[n]
+
+
+def _cache_expression(a_mx: ca.MX, b_mx: ca.MX, rows: list[int]) -> ca.MX:
+    """[c0; vec(G)] of a cached block from its matrix (of p and the key) and right-hand side.
+
+    One QR solve with |V| + 1 right-hand sides: -b with the varying rows left out gives c0,
+    the negated unit vectors of the varying rows give the columns of G.
+    """
+    n = a_mx.shape[0]
+    keep = ca.DM([0.0 if i in set(rows) else 1.0 for i in range(n)])
+    rhs = [-(b_mx * keep)]
+    if rows:
+        unit = ca.DM.zeros(n, len(rows))
+        for j, i in enumerate(rows):
+            unit[i, j] = -1.0
+        rhs.append(ca.MX(unit))
+    sol = ca.solve(a_mx, ca.horzcat(*rhs), "qr")
+    return ca.vec(sol)
+
+
+def _evaluation_model(model: CausalModel, solves: list[_Solve], n_cache: int) -> CausalModel:
+    """The causal model on p = [parameters; cache]: cached blocks cost one product c0 + G·b_V."""
+    reduced = model.reduced
+    system = reduced.system
+    n_p = model.p.numel()
+    p_ext = ca.MX.sym("p", n_p + n_cache)
+    known, values = _known_symbols(reduced, model.t, model.x, model.u, p_ext[:n_p] if n_p else ca.MX(0, 1))
+    for solve in solves:
+        if solve.varying is None:
+            res = _solve_plain(solve, known)
         else:
-            g = ca.Function(f"res{b}", [z, ca.vertcat(*others)], [r])
-            rf = ca.rootfinder(f"newton{b}", "fast_newton", g, {"abstol": 1e-12, "max_iter": 100})
-            z0 = ca.DM([guess.get(n, 0.0) for n in zs])
-            res = rf(z0, ca.vertcat(*[known[s.name()] for s in others]))
-        for k, n in enumerate(zs):
-            values[n] = res[k] if len(zs) > 1 else res
-            known[system.node_sym[n].name()] = values[n]
-        blocks.append(Block(equations=comp, unknowns=zs, linear=linear))
-    missing = [node_name(system.dae, n) for n in reduced.unknowns if n not in values]
-    if missing:
-        raise StructuralError(f"unsolved unknowns: {missing}")
-    return CausalModel(reduced=reduced, blocks=blocks, t=t, x=x, u=u, p=p, values=values, symbols=known)
+            start = n_p + solve.cache_offset
+            size = len(solve.unknowns) * (len(solve.varying) + 1)
+            res = _cached_solution(solve, p_ext[start: start + size], [known[s.name()] for s in solve.others])
+        _assign(solve, res, known, values, system)
+    return replace(model, p=p_ext, values=values, symbols=known, cache=ca.MX(0, 1), cache_key_x=[], cache_key_u=[],
+                   evaluation=None)
+
+
+def _cached_solution(solve: _Solve, cache: ca.MX, args: list[ca.MX]) -> ca.MX:
+    """c0 + G·b_V as one SX function: straight-line code, n·|V| multiply-adds."""
+    n, rows = len(solve.unknowns), solve.varying
+    c = ca.SX.sym("cache", n * (len(rows) + 1))
+    b_v = ca.SX.sym("b", len(rows))
+    z = c[:n] + (ca.mtimes(ca.reshape(c[n:], n, len(rows)), b_v) if rows else 0)
+    apply = ca.Function(f"{solve.fn.name()}_cached", [c, b_v], [z])
+    if not rows:
+        return apply(cache, ca.MX(0, 1))
+    return apply(cache, ca.MX(solve.varying_rhs.call(args)[0]))
 
 
 def check_solution(model: CausalModel, t: float, x: list[float], u: list[float], p: list[float],

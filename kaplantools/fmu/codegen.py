@@ -3,6 +3,8 @@
 Generated functions (prefixed with the model identifier):
 
 * ``<id>_param(p_independent) -> p_all`` -- dependent parameter bindings
+* ``<id>_factor(t, x, u, p_all) -> cache`` -- the factors of the linear blocks whose matrix does not
+  depend on time (:mod:`.blt`), for the parameters and the key states/inputs at hand
 * ``<id>_start(t, u, p_all) -> (x0, p_free, residual)`` -- the initialisation problem solved by
   Newton (:mod:`.initialization`): initial states, fixed=false parameters, scaled residuals
 * ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
@@ -13,7 +15,9 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_scales(t, x, u, p_all) -> s`` -- hysteresis scale of the event indicators of stored relations
 * ``<id>_dstart(p_all) -> d0`` -- start values of the discrete variables
 
-``u`` is the FMU inputs followed by the discrete variables.
+``u`` is the FMU inputs followed by the discrete variables.  ``p`` is the parameters followed
+by the cache (``p_all`` alone for ``_start``, ``_dstart`` and ``_factor``): the wrapper keeps
+the cache current before every call.
 """
 from __future__ import annotations
 
@@ -42,12 +46,16 @@ class GeneratedSources:
 
 def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[ca.Function]:
     system = model.reduced.system
+    # The start, once per run, solves on the plain model; every run-time function reads the cache.
+    plain, model = model, model.for_evaluation()
     ind_syms = [system.p_sym[system.parameters[k].variable.index] for k in layout.independent]
     p_ind = ca.vertcat(*ind_syms) if ind_syms else ca.SX(0, 1)
     p_exprs = ca.vertcat(*[p.expression for p in system.parameters]) if system.parameters else ca.SX(0, 1)
     f_param = ca.Function(f"{prefix}_param", [p_ind], [p_exprs], ["p_ind"], ["p"])
+    f_factor = ca.Function(f"{prefix}_factor", [plain.t, plain.x, plain.u, plain.p], [plain.cache],
+                           ["t", "x", "u", "p"], ["cache"])
 
-    f_start = initial_problem(model, f"{prefix}_start", warn=False).function
+    f_start = initial_problem(plain, f"{prefix}_start", warn=False).function
 
     others = ca.vertcat(*[model.values[n] for n in layout.other_nodes]) if layout.other_nodes else ca.MX(0, 1)
     ins = [model.t, model.x, model.u, model.p]
@@ -67,11 +75,28 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
                            ["t", "x", "u", "p"], ["z"])
     f_update = discrete_update_function(model, f"{prefix}_update")
     f_scales = indicator_scale_function(model, f"{prefix}_scales")
-    f_dstart = discrete_start_function(model, f"{prefix}_dstart")
+    f_dstart = discrete_start_function(plain, f"{prefix}_dstart")
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
-    f_jac, f_dd = jacobian_functions(model, layout, prefix)
+    if plain.cache_key_x or plain.cache_key_u:
+        # The cache depends on states or inputs: the derivatives must see that dependence, so they
+        # factorise on every call (the plain model) and ignore the cache part of p.
+        f_jac, f_dd = (_on_extended_p(f, plain.n_cache) for f in jacobian_functions(plain, layout, prefix))
+    else:
+        f_jac, f_dd = jacobian_functions(model, layout, prefix)
     # The derivatives last: write_sources puts them in a C file of their own.
-    return [_dense(f) for f in (f_param, f_start, f_eval, f_assert, f_events, f_update, f_scales, f_dstart, f_jac, f_dd)]
+    return [_dense(f) for f in (f_param, f_factor, f_start, f_eval, f_assert, f_events, f_update, f_scales, f_dstart,
+                                f_jac, f_dd)]
+
+
+def _on_extended_p(f: ca.Function, n_cache: int) -> ca.Function:
+    """``f`` with its ``p`` input (the fourth) extended by ``n_cache`` entries that it ignores."""
+    ins = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i)) for i in range(f.n_in())]
+    n_p = f.size1_in(3)
+    ins[3] = ca.MX.sym("p", n_p + n_cache)
+    args = list(ins)
+    args[3] = ins[3][:n_p] if n_p else ca.MX(0, 1)
+    outs = f.call(args)
+    return ca.Function(f.name(), ins, outs, f.name_in(), f.name_out())
 
 
 def _dense(f: ca.Function) -> ca.Function:
@@ -152,6 +177,11 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define N_STATES {layout.n_states}",
         f"#define N_INPUTS {layout.n_inputs}",
         f"#define N_PARAMETERS {layout.n_parameters}",
+        f"#define N_CACHE {model.n_cache}",
+        f"#define N_CACHE_KEY_X {len(model.cache_key_x)}",
+        f"#define N_CACHE_KEY_U {len(model.cache_key_u)}",
+        _c_array("int", "CACHE_KEY_X", [str(k) for k in model.cache_key_x]),
+        _c_array("int", "CACHE_KEY_U", [str(k) for k in model.cache_key_u]),
         f"#define N_INDEPENDENT {len(layout.independent)}",
         f"#define N_OTHER {layout.n_other}",
         f"#define N_VALUES {layout.n_values}",
@@ -166,6 +196,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define MAX_IW {max(s[2] for s in sizes)}",
         f"#define MAX_W {max(s[3] for s in sizes)}",
         f"#define FN_PARAM {identifier}_param",
+        f"#define FN_FACTOR {identifier}_factor",
         f"#define FN_START {identifier}_start",
         f"#define FN_EVAL {identifier}_eval",
         f"#define FN_ASSERT {identifier}_assert",

@@ -7,6 +7,12 @@
  * model_data.h (generated per model) defines the sizes, the value-reference
  * layout, default values, message tables and includes the CasADi header.
  * All values live in one double array indexed by value reference.
+ *
+ * The generated run-time functions take as p the parameters followed by a cache:
+ * the factors of the linear blocks whose matrix does not depend on time (blt.py).
+ * The cache is a function of the parameters and of the few states and inputs those
+ * matrices read (its key); params_for() recomputes it when either has changed since
+ * it was computed, so that an evaluation never sees factors of another point.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -25,6 +31,9 @@
 #define NCLK1 (N_CLOCKS > 0 ? N_CLOCKS : 1)
 #define NX1 (N_STATES > 0 ? N_STATES : 1)
 #define NT1 (N_TERMINATES > 0 ? N_TERMINATES : 1)
+#define NP_EXT1 (N_PARAMETERS + N_CACHE > 0 ? N_PARAMETERS + N_CACHE : 1)
+#define N_CACHE_KEY (N_CACHE_KEY_X + N_CACHE_KEY_U)
+#define NKEY1 (N_CACHE_KEY > 0 ? N_CACHE_KEY : 1)
 /* Event iterations (pre := current) allowed at one instant before giving up. */
 #define MAX_EVENT_ITERATIONS 1000
 
@@ -91,6 +100,11 @@ typedef struct {
     int state_given[N_STATES > 0 ? N_STATES : 1];
     int params_dirty;
     int values_dirty;
+    /* The p argument of the run-time functions: v's parameter section, then the cache of the
+     * factors, valid (cache_valid) for those parameters and the key values in cache_key. */
+    double p[NP_EXT1];
+    double cache_key[NKEY1];
+    int cache_valid;
     /* CasADi work memory, sized for the largest generated function. */
     const casadi_real **arg;
     casadi_real **res;
@@ -122,6 +136,7 @@ typedef struct {
     void *ros_work;   /* RosenbrockWork */
     /* Statistics since instantiation or reset, logged by fmi2Terminate (category logStatistics). */
     long n_steps, n_rejected, n_rhs, n_jac, n_lu, n_switches;
+    long n_factor; /* computations of the cache */
 } Instance;
 
 static size_t ros_work_size(void); /* rosenbrock.inc */
@@ -151,7 +166,37 @@ static fmi2Status compute_parameters(Instance *c) {
     for (int k = 0; k < N_INDEPENDENT; k++) p_ind[k] = c->v[OFF_PARAM + INDEPENDENT[k]];
     const double *in[1] = {p_ind};
     double *out[1] = {&c->v[OFF_PARAM]};
-    return call_fn(c, FN_PARAM, in, 1, out, 1) ? fmi2Error : fmi2OK;
+    if (call_fn(c, FN_PARAM, in, 1, out, 1)) return fmi2Error;
+    memcpy(c->p, &c->v[OFF_PARAM], N_PARAMETERS * sizeof(double));
+    c->cache_valid = 0; /* factors of the old parameters */
+    return fmi2OK;
+}
+
+/* The p argument of a run-time function evaluated at (t, x) with the current inputs: the
+ * parameters and the cache, recomputed first if its key (compared bit for bit, so that equal
+ * points always get equal factors) or the parameters changed.  A failed computation leaves NaN
+ * factors, which make the evaluation fail as "not finite". */
+static const double *params_for(Instance *c, double t, const double *x) {
+#if N_CACHE > 0
+    double key[NKEY1];
+    for (int k = 0; k < N_CACHE_KEY_X; k++) key[k] = x[CACHE_KEY_X[k]];
+    for (int k = 0; k < N_CACHE_KEY_U; k++) key[N_CACHE_KEY_X + k] = c->v[OFF_INPUT + CACHE_KEY_U[k]];
+    if (c->cache_valid && memcmp(key, c->cache_key, N_CACHE_KEY * sizeof(double)) == 0) return c->p;
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], c->p};
+    double *out[1] = {&c->p[N_PARAMETERS]};
+    c->n_factor++;
+    if (call_fn(c, FN_FACTOR, in, 4, out, 1)) {
+        for (int k = 0; k < N_CACHE; k++) c->p[N_PARAMETERS + k] = NAN;
+        c->cache_valid = 0;
+        return c->p;
+    }
+    memcpy(c->cache_key, key, N_CACHE_KEY * sizeof(double));
+    c->cache_valid = 1;
+#else
+    (void)t;
+    (void)x;
+#endif
+    return c->p;
 }
 
 /* The initialisation problem (initial equations, fixed start values; see
@@ -217,7 +262,7 @@ static fmi2Status update_parameters(Instance *c) {
 static fmi2Status update_values(Instance *c) {
     if (update_parameters(c) != fmi2OK) return fmi2Error;
     if (!c->values_dirty) return fmi2OK;
-    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
     double *out[2] = {&c->v[OFF_DER], &c->v[OFF_OTHER]};
     if (call_fn(c, FN_EVAL, in, 4, out, 2)) return fmi2Error;
     c->values_dirty = 0;
@@ -229,7 +274,7 @@ static fmi2Status update_values(Instance *c) {
 static fmi2Status update_derivatives(Instance *c) {
     if (update_parameters(c) != fmi2OK) return fmi2Error;
     if (!c->values_dirty) return fmi2OK;
-    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
     double *out[2] = {&c->v[OFF_DER], NULL};
     if (call_fn(c, FN_EVAL, in, 4, out, 2)) return fmi2Error;
     return fmi2OK;
@@ -266,7 +311,7 @@ static void format_part(const MessagePart *part, const double *values, char *out
 static fmi2Status check_asserts(Instance *c) {
     if (N_ASSERTS == 0) return fmi2OK;
     if (update_values(c) != fmi2OK) return fmi2Error;
-    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
     double *out[2] = {c->assert_failed, c->assert_values};
     if (call_fn(c, FN_ASSERT, in, 4, out, 2)) return fmi2Error;
     fmi2Status status = fmi2OK;
@@ -320,7 +365,7 @@ static double event_eval_time(double t) {
 
 static int call_update(Instance *c, double *d_new, double *x_new, double *c_now) {
     double t = event_eval_time(c->time);
-    const double *in[8] = {&t, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM],
+    const double *in[8] = {&t, &c->v[0], &c->v[OFF_INPUT], params_for(c, t, &c->v[0]),
                            c->pre_d, c->cond_pre, c->ticks, &c->init_flag};
     double *out[4] = {d_new, x_new, c_now, c->terminate_fired};
     return call_fn(c, FN_UPDATE, in, 8, out, 4);
@@ -425,7 +470,7 @@ static int is_tick(Instance *c, double t) {
 static int apply_hysteresis(Instance *c, double t, const double *x, double *z) {
     if (N_SCALES == 0) return 0;
     double scale[N_SCALES > 0 ? N_SCALES : 1];
-    const double *in[4] = {&t, x, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
     double *out[1] = {scale};
     if (call_fn(c, FN_SCALES, in, 4, out, 1)) return 1;
     for (int m = 0; m < N_EVENT_INDICATORS && m < N_SCALES; m++) {
@@ -574,8 +619,9 @@ FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component comp) {
     if (c->logging && c->type == fmi2CoSimulation) {
         char msg[256];
         snprintf(msg, sizeof msg,
-                 "integrator statistics: steps=%ld rejected=%ld rhs=%ld jacobians=%ld lu=%ld switches=%ld final=%s",
-                 c->n_steps, c->n_rejected, c->n_rhs, c->n_jac, c->n_lu, c->n_switches,
+                 "integrator statistics: steps=%ld rejected=%ld rhs=%ld jacobians=%ld lu=%ld switches=%ld factors=%ld "
+                 "final=%s",
+                 c->n_steps, c->n_rejected, c->n_rhs, c->n_jac, c->n_lu, c->n_switches, c->n_factor,
                  c->cs_implicit ? "implicit" : "explicit");
         log_message(c, fmi2OK, "logStatistics", msg);
     }
@@ -588,7 +634,8 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
     c->v[VR_CS_INTEGRATOR] = CS_AUTO;
     c->cs_implicit = c->stiff_count = c->calm_count = 0;
-    c->n_steps = c->n_rejected = c->n_rhs = c->n_jac = c->n_lu = c->n_switches = 0;
+    c->n_steps = c->n_rejected = c->n_rhs = c->n_jac = c->n_lu = c->n_switches = c->n_factor = 0;
+    c->cache_valid = 0;
     for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
     for (int k = 0; k < N_DISCRETE; k++) c->d_given[k] = 0;
     for (int a = 0; a < N_ASSERTS; a++) c->warned[a] = 0;
@@ -773,7 +820,7 @@ FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fm
         }
     }
     if (update_parameters(c) != fmi2OK) return fmi2Error;
-    const double *in[6] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM], seed_x, seed_u};
+    const double *in[6] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0]), seed_x, seed_u};
     double *out[2] = {d_der, d_other};
     if (call_fn(c, FN_DD, in, 6, out, 2)) return fmi2Error;
     for (size_t i = 0; i < nz; i++)
@@ -880,7 +927,7 @@ FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], 
     if (nz != (size_t)N_EVENT_INDICATORS) return fmi2Error;
     if (nz == 0) return fmi2OK;
     if (update_parameters(c) != fmi2OK) return fmi2Error;
-    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
     double *out[1] = {z};
     if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return fmi2Error;
     if (apply_hysteresis(c, c->time, &c->v[0], z)) return fmi2Error;
@@ -937,7 +984,7 @@ static double event_time_tol(double t) { return 1e-12 * fmax(1.0, fabs(t)); }
 
 /* Right-hand side at (t, x) with the current inputs and parameters; 0 on success. */
 static int cs_rhs(Instance *c, double t, const double *x, double *dx) {
-    const double *in[4] = {&t, x, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
     double *out[2] = {dx, c->scratch_other};
     c->n_rhs++;
     if (call_fn(c, FN_EVAL, in, 4, out, 2)) return 1;
@@ -948,7 +995,7 @@ static int cs_rhs(Instance *c, double t, const double *x, double *dx) {
 
 static int cs_indicators(Instance *c, double t, const double *x, double *z) {
     if (N_EVENT_INDICATORS == 0) return 0;
-    const double *in[4] = {&t, x, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
     double *out[1] = {z};
     if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return 1;
     return apply_hysteresis(c, t, x, z);
