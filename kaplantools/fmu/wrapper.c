@@ -635,7 +635,6 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     c->v[VR_CS_INTEGRATOR] = CS_AUTO;
     c->cs_implicit = c->stiff_count = c->calm_count = 0;
     c->n_steps = c->n_rejected = c->n_rhs = c->n_jac = c->n_lu = c->n_switches = c->n_factor = 0;
-    c->cache_valid = 0;
     for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
     for (int k = 0; k < N_DISCRETE; k++) c->d_given[k] = 0;
     for (int a = 0; a < N_ASSERTS; a++) c->warned[a] = 0;
