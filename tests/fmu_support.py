@@ -30,6 +30,11 @@ RTOL_BY_MODEL = {
     "KaplanHydro.Examples.WaterHammer": 1e-9,
     "KaplanHydro.Examples.GateStepElastic": 1e-9,
 }
+# Output points of the FMU-vs-native comparison (default 200). After the valve of the surge-tank
+# example has closed, the penstock's acoustic oscillation (period 4L/a = 0.8 s) costs CVODE about
+# 175 steps per second: at 200 points (3 s apart) that is just above the 500 steps CVODE may take
+# per output interval (fmpy's mxstep), so whether a run got through depended on round-off.
+POINTS_BY_MODEL = {"KaplanHydro.Examples.SurgeTankOscillation": 600}
 
 
 def compared_variables(model: str) -> list[str]:

@@ -13,8 +13,8 @@ import rumoca
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from fmu_support import (COMPARED, COMPARED_BY_MODEL, EXAMPLES, NATIVE_TWIN, RANGE_MEASURED, RTOL_BY_MODEL, BuiltFmus,
-                         built_fmus, experiment_stop_time)
+from fmu_support import (COMPARED, COMPARED_BY_MODEL, EXAMPLES, NATIVE_TWIN, POINTS_BY_MODEL, RANGE_MEASURED,
+                         RTOL_BY_MODEL, BuiltFmus, built_fmus, experiment_stop_time)
 from kaplantools.fmu import omc
 from kaplantools.fmu.build import resolve_tool
 from kaplantools.library import example_models, qualified_name, short_name
@@ -105,7 +105,7 @@ def _native(model: str, stop_time: float, points: int, rtol: float | None = None
 @pytest.mark.parametrize("model", EXAMPLES)
 def test_fmu_trajectories_match_native_simulation(fmus: BuiltFmus, model: str) -> None:
     stop_time = experiment_stop_time(model)
-    points = 200
+    points = POINTS_BY_MODEL.get(model, 200)
     compared = COMPARED_BY_MODEL.get(model, COMPARED)
     rtol = RTOL_BY_MODEL.get(model)
     fmu = simulate_fmu(fmus.path(model), stop_time, output_interval=stop_time / points, outputs=compared, rtol=rtol or 1e-6)

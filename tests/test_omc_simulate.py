@@ -47,16 +47,7 @@ def _references(model: str, fmus: BuiltFmus, names: list[str], rtol: float | Non
     return {"rumoca native": native, "project FMU": fmu}
 
 
-# omc warns that the valve's pressure drop, its nonlinear iteration variable, has the default zero
-# start. A start value dp(start = dp_nominal) silences it, but the project's FMU solves the same
-# block by Newton from the start value at every evaluation and then fails during the closure
-# (CVODE mxstep at t = 18 s in SurgeTankOscillation), so the start stays zero for now: known open.
-ZERO_START_WARNING = "omc warns of the valve's nonlinear iteration variable with a zero start (known open)"
-WARNS = {"KaplanHydro.Examples.WaterHammer", "KaplanHydro.Examples.SurgeTankOscillation"}
-
-
-@pytest.mark.parametrize("model", [pytest.param(m, marks=pytest.mark.xfail(strict=True, reason=ZERO_START_WARNING))
-                                   if m in WARNS else m for m in EXAMPLES])
+@pytest.mark.parametrize("model", EXAMPLES)
 def test_example_simulates_in_omc_with_its_experiment(omc_runs, model: str) -> None:
     run = omc_runs[(model, None)]
     exp = experiment_annotation(model)

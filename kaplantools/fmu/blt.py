@@ -8,6 +8,13 @@ code-generated) started from the unknowns' start values.  The result is one CasA
 per block, chained in an MX graph whose inputs are time, states, inputs and
 parameters.
 
+At run time Newton starts from the block's last solution instead (a *warm start*):
+consecutive evaluations of an integrator lie close together, while the start values
+may lie far from the solution once the plant has moved (a valve's pressure drop
+during a closure).  The FMU keeps the last finite solution of every nonlinear block
+after the cache in the parameter vector and goes back to the start values when the
+parameters change and when a warm-started evaluation fails.
+
 A larger linear block whose matrix ``A`` does not depend on time need not be
 factorised on every evaluation: ``A`` is a function of the parameters and of
 the few states and inputs it reads (directly or through earlier blocks), the
@@ -68,12 +75,19 @@ class CausalModel:
     cache: ca.MX = field(default_factory=lambda: ca.MX(0, 1))
     cache_key_x: list[int] = field(default_factory=list)
     cache_key_u: list[int] = field(default_factory=list)
+    # The unknowns of the nonlinear blocks, in the order of the warm start after the cache.
+    warm_nodes: list[Node] = field(default_factory=list)
     # The model whose p is [parameters; cache] and whose cached blocks read the cache.
     evaluation: "CausalModel | None" = None
 
     @property
     def n_cache(self) -> int:
         return int(self.cache.numel())
+
+    @property
+    def n_extra(self) -> int:
+        """Entries of the run-time functions' p after the parameters: the cache, then the warm start."""
+        return self.n_cache + len(self.warm_nodes)
 
     def for_evaluation(self) -> "CausalModel":
         """The model the run-time functions are generated from (``p`` extended by the cache)."""
@@ -169,7 +183,7 @@ class _Solve:
     others: list[ca.SX]  # the block's known symbols
     kind: str  # "scalar", "qr", "newton"
     fn: ca.Function  # scalar: the solution; qr: (A, b); newton: the root finder
-    constant: ca.DM | None = None  # scalar without knowns: its value; newton: the start point
+    constant: ca.DM | None = None  # scalar without knowns: its value; newton: the start values
     # Cached qr blocks: the varying rows V, b_V as a function of the knowns, the offset in the cache.
     varying: list[int] | None = None
     varying_rhs: ca.Function | None = None
@@ -204,6 +218,7 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
     solves: list[_Solve] = []
     cache_parts: list[ca.MX] = []
     n_cache = 0
+    warm_nodes: list[Node] = []
     guess = start_guess or {}
     for b, comp in enumerate(comps):
         zs = [match[e] for e in comp]
@@ -246,6 +261,7 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
             rf = ca.rootfinder(f"newton{b}", "fast_newton", g, {"abstol": 1e-12, "max_iter": 100})
             z0 = ca.DM([guess.get(n, 0.0) for n in zs])
             solve = _Solve(zs, others, "newton", rf, constant=z0)
+            warm_nodes += zs
         _assign(solve, _solve_plain(solve, known), known, values, system)
         solves.append(solve)
         blocks.append(Block(equations=comp, unknowns=zs, linear=linear, cached=cached))
@@ -256,7 +272,9 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
     if n_cache:
         model.cache = ca.vertcat(*cache_parts)
         model.cache_key_x, model.cache_key_u = sorted(key_x), sorted(key_u)
-        model.evaluation = _evaluation_model(model, solves, n_cache)
+    model.warm_nodes = warm_nodes
+    if model.n_extra:
+        model.evaluation = _evaluation_model(model, solves)
     return model
 
 
@@ -276,15 +294,18 @@ def _known_symbols(reduced: ReducedSystem, t: ca.MX, x: ca.MX, u: ca.MX, p: ca.M
     return known, values
 
 
-def _solve_plain(solve: _Solve, known: dict[str, ca.MX]) -> ca.MX:
-    """The block's solution on the symbols ``known``, factorising a linear block on every call."""
+def _solve_plain(solve: _Solve, known: dict[str, ca.MX], newton_start: ca.MX | None = None) -> ca.MX:
+    """The block's solution on the symbols ``known``, factorising a linear block on every call.
+
+    A nonlinear block starts Newton from ``newton_start``, by default from the start values.
+    """
     args = [known[s.name()] for s in solve.others]
     if solve.kind == "scalar":
         return solve.fn(*args) if args else ca.MX(solve.constant)
     if solve.kind == "qr":
         a_mx, b_mx = (ca.MX(m) for m in solve.fn.call(args))
         return ca.solve(a_mx, -b_mx, "qr")
-    return solve.fn(solve.constant, ca.vertcat(*args))
+    return solve.fn(solve.constant if newton_start is None else newton_start, ca.vertcat(*args))
 
 
 def _assign(solve: _Solve, res: ca.MX, known: dict[str, ca.MX], values: dict[Node, ca.MX], system) -> None:
@@ -311,15 +332,20 @@ def _cache_expression(a_mx: ca.MX, b_mx: ca.MX, rows: list[int]) -> ca.MX:
     return ca.vec(sol)
 
 
-def _evaluation_model(model: CausalModel, solves: list[_Solve], n_cache: int) -> CausalModel:
-    """The causal model on p = [parameters; cache]: cached blocks cost one product c0 + G·b_V."""
+def _evaluation_model(model: CausalModel, solves: list[_Solve]) -> CausalModel:
+    """The causal model on p = [parameters; cache; warm start]: cached blocks cost one product
+    c0 + G·b_V, nonlinear blocks start Newton from the warm start."""
     reduced = model.reduced
     system = reduced.system
     n_p = model.p.numel()
-    p_ext = ca.MX.sym("p", n_p + n_cache)
+    p_ext = ca.MX.sym("p", n_p + model.n_extra)
     known, values = _known_symbols(reduced, model.t, model.x, model.u, p_ext[:n_p] if n_p else ca.MX(0, 1))
+    warm = n_p + model.n_cache
     for solve in solves:
-        if solve.varying is None:
+        if solve.kind == "newton":
+            res = _solve_plain(solve, known, p_ext[warm: warm + len(solve.unknowns)])
+            warm += len(solve.unknowns)
+        elif solve.varying is None:
             res = _solve_plain(solve, known)
         else:
             start = n_p + solve.cache_offset
@@ -327,7 +353,7 @@ def _evaluation_model(model: CausalModel, solves: list[_Solve], n_cache: int) ->
             res = _cached_solution(solve, p_ext[start: start + size], [known[s.name()] for s in solve.others])
         _assign(solve, res, known, values, system)
     return replace(model, p=p_ext, values=values, symbols=known, cache=ca.MX(0, 1), cache_key_x=[], cache_key_u=[],
-                   evaluation=None)
+                   warm_nodes=[], evaluation=None)
 
 
 def _cached_solution(solve: _Solve, cache: ca.MX, args: list[ca.MX]) -> ca.MX:

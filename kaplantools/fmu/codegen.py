@@ -2,12 +2,14 @@
 
 Generated functions (prefixed with the model identifier):
 
-* ``<id>_param(p_independent) -> p_all`` -- dependent parameter bindings
+* ``<id>_param(p_independent) -> (p_all, z0)`` -- dependent parameter bindings, and the start values
+  of the nonlinear blocks' unknowns: where their Newton iterations start after a parameter change
 * ``<id>_factor(t, x, u, p_all) -> cache`` -- the factors of the linear blocks whose matrix does not
   depend on time (:mod:`.blt`), for the parameters and the key states/inputs at hand
 * ``<id>_start(t, u, p_all) -> (x0, p_free, residual)`` -- the initialisation problem solved by
   Newton (:mod:`.initialization`): initial states, fixed=false parameters, scaled residuals
-* ``<id>_eval(t, x, u, p_all) -> (xdot, others)`` -- derivatives and every other variable
+* ``<id>_eval(t, x, u, p) -> (xdot, others, z)`` -- derivatives, every other variable, and the
+  solution of the nonlinear blocks (the next evaluation's warm start)
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
 * ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
 * ``<id>_update(t, x, u, p_all, pre_d, pre_c, ticks, init) -> (d, x_new, c, terminate)`` -- one event
@@ -16,8 +18,8 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_dstart(p_all) -> d0`` -- start values of the discrete variables
 
 ``u`` is the FMU inputs followed by the discrete variables.  ``p`` is the parameters followed
-by the cache (``p_all`` alone for ``_start``, ``_dstart`` and ``_factor``): the wrapper keeps
-the cache current before every call.
+by the cache and the warm start (``p_all`` alone for ``_start``, ``_dstart`` and ``_factor``): the
+wrapper keeps the cache current before every call (:mod:`.blt`).
 """
 from __future__ import annotations
 
@@ -51,7 +53,8 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     ind_syms = [system.p_sym[system.parameters[k].variable.index] for k in layout.independent]
     p_ind = ca.vertcat(*ind_syms) if ind_syms else ca.SX(0, 1)
     p_exprs = ca.vertcat(*[p.expression for p in system.parameters]) if system.parameters else ca.SX(0, 1)
-    f_param = ca.Function(f"{prefix}_param", [p_ind], [p_exprs], ["p_ind"], ["p"])
+    f_param = ca.Function(f"{prefix}_param", [p_ind], [p_exprs, _newton_start(plain, p_exprs, ind_syms)],
+                          ["p_ind"], ["p", "z0"])
     f_factor = ca.Function(f"{prefix}_factor", [plain.t, plain.x, plain.u, plain.p], [plain.cache],
                            ["t", "x", "u", "p"], ["cache"])
 
@@ -59,7 +62,9 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
 
     others = ca.vertcat(*[model.values[n] for n in layout.other_nodes]) if layout.other_nodes else ca.MX(0, 1)
     ins = [model.t, model.x, model.u, model.p]
-    f_eval = ca.Function(f"{prefix}_eval", ins, [model.state_derivatives(), others], ["t", "x", "u", "p"], ["xdot", "w"])
+    warm = ca.vertcat(*[model.values[n] for n in plain.warm_nodes]) if plain.warm_nodes else ca.MX(0, 1)
+    f_eval = ca.Function(f"{prefix}_eval", ins, [model.state_derivatives(), others, warm], ["t", "x", "u", "p"],
+                         ["xdot", "w", "z"])
 
     failed = model.substitute_mx([a.failed for a in system.asserts])
     values = model.substitute_mx([v for a in system.asserts for v in a.values])
@@ -80,7 +85,7 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     if plain.cache_key_x or plain.cache_key_u:
         # The cache depends on states or inputs: the derivatives must see that dependence, so they
         # factorise on every call (the plain model) and ignore the cache part of p.
-        f_jac, f_dd = (_on_extended_p(f, plain.n_cache) for f in jacobian_functions(plain, layout, prefix))
+        f_jac, f_dd = (_on_extended_p(f, plain.n_extra) for f in jacobian_functions(plain, layout, prefix))
     else:
         f_jac, f_dd = jacobian_functions(model, layout, prefix)
     # The derivatives last: write_sources puts them in a C file of their own.
@@ -88,11 +93,29 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
                                 f_jac, f_dd)]
 
 
-def _on_extended_p(f: ca.Function, n_cache: int) -> ca.Function:
-    """``f`` with its ``p`` input (the fourth) extended by ``n_cache`` entries that it ignores."""
+def _newton_start(model: CausalModel, p_exprs: ca.SX, ind_syms: list[ca.SX]) -> ca.SX:
+    """Start values of the nonlinear blocks' unknowns in terms of the independent parameters.
+
+    As the plain model's Newton start (build._unknown_guess): a derivative starts at 0, and a
+    start value that names something other than a parameter counts it as 0.
+    """
+    system = model.reduced.system
+    if not model.warm_nodes:
+        return ca.SX(0, 1)
+    starts = ca.vertcat(*[system.start[n[0]] if n[1] == 0 else ca.SX(0.0) for n in model.warm_nodes])
+    p_syms = list(system.p_sym.values())
+    if p_syms:
+        starts = ca.substitute([starts], p_syms, [p_exprs[k] for k in range(len(p_syms))])[0]
+    names = {s.name() for s in ind_syms}
+    rest = [v for v in ca.symvar(starts) if v.name() not in names]
+    return ca.substitute([starts], rest, [ca.SX(0.0)] * len(rest))[0] if rest else starts
+
+
+def _on_extended_p(f: ca.Function, n_extra: int) -> ca.Function:
+    """``f`` with its ``p`` input (the fourth) extended by ``n_extra`` entries that it ignores."""
     ins = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i)) for i in range(f.n_in())]
     n_p = f.size1_in(3)
-    ins[3] = ca.MX.sym("p", n_p + n_cache)
+    ins[3] = ca.MX.sym("p", n_p + n_extra)
     args = list(ins)
     args[3] = ins[3][:n_p] if n_p else ca.MX(0, 1)
     outs = f.call(args)
@@ -178,6 +201,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define N_INPUTS {layout.n_inputs}",
         f"#define N_PARAMETERS {layout.n_parameters}",
         f"#define N_CACHE {model.n_cache}",
+        f"#define N_WARM {len(model.warm_nodes)}",
         f"#define N_CACHE_KEY_X {len(model.cache_key_x)}",
         f"#define N_CACHE_KEY_U {len(model.cache_key_u)}",
         _c_array("int", "CACHE_KEY_X", [str(k) for k in model.cache_key_x]),

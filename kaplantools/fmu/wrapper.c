@@ -13,6 +13,10 @@
  * The cache is a function of the parameters and of the few states and inputs those
  * matrices read (its key); params_for() recomputes it when either has changed since
  * it was computed, so that an evaluation never sees factors of another point.
+ * After the cache comes the warm start: the last finite solution of the nonlinear
+ * blocks, where their Newton iterations start (eval_model()).  It goes back to the
+ * start values (warm0) when the parameters are computed and when an evaluation
+ * from it fails, so that it depends on the call sequence only.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -31,7 +35,9 @@
 #define NCLK1 (N_CLOCKS > 0 ? N_CLOCKS : 1)
 #define NX1 (N_STATES > 0 ? N_STATES : 1)
 #define NT1 (N_TERMINATES > 0 ? N_TERMINATES : 1)
-#define NP_EXT1 (N_PARAMETERS + N_CACHE > 0 ? N_PARAMETERS + N_CACHE : 1)
+#define OFF_WARM (N_PARAMETERS + N_CACHE)
+#define NP_EXT1 (OFF_WARM + N_WARM > 0 ? OFF_WARM + N_WARM : 1)
+#define NW1 (N_WARM > 0 ? N_WARM : 1)
 #define N_CACHE_KEY (N_CACHE_KEY_X + N_CACHE_KEY_U)
 #define NKEY1 (N_CACHE_KEY > 0 ? N_CACHE_KEY : 1)
 /* Event iterations (pre := current) allowed at one instant before giving up. */
@@ -101,8 +107,10 @@ typedef struct {
     int params_dirty;
     int values_dirty;
     /* The p argument of the run-time functions: v's parameter section, then the cache of the
-     * factors, valid (cache_valid) for those parameters and the key values in cache_key. */
+     * factors, valid (cache_valid) for those parameters and the key values in cache_key, then
+     * the warm start of the nonlinear blocks (OFF_WARM); warm0: their start values. */
     double p[NP_EXT1];
+    double warm0[NW1];
     double cache_key[NKEY1];
     int cache_valid;
     /* CasADi work memory, sized for the largest generated function. */
@@ -165,10 +173,11 @@ static fmi2Status compute_parameters(Instance *c) {
     double p_ind[N_INDEPENDENT > 0 ? N_INDEPENDENT : 1];
     for (int k = 0; k < N_INDEPENDENT; k++) p_ind[k] = c->v[OFF_PARAM + INDEPENDENT[k]];
     const double *in[1] = {p_ind};
-    double *out[1] = {&c->v[OFF_PARAM]};
-    if (call_fn(c, FN_PARAM, in, 1, out, 1)) return fmi2Error;
+    double *out[2] = {&c->v[OFF_PARAM], c->warm0};
+    if (call_fn(c, FN_PARAM, in, 1, out, 2)) return fmi2Error;
     memcpy(c->p, &c->v[OFF_PARAM], N_PARAMETERS * sizeof(double));
     c->cache_valid = 0; /* factors of the old parameters */
+    memcpy(&c->p[OFF_WARM], c->warm0, N_WARM * sizeof(double)); /* a solution for the old ones */
     return fmi2OK;
 }
 
@@ -197,6 +206,31 @@ static const double *params_for(Instance *c, double t, const double *x) {
     (void)x;
 #endif
     return c->p;
+}
+
+static int all_finite(const double *a, int n) {
+    for (int k = 0; k < n; k++)
+        if (!isfinite(a[k])) return 0;
+    return 1;
+}
+
+/* FN_EVAL at (t, x) with the current inputs; w may be NULL (derivatives only).  Newton in the
+ * nonlinear blocks starts from their last finite solution, which this call then replaces.  If
+ * that start fails (derivatives or solution not finite: a jump of the states, an event, a
+ * solution branch that ended), the evaluation is repeated once from the start values. */
+static int eval_model(Instance *c, double t, const double *x, double *xdot, double *w) {
+    double z[NW1];
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
+    double *out[3] = {xdot, w, z};
+    if (call_fn(c, FN_EVAL, in, 4, out, 3)) return 1;
+#if N_WARM > 0
+    if (!all_finite(xdot, N_STATES) || !all_finite(z, N_WARM)) {
+        memcpy(&c->p[OFF_WARM], c->warm0, N_WARM * sizeof(double));
+        if (call_fn(c, FN_EVAL, in, 4, out, 3)) return 1;
+    }
+    if (all_finite(z, N_WARM)) memcpy(&c->p[OFF_WARM], z, N_WARM * sizeof(double));
+#endif
+    return 0;
 }
 
 /* The initialisation problem (initial equations, fixed start values; see
@@ -262,9 +296,7 @@ static fmi2Status update_parameters(Instance *c) {
 static fmi2Status update_values(Instance *c) {
     if (update_parameters(c) != fmi2OK) return fmi2Error;
     if (!c->values_dirty) return fmi2OK;
-    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
-    double *out[2] = {&c->v[OFF_DER], &c->v[OFF_OTHER]};
-    if (call_fn(c, FN_EVAL, in, 4, out, 2)) return fmi2Error;
+    if (eval_model(c, c->time, &c->v[0], &c->v[OFF_DER], &c->v[OFF_OTHER])) return fmi2Error;
     c->values_dirty = 0;
     return fmi2OK;
 }
@@ -274,9 +306,7 @@ static fmi2Status update_values(Instance *c) {
 static fmi2Status update_derivatives(Instance *c) {
     if (update_parameters(c) != fmi2OK) return fmi2Error;
     if (!c->values_dirty) return fmi2OK;
-    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
-    double *out[2] = {&c->v[OFF_DER], NULL};
-    if (call_fn(c, FN_EVAL, in, 4, out, 2)) return fmi2Error;
+    if (eval_model(c, c->time, &c->v[0], &c->v[OFF_DER], NULL)) return fmi2Error;
     return fmi2OK;
 }
 
@@ -983,10 +1013,8 @@ static double event_time_tol(double t) { return 1e-12 * fmax(1.0, fabs(t)); }
 
 /* Right-hand side at (t, x) with the current inputs and parameters; 0 on success. */
 static int cs_rhs(Instance *c, double t, const double *x, double *dx) {
-    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
-    double *out[2] = {dx, c->scratch_other};
     c->n_rhs++;
-    if (call_fn(c, FN_EVAL, in, 4, out, 2)) return 1;
+    if (eval_model(c, t, x, dx, c->scratch_other)) return 1;
     for (int k = 0; k < N_STATES; k++)
         if (!isfinite(dx[k])) return 1;
     return 0;

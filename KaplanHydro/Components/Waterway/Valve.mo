@@ -1,6 +1,6 @@
 within KaplanHydro.Components.Waterway;
 model Valve "Valve with a closure law: Q = tau*Q_nominal*sqrt(dp/dp_nominal), regularised at dp = 0"
-  extends KaplanHydro.Interfaces.PartialTwoPort;
+  extends KaplanHydro.Interfaces.PartialTwoPort(dp(start=dp_nominal));
   import KaplanHydro.Types.ValveClosure;
 
   parameter KaplanHydro.Units.VolumeFlowRate Q_nominal = 40 "Flow at full opening and the nominal pressure drop"
@@ -103,5 +103,13 @@ reverse drop), infinitely differentiable, linear for |&Delta;p| &lt;&lt; &Delta;
 (&Delta;p<sub>s</sub>/&Delta;p)<sup>2</sup>/4 of the square-root law above it (2.5e-7 relative at &Delta;p =
 &Delta;p<sub>nominal</sub> with the default 1e-3).</p>
 <p><code>V_passed</code> integrates the flow through the valve, for mass balances.</p>
+<h4>Start value</h4>
+<p>Where the flow law is solved for &Delta;p (a nonlinear equation system, e.g. with a pipe upstream
+whose end pressure is not a state), the solver needs a guess for &Delta;p. The start value is
+&Delta;p<sub>nominal</sub>: the open valve at its nominal flow, the regime in which the examples start.
+The default zero would place the guess on the linear regularisation stretch, far from the operating
+point, and tools warn about a nonlinear iteration variable without a start value. Decision: during a
+simulation the solvers start from the previous solution, not from this value (the project's FMUs
+warm-start their Newton iterations), so the start value matters for the initialisation only.</p>
 </html>"));
 end Valve;
