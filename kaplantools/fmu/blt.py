@@ -29,7 +29,9 @@ value changes, so that every result stays a function of the current point
 alone).  :meth:`CausalModel.for_evaluation` gives the causal model in which such
 blocks read their cache from the parameter vector extended by it (the generated
 functions' ``p``); the plain model keeps the per-call QR and stays a function of
-time, states, inputs and parameters (initialisation, analysis, derivatives).
+time, states, inputs and parameters: the initialisation solves on it, and so do the
+derivative functions when the key is not empty (they must see how the factors change
+with the key states).  :func:`check_evaluation` compares the two at build time.
 """
 from __future__ import annotations
 
@@ -75,8 +77,10 @@ class CausalModel:
     cache: ca.MX = field(default_factory=lambda: ca.MX(0, 1))
     cache_key_x: list[int] = field(default_factory=list)
     cache_key_u: list[int] = field(default_factory=list)
-    # The unknowns of the nonlinear blocks, in the order of the warm start after the cache.
+    # The unknowns of the nonlinear blocks, in the order of the warm start after the cache,
+    # and the numbers the plain model's Newton iterations start from.
     warm_nodes: list[Node] = field(default_factory=list)
+    warm_guess: list[float] = field(default_factory=list)
     # The model whose p is [parameters; cache] and whose cached blocks read the cache.
     evaluation: "CausalModel | None" = None
 
@@ -219,6 +223,7 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
     cache_parts: list[ca.MX] = []
     n_cache = 0
     warm_nodes: list[Node] = []
+    warm_guess: list[float] = []
     guess = start_guess or {}
     for b, comp in enumerate(comps):
         zs = [match[e] for e in comp]
@@ -262,6 +267,7 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
             z0 = ca.DM([guess.get(n, 0.0) for n in zs])
             solve = _Solve(zs, others, "newton", rf, constant=z0)
             warm_nodes += zs
+            warm_guess += [float(v) for v in z0.full().ravel()]
         _assign(solve, _solve_plain(solve, known), known, values, system)
         solves.append(solve)
         blocks.append(Block(equations=comp, unknowns=zs, linear=linear, cached=cached))
@@ -272,7 +278,7 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
     if n_cache:
         model.cache = ca.vertcat(*cache_parts)
         model.cache_key_x, model.cache_key_u = sorted(key_x), sorted(key_u)
-    model.warm_nodes = warm_nodes
+    model.warm_nodes, model.warm_guess = warm_nodes, warm_guess
     if model.n_extra:
         model.evaluation = _evaluation_model(model, solves)
     return model
@@ -353,7 +359,7 @@ def _evaluation_model(model: CausalModel, solves: list[_Solve]) -> CausalModel:
             res = _cached_solution(solve, p_ext[start: start + size], [known[s.name()] for s in solve.others])
         _assign(solve, res, known, values, system)
     return replace(model, p=p_ext, values=values, symbols=known, cache=ca.MX(0, 1), cache_key_x=[], cache_key_u=[],
-                   warm_nodes=[], evaluation=None)
+                   warm_nodes=[], warm_guess=[], evaluation=None)
 
 
 def _cached_solution(solve: _Solve, cache: ca.MX, args: list[ca.MX]) -> ca.MX:
@@ -366,6 +372,33 @@ def _cached_solution(solve: _Solve, cache: ca.MX, args: list[ca.MX]) -> ca.MX:
     if not rows:
         return apply(cache, ca.MX(0, 1))
     return apply(cache, ca.MX(solve.varying_rhs.call(args)[0]))
+
+
+def check_evaluation(model: CausalModel, t: float, x: list[float], u: list[float], p: list[float],
+                     rel_tol: float = 1e-8) -> None:
+    """The run-time model (factors from the cache, Newton from the start values) against the plain one.
+
+    Both solve the same blocks; they may differ by the round-off of two ways of solving a linear
+    block (relative to each value and to the largest value of the model, from which small ones
+    may be differences).
+    """
+    ev = model.evaluation
+    if ev is None:
+        return
+    nodes = sorted(model.values)
+    plain = ca.Function("plain", [model.t, model.x, model.u, model.p], [ca.vertcat(*[model.values[n] for n in nodes])])
+    fast = ca.Function("fast", [ev.t, ev.x, ev.u, ev.p], [ca.vertcat(*[ev.values[n] for n in nodes])])
+    factor = ca.Function("factor", [model.t, model.x, model.u, model.p], [model.cache])
+    p_ext = ca.vertcat(ca.DM(p), factor(t, x, u, p), ca.DM(model.warm_guess))
+    a = np.asarray(plain(t, x, u, p)).ravel()
+    b = np.asarray(fast(t, x, u, p_ext)).ravel()
+    with np.errstate(invalid="ignore"):
+        bound = rel_tol * (np.abs(a) + 1e-4 * float(np.max(np.abs(a), initial=0.0)))
+        bad = [k for k in range(len(nodes)) if not (abs(a[k] - b[k]) <= bound[k]) and np.isfinite(a[k])]
+    if bad:
+        names = ", ".join(f"{node_name(model.reduced.system.dae, nodes[k])} {a[k]:.6g} vs {b[k]:.6g}" for k in bad[:5])
+        raise StructuralError(f"{model.reduced.system.dae.model}: the run-time evaluation (cached factors) differs "
+                              f"from the per-call solve at the start point: {names}")
 
 
 def check_solution(model: CausalModel, t: float, x: list[float], u: list[float], p: list[float],

@@ -23,7 +23,7 @@ import casadi as ca
 from ..paths import DEFAULT_FMU_DIR, LIBRARY_PACKAGE
 import numpy as np
 
-from .blt import CausalModel, causalize, check_solution
+from .blt import CausalModel, causalize, check_evaluation, check_solution
 from .codegen import write_sources
 from .dae import FlatDae, load_dae
 from .discrete import discrete_start_values
@@ -82,6 +82,7 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
     causal = causalize(reduced, guess)
     x0, u0, p0 = _default_point(causal)
     check_solution(causal, 0.0, x0, u0, p0)
+    check_evaluation(causal, 0.0, x0, u0, p0)
     layout = make_layout(causal, dae.model, x0)
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"fmu_{identifier}_") as tmp:
