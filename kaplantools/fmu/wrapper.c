@@ -208,11 +208,13 @@ static const double *params_for(Instance *c, double t, const double *x) {
     return c->p;
 }
 
+#if N_WARM > 0
 static int all_finite(const double *a, int n) {
     for (int k = 0; k < n; k++)
         if (!isfinite(a[k])) return 0;
     return 1;
 }
+#endif
 
 /* FN_EVAL at (t, x) with the current inputs; w may be NULL (derivatives only).  Newton in the
  * nonlinear blocks starts from their last finite solution, which this call then replaces.  If
