@@ -81,8 +81,10 @@ class CausalModel:
     # and the numbers the plain model's Newton iterations start from.
     warm_nodes: list[Node] = field(default_factory=list)
     warm_guess: list[float] = field(default_factory=list)
-    # The model whose p is [parameters; cache] and whose cached blocks read the cache.
+    # The model whose p is [parameters; cache; warm start] and whose cached blocks read the cache,
+    # and the same with the cached blocks solved by QR on every call (for keys that keep moving).
     evaluation: "CausalModel | None" = None
+    direct: "CausalModel | None" = None
 
     @property
     def n_cache(self) -> int:
@@ -281,6 +283,8 @@ def causalize(reduced: ReducedSystem, start_guess: dict[Node, float] | None = No
     model.warm_nodes, model.warm_guess = warm_nodes, warm_guess
     if model.n_extra:
         model.evaluation = _evaluation_model(model, solves)
+    if model.n_cache:
+        model.direct = _evaluation_model(model, solves, use_cache=False)
     return model
 
 
@@ -338,7 +342,7 @@ def _cache_expression(a_mx: ca.MX, b_mx: ca.MX, rows: list[int]) -> ca.MX:
     return ca.vec(sol)
 
 
-def _evaluation_model(model: CausalModel, solves: list[_Solve]) -> CausalModel:
+def _evaluation_model(model: CausalModel, solves: list[_Solve], use_cache: bool = True) -> CausalModel:
     """The causal model on p = [parameters; cache; warm start]: cached blocks cost one product
     c0 + G·b_V, nonlinear blocks start Newton from the warm start."""
     reduced = model.reduced
@@ -351,7 +355,7 @@ def _evaluation_model(model: CausalModel, solves: list[_Solve]) -> CausalModel:
         if solve.kind == "newton":
             res = _solve_plain(solve, known, p_ext[warm: warm + len(solve.unknowns)])
             warm += len(solve.unknowns)
-        elif solve.varying is None:
+        elif solve.varying is None or not use_cache:
             res = _solve_plain(solve, known)
         else:
             start = n_p + solve.cache_offset
@@ -359,7 +363,7 @@ def _evaluation_model(model: CausalModel, solves: list[_Solve]) -> CausalModel:
             res = _cached_solution(solve, p_ext[start: start + size], [known[s.name()] for s in solve.others])
         _assign(solve, res, known, values, system)
     return replace(model, p=p_ext, values=values, symbols=known, cache=ca.MX(0, 1), cache_key_x=[], cache_key_u=[],
-                   warm_nodes=[], warm_guess=[], evaluation=None)
+                   warm_nodes=[], warm_guess=[], evaluation=None, direct=None)
 
 
 def _cached_solution(solve: _Solve, cache: ca.MX, args: list[ca.MX]) -> ca.MX:

@@ -60,11 +60,10 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
 
     f_start = initial_problem(plain, f"{prefix}_start", warn=False).function
 
-    others = ca.vertcat(*[model.values[n] for n in layout.other_nodes]) if layout.other_nodes else ca.MX(0, 1)
     ins = [model.t, model.x, model.u, model.p]
-    warm = ca.vertcat(*[model.values[n] for n in plain.warm_nodes]) if plain.warm_nodes else ca.MX(0, 1)
-    f_eval = ca.Function(f"{prefix}_eval", ins, [model.state_derivatives(), others, warm], ["t", "x", "u", "p"],
-                         ["xdot", "w", "z"])
+    f_eval = _eval_function(model, plain, layout, f"{prefix}_eval")
+    # Same outputs with the cached blocks solved on the spot, for keys that move on every call.
+    f_direct = _eval_function(plain.direct, plain, layout, f"{prefix}_eval_direct") if plain.direct else None
 
     failed = model.substitute_mx([a.failed for a in system.asserts])
     values = model.substitute_mx([v for a in system.asserts for v in a.values])
@@ -89,8 +88,16 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     else:
         f_jac, f_dd = jacobian_functions(model, layout, prefix)
     # The derivatives last: write_sources puts them in a C file of their own.
-    return [_dense(f) for f in (f_param, f_factor, f_start, f_eval, f_assert, f_events, f_update, f_scales, f_dstart,
-                                f_jac, f_dd)]
+    base = (f_param, f_factor, f_start, f_eval, *([f_direct] if f_direct else []), f_assert, f_events, f_update,
+            f_scales, f_dstart)
+    return [_dense(f) for f in (*base, f_jac, f_dd)]
+
+
+def _eval_function(view: CausalModel, plain: CausalModel, layout: FmuLayout, name: str) -> ca.Function:
+    others = ca.vertcat(*[view.values[n] for n in layout.other_nodes]) if layout.other_nodes else ca.MX(0, 1)
+    warm = ca.vertcat(*[view.values[n] for n in plain.warm_nodes]) if plain.warm_nodes else ca.MX(0, 1)
+    return ca.Function(name, [view.t, view.x, view.u, view.p], [view.state_derivatives(), others, warm],
+                       ["t", "x", "u", "p"], ["xdot", "w", "z"])
 
 
 def _newton_start(model: CausalModel, p_exprs: ca.SX, ind_syms: list[ca.SX]) -> ca.SX:
@@ -221,6 +228,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define MAX_W {max(s[3] for s in sizes)}",
         f"#define FN_PARAM {identifier}_param",
         f"#define FN_FACTOR {identifier}_factor",
+        f"#define FN_EVAL_DIRECT {identifier}_eval_direct" if model.n_cache else "",
         f"#define FN_START {identifier}_start",
         f"#define FN_EVAL {identifier}_eval",
         f"#define FN_ASSERT {identifier}_assert",

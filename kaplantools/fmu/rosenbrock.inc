@@ -91,7 +91,7 @@ static int ros_step(Instance *c, double t0, double t1, const double *x, double h
     RosenbrockWork *w = (RosenbrockWork *)c->ros_work;
     const int n = N_STATES;
     {
-        const double *in[4] = {&t0, x, &c->v[OFF_INPUT], params_for(c, t0, x)};
+        const double *in[4] = {&t0, x, &c->v[OFF_INPUT], params_for_derivatives(c, t0, x)};
         double *out[2] = {w->J, w->dfdt};
         c->n_jac++;
         if (call_fn(c, FN_JAC, in, 4, out, 2)) return 1;

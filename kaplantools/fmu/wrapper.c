@@ -113,6 +113,8 @@ typedef struct {
     double warm0[NW1];
     double cache_key[NKEY1];
     int cache_valid;
+    double seen_key[NKEY1]; /* the key of the last evaluation that the cache did not hold */
+    int seen_valid;
     /* CasADi work memory, sized for the largest generated function. */
     const casadi_real **arg;
     casadi_real **res;
@@ -176,36 +178,62 @@ static fmi2Status compute_parameters(Instance *c) {
     double *out[2] = {&c->v[OFF_PARAM], c->warm0};
     if (call_fn(c, FN_PARAM, in, 1, out, 2)) return fmi2Error;
     memcpy(c->p, &c->v[OFF_PARAM], N_PARAMETERS * sizeof(double));
-    c->cache_valid = 0; /* factors of the old parameters */
+    c->cache_valid = c->seen_valid = 0; /* factors of the old parameters */
     memcpy(&c->p[OFF_WARM], c->warm0, N_WARM * sizeof(double)); /* a solution for the old ones */
     return fmi2OK;
 }
 
-/* The p argument of a run-time function evaluated at (t, x) with the current inputs: the
- * parameters and the cache, recomputed first if its key (compared bit for bit, so that equal
- * points always get equal factors) or the parameters changed.  A failed computation leaves NaN
- * factors, which make the evaluation fail as "not finite". */
-static const double *params_for(Instance *c, double t, const double *x) {
 #if N_CACHE > 0
-    double key[NKEY1];
+/* The key of the cache at state x with the current inputs: the states and inputs its matrices read. */
+static void cache_key_at(Instance *c, const double *x, double *key) {
     for (int k = 0; k < N_CACHE_KEY_X; k++) key[k] = x[CACHE_KEY_X[k]];
     for (int k = 0; k < N_CACHE_KEY_U; k++) key[N_CACHE_KEY_X + k] = c->v[OFF_INPUT + CACHE_KEY_U[k]];
-    if (c->cache_valid && memcmp(key, c->cache_key, N_CACHE_KEY * sizeof(double)) == 0) return c->p;
+}
+
+/* Keys are compared bit for bit, so that equal points always get equal factors. */
+static int cache_holds(Instance *c, const double *key) {
+    return c->cache_valid && memcmp(key, c->cache_key, N_CACHE_KEY * sizeof(double)) == 0;
+}
+
+/* A failed computation leaves NaN factors, which make the evaluation fail as "not finite". */
+static void refactor(Instance *c, double t, const double *x, const double *key) {
     const double *in[4] = {&t, x, &c->v[OFF_INPUT], c->p};
     double *out[1] = {&c->p[N_PARAMETERS]};
     c->n_factor++;
     if (call_fn(c, FN_FACTOR, in, 4, out, 1)) {
         for (int k = 0; k < N_CACHE; k++) c->p[N_PARAMETERS + k] = NAN;
         c->cache_valid = 0;
-        return c->p;
+        return;
     }
     memcpy(c->cache_key, key, N_CACHE_KEY * sizeof(double));
     c->cache_valid = 1;
+}
+#endif
+
+/* The p argument of a run-time function evaluated at (t, x) with the current inputs: the
+ * parameters and the cache, recomputed first if its key or the parameters changed. */
+static const double *params_for(Instance *c, double t, const double *x) {
+#if N_CACHE > 0
+    double key[NKEY1];
+    cache_key_at(c, x, key);
+    if (!cache_holds(c, key)) refactor(c, t, x, key);
 #else
     (void)t;
     (void)x;
 #endif
     return c->p;
+}
+
+/* p of the derivative functions: with a key they factorise on their own (codegen.py) and ignore
+ * the cache, which then need not be brought up to date for them. */
+static const double *params_for_derivatives(Instance *c, double t, const double *x) {
+#if N_CACHE_KEY > 0
+    (void)t;
+    (void)x;
+    return c->p;
+#else
+    return params_for(c, t, x);
+#endif
 }
 
 #if N_WARM > 0
@@ -216,19 +244,39 @@ static int all_finite(const double *a, int n) {
 }
 #endif
 
-/* FN_EVAL at (t, x) with the current inputs; w may be NULL (derivatives only).  Newton in the
- * nonlinear blocks starts from their last finite solution, which this call then replaces.  If
- * that start fails (derivatives or solution not finite: a jump of the states, an event, a
- * solution branch that ended), the evaluation is repeated once from the start values. */
+/* FN_EVAL at (t, x) with the current inputs; w may be NULL (derivatives only).
+ *
+ * A key that the cache does not hold is factorised only when two consecutive evaluations ask
+ * for it: a key that moves on every call (blades that follow a command, the difference-quotient
+ * Jacobian's perturbation of the blade angle) would otherwise pay a factorisation with |V| + 1
+ * right-hand sides per call.  Until then FN_EVAL_DIRECT solves those blocks by QR on the spot.
+ *
+ * Newton in the nonlinear blocks starts from their last finite solution, which this call then
+ * replaces.  If that start fails (derivatives or solution not finite: a jump of the states, an
+ * event, a solution branch that ended), the evaluation is repeated once from the start values. */
 static int eval_model(Instance *c, double t, const double *x, double *xdot, double *w) {
     double z[NW1];
-    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
+    int (*fn)(const casadi_real **, casadi_real **, casadi_int *, casadi_real *, int) = FN_EVAL;
+#if N_CACHE > 0
+    double key[NKEY1];
+    cache_key_at(c, x, key);
+    if (!cache_holds(c, key)) {
+        if (N_CACHE_KEY == 0 || (c->seen_valid && memcmp(key, c->seen_key, N_CACHE_KEY * sizeof(double)) == 0)) {
+            refactor(c, t, x, key);
+        } else {
+            memcpy(c->seen_key, key, N_CACHE_KEY * sizeof(double));
+            c->seen_valid = 1;
+            fn = FN_EVAL_DIRECT;
+        }
+    }
+#endif
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], c->p};
     double *out[3] = {xdot, w, z};
-    if (call_fn(c, FN_EVAL, in, 4, out, 3)) return 1;
+    if (call_fn(c, fn, in, 4, out, 3)) return 1;
 #if N_WARM > 0
     if (!all_finite(xdot, N_STATES) || !all_finite(z, N_WARM)) {
         memcpy(&c->p[OFF_WARM], c->warm0, N_WARM * sizeof(double));
-        if (call_fn(c, FN_EVAL, in, 4, out, 3)) return 1;
+        if (call_fn(c, fn, in, 4, out, 3)) return 1;
     }
     if (all_finite(z, N_WARM)) memcpy(&c->p[OFF_WARM], z, N_WARM * sizeof(double));
 #endif
@@ -851,7 +899,8 @@ FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fm
         }
     }
     if (update_parameters(c) != fmi2OK) return fmi2Error;
-    const double *in[6] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0]), seed_x, seed_u};
+    const double *in[6] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for_derivatives(c, c->time, &c->v[0]),
+                           seed_x, seed_u};
     double *out[2] = {d_der, d_other};
     if (call_fn(c, FN_DD, in, 6, out, 2)) return fmi2Error;
     for (size_t i = 0; i < nz; i++)
