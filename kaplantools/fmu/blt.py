@@ -25,8 +25,11 @@ right-hand side that vary (depend on time, states or inputs),
 ``G = -A⁻¹[:, V]`` and ``c0`` the solution for the other, parameter-only, rows.
 ``c0`` and ``G`` are the block's part of the *cache*, computed with the same QR
 once per parameter set and key (the FMU recomputes it when a parameter or a key
-value changes, so that every result stays a function of the current point
-alone).  :meth:`CausalModel.for_evaluation` gives the causal model in which such
+value changes, so that no evaluation uses the factors of another point; a key value
+is factorised once two consecutive evaluations ask for it, before that the evaluation
+solves on the spot with the ``direct`` model).  Both ways agree to round-off; which
+one an evaluation takes depends on the FMI call sequence only.
+:meth:`CausalModel.for_evaluation` gives the causal model in which such
 blocks read their cache from the parameter vector extended by it (the generated
 functions' ``p``); the plain model keeps the per-call QR and stays a function of
 time, states, inputs and parameters: the initialisation solves on it, and so do the
