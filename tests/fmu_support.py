@@ -37,6 +37,11 @@ RTOL_BY_MODEL = {
     # angle by up to 3e-4 rad/s, a visible share of its swing (4.8e-4 relative measured at 1e-6, 2e-6 at 1e-9).
     "KaplanHydro.Examples.GridConnectedHYGOV": 1e-9,
 }
+# Output points of the FMU-vs-native comparison (default 200). After the valve of the surge-tank
+# example has closed, the penstock's acoustic oscillation (period 4L/a = 0.8 s) costs CVODE about
+# 175 steps per second: at 200 points (3 s apart) that is just above the 500 steps CVODE may take
+# per output interval (fmpy's mxstep), so whether a run got through depended on round-off.
+POINTS_BY_MODEL = {"KaplanHydro.Examples.SurgeTankOscillation": 600}
 
 
 def compared_variables(model: str) -> list[str]:
