@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import read_model_description
+from fmpy import simulate_fmu as fmpy_simulate
 
 from omc_support import OmcFmus
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus, recorded_key_variables
@@ -36,25 +37,23 @@ def test_omc_fmu_is_fmi2_model_exchange_and_co_simulation(omc_fmus: OmcFmus, mod
 # project's FMU on an example's own variables; each still runs and must still fail (strict), so a
 # fix shows up as an unexpected pass:
 OMC_CS_KNOWN_OPEN = {
-    # omc's CS reacts to the gate step at t = 10 s about one communication step late
-    # (1.4e-2 pu in turbine.q at t = 10.2 s, fading with the water time constant).
-    "KaplanHydro.Examples.IEEETurbineGateStep": "omc CS reacts to the time event one communication step late",
+    # omc's CS applies a time event that falls inside a communication step at the end of that step (see the
+    # test below); driven by fmuCheck it does so for these events too (one step late):
+    # 1.4e-2 pu in turbine.q at t = 10.2 s, fading with the water time constant.
+    "KaplanHydro.Examples.IEEETurbineGateStep": "omc CS applies the gate step at the end of the communication step",
+    # The load step at t = 10 s one 0.1 s step late: 0.1*0.1/(2H) = 1.7e-3 pu of speed; measured 1.8e-3 of
+    # generator.w's size, bound 1e-3.
+    "KaplanHydro.Examples.IslandLoadStep": "omc CS applies the load step at the end of the communication step",
+    # The speed-reference step at t = 5 s one 0.1 s step late: hygov.c deviates 1.7e-2 at t = 5.1 s (bound 7.8e-4).
+    "KaplanHydro.Examples.GridConnectedHYGOV": "omc CS applies the reference step at the end of the communication step",
+    # The breaker opening at t = 5 s one 0.05 s step late: the free rotor accelerates at 1/(2H) = 0.17 pu/s, so the
+    # speed runs 8e-3 pu behind; measured 4.8e-3 of generator.w's size, bound 1e-3.
+    "KaplanHydro.Examples.LoadRejectionGoverned": "omc CS applies the breaker opening at the end of the communication step",
     # turbine.eta deviates 1.9e-3 for half a second (t = 193-193.5 s), bound 9.3e-4; 1e-9 elsewhere.
     "KaplanHydro.Examples.KaplanEfficiencyCurve": "omc CS deviates in turbine.eta around t = 193 s",
     # penstockElastic.p[20] deviates 196 Pa on the wave fronts, bound 147 Pa: pointwise values on a
     # front measure timing, which issue-style checks compare by peaks and arrival times instead.
     "KaplanHydro.Examples.GateStepElastic": "omc CS pressure on wave fronts beyond the pointwise bound",
-    # The same one-step-late time event as IEEETurbineGateStep, seen in the rotor speed: the load step at t = 10 s
-    # (0.1 pu) acting one 0.1 s step late shifts the speed by 0.1*0.1/(2H) = 1.7e-3 pu; measured 1.8e-3 of
-    # generator.w's size, bound 1e-3.
-    "KaplanHydro.Examples.IslandLoadStep": "omc CS reacts to the load step one communication step late",
-    # The breaker opening at t = 5 s one 0.05 s step late: the rotor accelerates at 1/(2H) = 0.17 pu/s for
-    # 0.05 s longer before the gate closes, 8e-3 pu; measured 4.8e-3 of generator.w's size, bound 1e-3.
-    "KaplanHydro.Examples.LoadRejectionGoverned": "omc CS reacts to the breaker opening one communication step late",
-    # The same late reaction to the speed-reference step at t = 5 s: omc's CS trajectories are the project FMU's
-    # delayed by one communication step (0.1 s); hygov.c deviates 1.7e-2 at t = 5.1 s (bound 7.8e-4), and
-    # compared with the project FMU shifted by 0.1 s every key variable agrees within 1.4e-5 (grid.delta 1.5e-4).
-    "KaplanHydro.Examples.GridConnectedHYGOV": "omc CS reacts to the time event one communication step late",
 }
 
 
@@ -104,6 +103,30 @@ def test_omc_co_simulation_meets_the_project_fmu_within_the_tolerance_bound(omc_
         want = np.interp(grid, ref.time, ref[name])
         err = np.abs(np.interp(grid, cs.time, cs[name]) - want).max()
         assert err <= 1000 * exp.get("Tolerance", 1e-6) * np.abs(want).max(), f"{model} {name}"
+
+
+def test_omc_co_simulation_applies_a_time_event_inside_a_communication_step_at_the_step_end(
+        omc_fmus: OmcFmus, fmus: BuiltFmus) -> None:
+    """The cause of the time-event entries above, shown with fmpy as the Co-Simulation master: IEEETurbineGateStep's
+    gate step at t = 10 s falls inside the communication step 9.9-10.2 s of a 0.3 s grid. The project's CS FMU
+    locates it there (turbine.q at 10.2 s has risen, 0.630097 as in its Model Exchange run), omc's CS FMU applies it
+    at the end of that step (turbine.q at 10.2 s still 0.6). On a grid with a communication point at 10 s both
+    agree. Driven by fmuCheck at 0.1 s, omc's CS applies these events one step late as well, as it does for an event
+    inside a step: fmuCheck's communication points presumably lie a rounding error off the event times (measured
+    effect, not read from fmuCheck's sources)."""
+    model = "KaplanHydro.Examples.IEEETurbineGateStep"
+    runs = {}
+    for label, path in (("omc", omc_fmus.path(model)), ("project", fmus.path(model))):
+        for interval in (0.3, 0.1):
+            res = fmpy_simulate(str(path), fmi_type="CoSimulation", stop_time=12.0, output_interval=interval,
+                                output=["turbine.q"])
+            runs[label, interval] = dict(zip(np.round(res["time"], 6), res["turbine.q"]))
+    me = simulate_fmu(fmus.path(model), 12.0, output_interval=0.1, outputs=["turbine.q"], rtol=TIGHT)
+    risen = float(np.interp(10.2, me.time, me["turbine.q"]))
+    assert risen > 0.62  # the gate step 0.6 -> 0.9 has begun to raise the flow
+    assert runs["project", 0.3][10.2] == pytest.approx(risen, abs=1e-4)
+    assert runs["omc", 0.3][10.2] == pytest.approx(0.6, abs=1e-12)
+    assert runs["omc", 0.1][10.2] == pytest.approx(risen, abs=1e-4)
 
 
 @pytest.mark.parametrize("model", EXAMPLES)

@@ -257,6 +257,12 @@ class FlatDae:
         dae.subscript_offsets = _subscript_offsets(dae.nodes)
         dae.discrete = parse_discrete(export, model, coordinates, dae.nodes)
         dae.roots = [r["root"]["relation"] for r in storage.get("roots", []) if "root" in r]
+        # rumoca makes a relation of time that only a discrete variable reads (``closed = time < t_open``) a time
+        # event at the parameters' default values, with no root: a changed t_open would then never switch it. An
+        # event indicator for every stored relation keeps each switch where the current parameters put it.
+        for cond in dae.conditions:
+            if isinstance(cond, Mapping) and "relation" in cond and int(cond["relation"]) not in dae.roots:
+                dae.roots.append(int(cond["relation"]))
         for event in storage.get("time_events", []):
             if "instant" not in event:
                 raise UnsupportedModelError(f"{model}: time event {sorted(event)} is not supported")

@@ -105,8 +105,8 @@ class DiscreteSpec:
     reinits: list[Reinit] = field(default_factory=list)
     terminates: list[Terminate] = field(default_factory=list)
     clocks: list[SampleClock] = field(default_factory=list)
-    # Names written in the sample(start, interval) calls: rumoca evaluates those arguments, so the
-    # parameters they name cannot be changed in the FMU (see frozen_parameters).
+    # Names written in the sample(start, interval) calls and in the time events discrete variables read:
+    # rumoca evaluates those, so the parameters they name cannot be changed in the FMU (see frozen_parameters).
     sample_names: set[str] = field(default_factory=set)
 
     @property
@@ -242,7 +242,34 @@ def parse_discrete(export: Mapping[str, Any], model: str, coordinates: Sequence[
     conditions = storage.get("conditions", [])
     for item in conditions:
         _check_condition(model, item["node"], lines, item)
+    spec.sample_names |= _discrete_time_event_names(storage, lines)
     return _scalar_targets(spec, model, coordinates, lines)
+
+
+def _span(item: Mapping[str, Any]) -> tuple[int, int, int] | None:
+    span = ((item or {}).get("provenance") or {}).get("span")
+    return (int(span["source"]), int(span["start"]), int(span["end"])) if span else None
+
+
+def _discrete_time_event_names(storage: Mapping[str, Any], lines: SourceLines) -> set[str]:
+    """Names in the time events that a discrete variable reads (``closed = time < t_open``).
+
+    rumoca evaluates such a relation of time into a time event at the parameters' default values and gives the
+    discrete variable no event indicator, so the variable switches at that instant only: the parameters named in
+    it are frozen like those of sample() (a changed t_open is refused instead of silently ignored). A relation of
+    time in a continuous equation is evaluated where it stands and follows a changed parameter; it is left alone.
+    """
+    owners = []
+    for owner in storage.get("discrete_value_owners", []):
+        owners += [_span(owner)] + [_span(b) for b in owner.get("branches", [])]
+    owners += [_span(e) for e in storage.get("discrete_real_equations", [])]
+    owners = [o for o in owners if o is not None]
+    names: set[str] = set()
+    for event in storage.get("time_events", []):
+        span = _span(event)
+        if span and any(o[0] == span[0] and o[1] <= span[1] and span[2] <= o[2] for o in owners):
+            names |= {n for n in re.findall(r"[A-Za-z_][A-Za-z0-9_.]*", lines.text(event)) if n != "time"}
+    return names
 
 
 def _scalar_targets(spec: DiscreteSpec, model: str, coordinates: Sequence[Any], lines: "SourceLines") -> DiscreteSpec:

@@ -123,6 +123,10 @@ def simulate_fmu(
     for name in start_values:
         if name not in by_name:
             raise UnknownVariableError(f"start value for unknown variable {name!r} in model {md.modelName}")
+        if by_name[name].variability == "constant":
+            # Frozen when the FMU was built (a sample() argument or an event time a discrete variable reads).
+            raise FmuSimulationError(f"{name!r} in model {md.modelName} is a constant of the FMU, fixed when it was "
+                                     "built (it sets an event time); rebuild the FMU with the new value")
         if by_name[name].causality not in ("parameter", "input") and by_name[name].initial not in ("exact", "approx"):
             raise FmuSimulationError(f"{name!r} in model {md.modelName} is calculated and cannot be given a start value")
     input_names = [v.name for v in md.modelVariables if v.causality == "input"]
