@@ -3,10 +3,11 @@
     python scripts/fcr_prequalification.py --out DIR [--fmu-dir DIR] [--workers 2] [--conditions all|one] [--tune]
 
 Builds the two bench FMUs (KaplanHydro.Examples.FCR.FCRNTest, FCRDTest) into --fmu-dir unless they are
-there, runs every test in parallel through the sweep engine, evaluates the requirements and writes
-DIR/report.md, DIR/fcr_prequalification.json and the Bode, Nyquist and performance figures. With --tune the
-governor settings are first searched on the linearised unit (kaplantools.fcr.tuning) and the prequalification
-is run with the chosen ones, which confirms them on the nonlinear FMU.
+there, runs every test of FCR-N, FCR-D upwards and FCR-D downwards in parallel through the sweep engine,
+evaluates the requirements and writes DIR/report.md, DIR/fcr_prequalification.json and the Bode, Nyquist and
+performance figures. With --tune the governor settings are first searched (kaplantools.fcr.tuning): FCR-N on
+the linearised unit, FCR-D on the linearised unit (stability) and the FMU's ramp test (activation, energy,
+deactivation); the prequalification is then run with the chosen ones, which confirms them on the nonlinear FMU.
 """
 from __future__ import annotations
 
@@ -41,14 +42,18 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.perf_counter()
         settings, tuning = None, None
         if args.tune:
-            from kaplantools.fcr.tuning import tune_fcrn
+            from kaplantools.fcr.tuning import tune_fcrd, tune_fcrn
 
             tuning = tune_fcrn(args.fmu_dir / "FCRNTest.fmu", conditions[0].y_op)
             best = tuning["best"]
             if best is None:
                 raise FcrInputError("tuning: no candidate setting meets the FCR-N requirements on the linearised unit")
-            rule = {"fcr.Tw": best.Tw, "fcr.Tm": best.Tm}
-            settings = {"FCR-N": best.settings(), "FCR-D": rule}
+            tuning_d = tune_fcrd(args.fmu_dir / "FCRDTest.fmu", conditions[0].y_op, workers=args.workers)
+            best_d = tuning_d["best"]
+            if best_d is None:
+                raise FcrInputError("tuning: no candidate setting qualifies for FCR-D on the FMU's ramp test")
+            tuning["fcrd"] = tuning_d
+            settings = {"FCR-N": best.settings(), "FCR-D": best_d.settings(), "FCR-D down": best_d.settings()}
         results = run_prequalification(args.fmu_dir, conditions, plan, workers=args.workers, settings=settings)
         seconds = time.perf_counter() - t0
     except FcrInputError as error:
@@ -58,7 +63,9 @@ def main(argv: list[str] | None = None) -> int:
     if tuning is not None:
         from dataclasses import asdict
 
-        extra["tuning"] = {"best": asdict(tuning["best"]), "candidates": [asdict(c) for c in tuning["candidates"]]}
+        extra["tuning"] = {"best": asdict(tuning["best"]), "candidates": [asdict(c) for c in tuning["candidates"]],
+                           "fcrd": {"best": asdict(tuning["fcrd"]["best"]),
+                                    "candidates": [asdict(c) for c in tuning["fcrd"]["candidates"]]}}
     paths = write_report(results, args.out, extra, seconds)
     for p in paths.values():
         print(p)

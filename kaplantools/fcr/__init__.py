@@ -32,6 +32,7 @@ _EXPORTS: dict[str, str] = {
     "fcrd_activation": ".activation",
     "fcrd_deactivation": ".activation",
     "crossing_time": ".activation",
+    "fcrd_capacity": ".activation",
     "CapacityResult": ".capacity",
     "HeadroomResult": ".capacity",
     "capacity_reduction": ".capacity",

@@ -9,6 +9,11 @@ FCR-D upwards, 50.1 Hz downwards): :func:`crossing_time`. With the activation a(
 
 The integral is the trapezoidal rule over the samples, with the end points interpolated linearly.
 
+Capacity when the activation falls short (:func:`fcrd_capacity`): the capacity is reduced until the
+activation and energy criteria hold for the measured response, C = min(|dP_ss|, a(7.5 s)/0.86,
+E(7.5 s)/3.2 s) (docs/fcr.md section 6: the rule as the document's capacity reduction is described; its
+formula could not be read line by line).
+
 Deactivation (our reading, docs/fcr.md section "Deactivation"): after the frequency is back inside the
 normal band at t1, the activation must have fallen to at most (1 - 0.86)|dP_ss| at t1 + 7.5 s, the mirror
 of the activation requirement.
@@ -127,3 +132,16 @@ def fcrd_deactivation(t: np.ndarray, p: np.ndarray, p0: float, t1: float, dp_ss:
     remaining = float(np.interp(t1 + t_eval, t, a))
     allowed = (1 - power_fraction) * abs(dp_ss)
     return DeactivationResult(t1=float(t1), remaining=remaining, allowed=allowed, passed=remaining <= allowed)
+
+
+def fcrd_capacity(dp_ss: float, power: float, energy: float, power_fraction: float = POWER_FRACTION,
+                  energy_seconds: float = ENERGY_SECONDS) -> float:
+    """The FCR-D capacity the measured response qualifies for: the largest C <= |dP_ss| with
+    a(7.5 s) >= power_fraction C and E(7.5 s) >= energy_seconds C, i.e. min(|dP_ss|, a/0.86, E/3.2 s);
+    0 where the activation or the energy is not positive. ``power`` and ``energy`` are the activation
+    (sign of dP_ss) of :func:`fcrd_activation`."""
+    power_fraction = require_positive("power_fraction", power_fraction)
+    energy_seconds = require_positive("energy_seconds", energy_seconds)
+    if not (abs(dp_ss) > 0):
+        raise FcrInputError(f"dp_ss (steady-state FCR-D activation) = {dp_ss!r} must be non-zero")
+    return float(max(0.0, min(abs(dp_ss), power / power_fraction, energy / energy_seconds)))

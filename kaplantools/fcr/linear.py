@@ -38,7 +38,9 @@ def linearise_bench(fmu_path: Path, start_values: Mapping[str, float] | None = N
     if output not in refs:
         raise FcrInputError(f"output = {output!r} is not a variable of {fmu_path.name}")
     values = {**dict(start_values or {}), "signal.shape": 1, "signal.A": delta_f, "signal.T_period": 4.0}
-    values.pop("signal.f_centre", None)
+    # The sine centred on the rest frequency: a centre elsewhere (FCR-D: 49.7 Hz) would move the test frequency
+    # during the two instants and put its slope into the input column.
+    values["signal.f_centre"] = float(values.get("signal.f_n", 50.0))
     fmu = instantiate_fmu(unzipdir, md, "ModelExchange")
     try:
         fmu.setupExperiment(startTime=0.0, stopTime=10.0)

@@ -1,7 +1,8 @@
 """The whole prequalification of a unit on its FCR test-bench FMUs: cases, runs, evaluation.
 
-Products: FCR-N (sine tests at the ten prescribed periods, the step sequence) and FCR-D upwards (sine tests
-around 49.7 Hz at 10-70 s, the ramp 49.9 -> 49.0 Hz with return). Operating conditions (the document's four,
+Products: FCR-N (sine tests at the ten prescribed periods, the step sequence), FCR-D upwards ("FCR-D": sine
+tests around 49.7 Hz at 10-70 s, the ramp 49.9 -> 49.0 Hz with return) and FCR-D downwards ("FCR-D down":
+sine tests around 50.3 Hz, the ramp 50.1 -> 51.0 Hz with return), both FCR-D directions on the FCRDTest bench. Operating conditions (the document's four,
 section 5.1 of its 2023 edition): high and low load (gate ``y_op``) times high and low droop. Our choice
 of the two droops: the settings' capacity (high droop) and ``low_droop_capacity_factor`` times it (low droop,
 1.5 by default: a third less droop); of the loads: gate 0.7 and 0.4 of the reference unit, which leave
@@ -22,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from kaplantools.fcr.activation import fcrd_capacity
 from kaplantools.fcr.capacity import capacity_reduction, headroom_check
 from kaplantools.fcr.criteria import fcrn_performance, stability_margin, step_steady_state
 from kaplantools.fcr.errors import FcrInputError, require_positive
@@ -36,9 +38,15 @@ FCRD_PERIODS: dict[float, int] = {10: 5, 15: 5, 25: 5, 40: 5, 50: 5, 60: 5, 70: 
 """FCR-D sine periods [s] and stationary periods."""
 P_RATED_MW = 30.0
 """Rated power of the reference unit (Data.ReferenceKaplanUnit.P_r) [MW]."""
-PRODUCTS = {"FCR-N": {"model": "FCRNTest", "df": 0.1, "capacity": 0.05},
-            "FCR-D": {"model": "FCRDTest", "df": 0.4, "capacity": 0.2}}
-"""Bench model, full-activation deviation [Hz] and default capacity [pu] (Control.Governors.FCRN/FCRD)."""
+PRODUCTS: dict[str, dict[str, Any]] = {
+    "FCR-N": {"model": "FCRNTest", "df": 0.1, "capacity": 0.05, "grid": "FCR-N", "centre": 50.0},
+    "FCR-D": {"model": "FCRDTest", "df": 0.4, "capacity": 0.2, "grid": "FCR-D", "centre": 49.7,
+              "ramp": (49.9, 49.0)},
+    "FCR-D down": {"model": "FCRDTest", "df": 0.4, "capacity": 0.2, "grid": "FCR-D", "centre": 50.3,
+                   "ramp": (50.1, 51.0)}}
+"""Bench model, full-activation deviation [Hz], default capacity [pu] (Control.Governors.FCRN/FCRD), grid model,
+sine centre [Hz] and, for FCR-D, the ramp (from the edge of the normal band to 1 Hz off nominal) [Hz]."""
+DEFAULT_PRODUCTS = ("FCR-N", "FCR-D", "FCR-D down")
 
 
 @dataclass(frozen=True)
@@ -97,7 +105,7 @@ def product_cases(product: str, condition: Condition, plan: FcrTestPlan,
     base = {**dict(settings or {}), "y_op": condition.y_op,
             "fcr.capacity": base_capacity(product, settings) * condition.capacity_factor}
     cases: list[dict[str, float]] = []
-    centre = 50.0 if product == "FCR-N" else 49.7
+    centre = PRODUCTS[product]["centre"]
     periods = plan.fcrn_periods if product == "FCR-N" else plan.fcrd_periods
     for period, n in sorted(periods.items()):
         cases.append({**base, "signal.shape": 1, "signal.T_period": float(period), "signal.A": plan.amplitude,
@@ -108,7 +116,9 @@ def product_cases(product: str, condition: Condition, plan: FcrTestPlan,
     else:
         # The level 49.0 Hz is held t_hold, long enough for the steady activation dP_ss to settle.
         t_ramp, t_hold = 10.0, plan.t_hold
+        f_from, f_to = PRODUCTS[product]["ramp"]
         cases.append({**base, "signal.shape": 3, "signal.rate": plan.ramp_rate, "signal.t_ramp": t_ramp,
+                      "signal.f_from": f_from, "signal.f_to": f_to, "signal.f_return": 50.0,
                       "signal.t_return": t_ramp + 0.9 / plan.ramp_rate + t_hold,
                       STOP_KEY: t_ramp + 0.9 / plan.ramp_rate + t_hold + 1.0 / plan.ramp_rate + 60.0})
     return cases
@@ -135,7 +145,7 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
         steady_ok = all(s.passed for s in steps.values())
     else:
         dp_ss = abs(other["dP_ss"])
-        s = step_steady_state(other["dP_ss"], capacity)
+        s = step_steady_state(other["dP_ss"], -capacity if product == "FCR-D down" else capacity)
         out["steady_state"] = {"measured_MW": s.measured, "theoretical_MW": s.theoretical, "deviation": s.deviation,
                                "passed": s.passed}
         steady_ok = s.passed
@@ -145,6 +155,10 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
                              "energy_passed": other["energy_7p5"] >= 3.2 * dp_ss}
         out["deactivation"] = {"remaining_MW": other["remaining_7p5"], "allowed_MW": 0.14 * dp_ss,
                                "passed": other["remaining_7p5"] <= 0.14 * dp_ss}
+        # The capacity the response qualifies for where the activation falls short (activation.fcrd_capacity).
+        c_act = fcrd_capacity(dp_ss, other["power_7p5"], other["energy_7p5"])
+        out["activation"]["capacity_MW"] = c_act
+        out["activation"]["capacity_share"] = c_act / dp_ss
     out["dP_ss_MW"] = dp_ss
     periods = np.array([r.parameters["signal.T_period"] for r in sines])
     ratios = np.array([complex(r.results["ratio_re"], r.results["ratio_im"]) for r in sines])
@@ -153,7 +167,8 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
     out["sine"] = [{"period_s": float(T), "gain": float(abs(f)), "phase_deg": float(math.degrees(np.angle(f))),
                     "settled": bool(r.results["settled"]), "gain_spread": r.results["gain_spread"]}
                    for T, f, r in zip(periods, F, sines)]
-    stab = stability_margin(omega, F, grid_model(product, "stability"))
+    grid = PRODUCTS[product]["grid"]
+    stab = stability_margin(omega, F, grid_model(grid, "stability"))
     out["stability"] = {"margin": stab.margin, "radius": stab.radius, "period_at_min_s": stab.period_at_min,
                         "passed": stab.passed}
     checks = {"steady state": steady_ok, "stability": stab.passed,
@@ -169,19 +184,28 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
     else:
         checks["activation"] = out["activation"]["power_passed"] and out["activation"]["energy_passed"]
         checks["deactivation"] = out["deactivation"]["passed"]
-        out["k_red"] = 1.0 if checks["activation"] and stab.passed else None
+        # Reduced to the activation's capacity, the response per MW procured is F/k: stability is checked with it,
+        # and the deactivation against the reduced capacity.
+        k_act = c_act / capacity
+        reduced_ok = (c_act > 0 and stability_margin(omega, F * dp_ss / c_act, grid_model(grid, "stability")).passed
+                      and other["remaining_7p5"] <= 0.14 * c_act)
+        out["k_red"] = k_act if reduced_ok else None
     k = out["k_red"] or 0.0
-    upward = headroom_check(other["p0"], max(k * capacity, 1e-9), 0.0, p_rated, downward=(product == "FCR-N"))
-    checks["headroom"] = upward.passed
+    up = product != "FCR-D down"
+    room = headroom_check(other["p0"], max(k * capacity, 1e-9), 0.0, p_rated, upward=up,
+                          downward=(product != "FCR-D"))
+    checks["headroom"] = room.passed
     out["checks"] = checks
-    out["prequalified_capacity_MW"] = k * capacity if all(checks.values()) or (
-        product == "FCR-N" and all(v for n, v in checks.items() if n != "performance")) else 0.0
+    reducible = {"FCR-N": ("performance",), "FCR-D": ("activation", "deactivation"),
+                 "FCR-D down": ("activation", "deactivation")}[product]
+    out["prequalified_capacity_MW"] = k * capacity if all(
+        v for n, v in checks.items() if n not in reducible) and out["k_red"] is not None else 0.0
     out["passed"] = all(checks.values())
     return out
 
 
 def run_prequalification(fmu_dir: Path, conditions: Sequence[Condition], plan: FcrTestPlan, workers: int = 2,
-                         products: Sequence[str] = ("FCR-N", "FCR-D"),
+                         products: Sequence[str] = DEFAULT_PRODUCTS,
                          settings: Mapping[str, Mapping[str, float]] | None = None) -> list[dict[str, Any]]:
     """``settings[product]``: start values of the settings record (``fcr.*``) for that product's bench."""
     """Every test of ``products`` in every condition, run in parallel through the sweep engine per product."""

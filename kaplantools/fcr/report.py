@@ -54,7 +54,8 @@ def markdown(results: Sequence[dict[str, Any]], seconds: float | None = None,
         if "activation" in r:
             a = r["activation"]
             act = (f"{a['power_MW']:.3f}/{a['power_required_MW']:.3f} MW, {a['energy_MWs']:.2f}/"
-                   f"{a['energy_required_MWs']:.2f} MWs ({_yes(c['activation'])})")
+                   f"{a['energy_required_MWs']:.2f} MWs ({_yes(c['activation'])}); qualifies for "
+                   f"{a['capacity_MW']:.3f} MW")
             deact = f"{r['deactivation']['remaining_MW']:.3f} MW ({_yes(c['deactivation'])})"
         else:
             act = deact = "-"
@@ -70,6 +71,16 @@ def markdown(results: Sequence[dict[str, Any]], seconds: float | None = None,
                   f"margin {b['margin']:.3f}, performance {b['worst_ratio']:.3f}. The table above is the same "
                   f"setting on the nonlinear FMU. Candidates searched: {len(tuning['candidates'])}, admissible: "
                   f"{sum(c['stable'] and c['margin'] > 0.43 and c['worst_ratio'] < 1 for c in tuning['candidates'])}."]
+    if tuning is not None and tuning.get("fcrd") is not None:
+        b = tuning["fcrd"]["best"]
+        lines += ["", "## FCR-D tuning (linearised unit for stability, FMU ramp test for activation)", "",
+                  f"Chosen: rule inputs Tw = {b['Tw']:g} s, Tm = {b['Tm']:.3g} s, i.e. Kp = {b['Kp']:.3f}, "
+                  f"Ki = {b['Ki']:.3f} 1/s, FCR-D capacity {b['capacity']:g} pu; linearised stability margin "
+                  f"{b['margin']:.3f}; ramp test: dP_ss {b['dp_ss']:.3f} MW, a(7.5 s) {b['power']:.3f} MW "
+                  f"(required 0.86 dP_ss), E(7.5 s) {b['energy']:.2f} MWs (required 3.2 s dP_ss), deactivation "
+                  f"leaves {b['remaining']:.3f} MW; qualifies for {b['qualified_MW']:.3f} MW. Candidates: "
+                  f"{len(tuning['fcrd']['candidates'])}, qualifying: "
+                  f"{sum(c['qualified_MW'] > 0 for c in tuning['fcrd']['candidates'])}."]
     lines += ["", "## Sine tests", ""]
     for r in results:
         if "sine" not in r:
@@ -108,8 +119,8 @@ def figures(results: Sequence[dict[str, Any]], out_dir: Path) -> list[Path]:
         ax2.set_xlabel("period of the sine test [s]")
         ax1.legend(fontsize=7)
         ax1.set_title(f"{product}: normalised frequency response of the unit")
-        paths.append(_save(fig, out_dir / f"bode_{product}.png"))
-        grid = grid_model(product, "stability")
+        paths.append(_save(fig, out_dir / f"bode_{_slug(product)}.png"))
+        grid = grid_model("FCR-D" if product.startswith("FCR-D") else product, "stability")
         fig, ax = plt.subplots(figsize=(6, 6))
         th = np.linspace(0, 2 * math.pi, 200)
         ax.plot(-1 + STABILITY_RADIUS * np.cos(th), STABILITY_RADIUS * np.sin(th), "r-",
@@ -127,7 +138,7 @@ def figures(results: Sequence[dict[str, Any]], out_dir: Path) -> list[Path]:
         ax.set_xlim(-3, 3)
         ax.set_ylim(-3, 3)
         ax.legend(fontsize=7)
-        paths.append(_save(fig, out_dir / f"nyquist_{product}.png"))
+        paths.append(_save(fig, out_dir / f"nyquist_{_slug(product)}.png"))
         if product == "FCR-N":
             perf = grid_model("FCR-N", "performance")
             fig, ax = plt.subplots(figsize=(7, 4))
@@ -146,6 +157,11 @@ def figures(results: Sequence[dict[str, Any]], out_dir: Path) -> list[Path]:
             ax.legend(fontsize=7)
             paths.append(_save(fig, out_dir / "performance_FCR-N.png"))
     return paths
+
+
+def _slug(product: str) -> str:
+    """A product's name in a file name: 'FCR-D down' -> 'FCR-D_down' (the names stay as they were otherwise)."""
+    return product.replace(" ", "_")
 
 
 def _save(fig: Any, path: Path) -> Path:

@@ -77,3 +77,89 @@ def tune_fcrn(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.05, 
     ok = [c for c in cands if c.admissible]
     best = min(ok, key=lambda c: (-c.capacity, c.Kp, c.Ki)) if ok else None
     return {"candidates": cands, "best": best}
+
+
+@dataclass(frozen=True)
+class FcrdCandidate:
+    """An FCR-D setting: the linearised unit's stability margin and the ramp test on the FMU."""
+    Tw: float
+    Tm: float
+    capacity: float
+    Kp: float
+    Ki: float
+    stable: bool
+    margin: float
+    dp_ss: float = float("nan")
+    """Steady activation of the ramp test [MW] (nan where the ramp was not run)."""
+    power: float = float("nan")
+    energy: float = float("nan")
+    remaining: float = float("nan")
+    qualified_MW: float = 0.0
+    """The capacity the ramp qualifies for, activation.fcrd_capacity, where every other criterion holds; else 0."""
+
+    def settings(self) -> dict[str, float]:
+        return {"fcr.Tw": self.Tw, "fcr.Tm": self.Tm, "fcr.capacity": self.capacity}
+
+
+def tune_fcrd(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.2, 0.225, 0.25, 0.275),
+              tws: Sequence[float] = (0.75, 1.0, 1.5), tms: Sequence[float] = tuple(np.geomspace(20, 160, 7)),
+              ramp: tuple[float, float] = (49.9, 49.0), ramp_rate: float = 0.24, t_hold: float = 200.0,
+              p_rated: float = 30.0, workers: int = 2, stable_below: float = 1e-4) -> dict[str, Any]:
+    """FCR-D settings of the largest qualifying capacity (see the module and docs/fcr.md section 8).
+
+    The PI gains of the power-feedback droop act through the droop: the loop gain is Rp Kp dP/dg, so gains
+    derived for a gate droop (Kundur's rule) make the loop far too slow for FCR-D. The search runs over the
+    rule's inputs Tw (the reset time) and Tm (both gains) and the capacity. Each candidate is linearised on the
+    FMU for the FCR-D stability requirement at the FCR-D sine periods (deadband set to 0 there: the sines run in
+    the linear band beyond it, where the slope is the same); the stable ones that meet it run the ramp test on
+    the FMU through the sweep engine. A candidate qualifies for activation.fcrd_capacity of its ramp when its
+    steady activation is within -5 %/+20 % of the theoretical one, the deactivation leaves at most 14 % of that
+    capacity and P0 +- capacity stays inside [0, p_rated]. Chosen: the largest qualified capacity, then the
+    smallest gains.
+    """
+    from kaplantools.fcr.activation import fcrd_capacity
+    from kaplantools.fcr.criteria import step_steady_state
+    from kaplantools.fcr.prequalification import FCRD_PERIODS
+    from kaplantools.fcr.runner import STOP_KEY, FcrRunnerFactory
+    from kaplantools.sweep.engine import run_cases
+
+    if not tws or not tms or not capacities:
+        raise FcrInputError("tune_fcrd: tws, tms and capacities must not be empty")
+    f_from, f_to = ramp
+    omega = np.array([2 * math.pi / T for T in sorted(FCRD_PERIODS)])
+    gs = grid_model("FCR-D", "stability")
+    linear: list[FcrdCandidate] = []
+    for cap in capacities:
+        for Tw in tws:
+            for Tm in tms:
+                sv = {"y_op": y_op, "fcr.Tw": Tw, "fcr.Tm": float(Tm), "fcr.capacity": cap, "fcr.df_db": 0.0}
+                sys = linearise_bench(fmu_path, sv)
+                stable = bool(np.max(np.linalg.eigvals(sys.A).real) < stable_below)
+                H = frequency_ratio(sys, omega)
+                dp = abs(frequency_ratio(sys, [1e-7])[0]) * 0.4
+                Kp, Ki = rule_gains(Tw, float(Tm))
+                linear.append(FcrdCandidate(Tw, float(Tm), cap, Kp, Ki, stable,
+                                            stability_margin(omega, -H * 0.4 / dp, gs).margin))
+    to_run = [c for c in linear if c.stable and c.margin > 0.43]
+    t_ramp = 10.0
+    t_return = t_ramp + abs(f_to - f_from) / ramp_rate + t_hold
+    cases = [{**c.settings(), "y_op": y_op, "signal.shape": 3, "signal.rate": ramp_rate, "signal.t_ramp": t_ramp,
+              "signal.f_from": f_from, "signal.f_to": f_to, "signal.f_return": 50.0, "signal.t_return": t_return,
+              STOP_KEY: t_return + abs(f_to - 50.0) / ramp_rate + 60.0} for c in to_run]
+    rows = run_cases(FcrRunnerFactory(Path(fmu_path)), cases, (), 0.0, workers=workers) if cases else []
+    done: dict[tuple[float, float, float], FcrdCandidate] = {}
+    for c, row in zip(to_run, rows):
+        if not row.ok:
+            continue
+        r = row.results
+        dp_ss = r["dP_ss"]
+        q = fcrd_capacity(dp_ss, r["power_7p5"], r["energy_7p5"]) if abs(dp_ss) > 0 else 0.0
+        ok = (step_steady_state(dp_ss, math.copysign(c.capacity * p_rated, dp_ss)).passed
+              and r["remaining_7p5"] <= 0.14 * q and 0.0 <= r["p0"] - q and r["p0"] + q <= p_rated)
+        done[(c.capacity, c.Tw, c.Tm)] = FcrdCandidate(
+            c.Tw, c.Tm, c.capacity, c.Kp, c.Ki, c.stable, c.margin, dp_ss, r["power_7p5"], r["energy_7p5"],
+            r["remaining_7p5"], q if ok and q > 0 else 0.0)
+    cands = [done.get((c.capacity, c.Tw, c.Tm), c) for c in linear]
+    ok = [c for c in cands if c.qualified_MW > 0]
+    best = min(ok, key=lambda c: (-round(c.qualified_MW, 3), c.Kp, c.Ki)) if ok else None
+    return {"candidates": cands, "best": best}
