@@ -144,3 +144,35 @@ def test_entity_limits_small_margin(fcrn: float, up: float, down: float, product
 def test_entity_limits_bad_input() -> None:
     with pytest.raises(FcrInputError, match=r"fcrd_up_MW = -1"):
         entity_limits(1.0, -1.0, 0.0)
+
+
+@pytest.mark.parametrize("offset, passes", [(0.099, True), (0.101, False)])
+def test_fcrn_evaluation_checks_linearity_on_the_step_holds(offset: float, passes: bool) -> None:
+    # FCR-N at 0.05 pu of 30 MW: 1.5 MW at 49.9 Hz and 50.1 Hz on the line; the 49.95 Hz hold (0.75 MW on the
+    # line) is offset*C below it, so the worst deviation is the offset and the check is decided by 0.1.
+    cond = Condition("c", 0.7)
+    cases = product_cases("FCR-N", cond, FcrTestPlan(fcrn_periods={10: 5, 60: 5, 300: 2}))
+    rows = []
+    for i, c in enumerate(cases):
+        if c["signal.shape"] == 1:
+            w = 2 * math.pi / c["signal.T_period"]
+            z = -(1.5 / 0.1) / (1 + 2j * w)
+            res = {"ratio_re": z.real, "ratio_im": z.imag, "settled": 1.0, "gain_spread": 0.0}
+        else:
+            res = {"p0": 20.0, "step1_dP": 0.75 - offset * 1.5, "step2_dP": 0.0, "step3_dP": 1.5, "step4_dP": -1.5,
+                   "step5_dP": 0.0}
+        rows.append(CaseRow(i, c, "ok", "", res))
+    out = evaluate_product("FCR-N", cond, rows)
+    assert out["linearity"]["worst"] == pytest.approx(offset, rel=1e-9)
+    assert out["checks"]["linearity"] is passes
+
+
+def test_entity_summary_of_three_products() -> None:
+    from kaplantools.fcr.prequalification import entity_summary
+
+    res = [{"condition": "c", "product": "FCR-N", "prequalified_capacity_MW": 40.0},
+           {"condition": "c", "product": "FCR-D", "prequalified_capacity_MW": 60.1},
+           {"condition": "c", "product": "FCR-D down", "prequalified_capacity_MW": 10.0},
+           {"condition": "only one", "product": "FCR-N", "prequalified_capacity_MW": 1.0}]
+    (s,) = entity_summary(res)
+    assert s["upward_MW"] == pytest.approx(100.1) and s["products_passed"] and not s["passed"]

@@ -28,6 +28,7 @@ from kaplantools.fcr.capacity import capacity_reduction, headroom_check
 from kaplantools.fcr.criteria import fcrn_performance, stability_margin, step_steady_state
 from kaplantools.fcr.errors import FcrInputError, require_positive
 from kaplantools.fcr.grid import grid_model
+from kaplantools.fcr.limits import entity_limits, linearity_check
 from kaplantools.fcr.normalise import normalised_response
 from kaplantools.fcr.runner import PERIODS_KEY, STOP_KEY, FcrRunnerFactory, sine_stop_time
 from kaplantools.sweep.engine import run_cases
@@ -143,6 +144,11 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
         out["steps"] = {f"step{k}": {"measured_MW": s.measured, "theoretical_MW": s.theoretical,
                                      "deviation": s.deviation, "passed": s.passed} for k, s in steps.items()}
         steady_ok = all(s.passed for s in steps.values())
+        # Linearity from the same holds: 49.95, 49.9 and 50.1 Hz against the droop's straight line.
+        lin = linearity_check([-0.05, -0.1, 0.1], [other["step1_dP"], other["step3_dP"], other["step4_dP"]],
+                              capacity, df)
+        out["linearity"] = {"deviations": list(lin.deviations), "worst": lin.worst, "tolerance": lin.tolerance,
+                            "passed": lin.passed}
     else:
         dp_ss = abs(other["dP_ss"])
         s = step_steady_state(other["dP_ss"], -capacity if product == "FCR-D down" else capacity)
@@ -181,6 +187,7 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
                                  k_min=k_min)
         out["k_red"] = red.k_red
         checks["performance"] = perf.passed
+        checks["linearity"] = out["linearity"]["passed"]
     else:
         checks["activation"] = out["activation"]["power_passed"] and out["activation"]["energy_passed"]
         checks["deactivation"] = out["deactivation"]["passed"]
@@ -224,3 +231,20 @@ def run_prequalification(fmu_dir: Path, conditions: Sequence[Condition], plan: F
             results.append(evaluate_product(product, c, [r for r, o in zip(rows, owners) if o == c.name],
                                             settings=(settings or {}).get(product)))
     return results
+
+
+def entity_summary(results: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The per-entity limits (:func:`kaplantools.fcr.limits.entity_limits`) on the prequalified capacities of
+    each operating condition that has all three products; a product that failed counts 0 MW."""
+    by: dict[str, dict[str, float]] = {}
+    for r in results:
+        by.setdefault(r["condition"], {})[r["product"]] = float(r.get("prequalified_capacity_MW", 0.0))
+    out = []
+    for cond, caps in by.items():
+        if set(caps) != set(DEFAULT_PRODUCTS):
+            continue
+        lim = entity_limits(caps["FCR-N"], caps["FCR-D"], caps["FCR-D down"])
+        out.append({"condition": cond, "upward_MW": lim.upward_MW, "downward_MW": lim.downward_MW,
+                    "products_passed": lim.products_passed, "combined_passed": lim.combined_passed,
+                    "passed": lim.passed})
+    return out

@@ -17,6 +17,7 @@ import numpy as np
 
 from kaplantools.fcr.criteria import DISTURBANCE_T, PERFORMANCE_FACTOR, STABILITY_RADIUS, interpolate_response
 from kaplantools.fcr.grid import disturbance_profile, grid_model
+from kaplantools.fcr.prequalification import entity_summary
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
@@ -63,6 +64,17 @@ def markdown(results: Sequence[dict[str, Any]], seconds: float | None = None,
         lines.append(f"| {r['product']} | {r['condition']} | {_yes(c['steady state'])} | "
                      f"{r['stability']['margin']:.3f} ({_yes(c['stability'])}) | {perf} | {act} | {deact} | {k} | "
                      f"{r['prequalified_capacity_MW']:.3f} | {_yes(r['passed'])} |")
+    entity = entity_summary(results)
+    if entity:
+        lines += ["", "Per-entity limits (70 MW per product and direction, 100 MW FCR-N + FCR-D per direction):", ""]
+        lines += [f"- {e['condition']}: upwards {e['upward_MW']:.3f} MW, downwards {e['downward_MW']:.3f} MW "
+                  f"({_yes(e['passed'])})" for e in entity]
+    lin = [r for r in results if "linearity" in r]
+    if lin:
+        lines += ["", "Linearity (FCR-N holds at 49.95, 49.9 and 50.1 Hz against the droop's line, tolerance "
+                  f"{lin[0]['linearity']['tolerance']:g} of the capacity):", ""]
+        lines += [f"- {r['condition']}: worst deviation {r['linearity']['worst']:.4f} of the capacity "
+                  f"({_yes(r['linearity']['passed'])})" for r in lin]
     if tuning is not None:
         b = tuning["best"]
         lines += ["", "## Tuning (linearised unit, python-control)", "",
