@@ -146,8 +146,17 @@ def test_stability_margin_of_the_linearised_unit_matches_the_simulated_sine_test
 def test_tuning_on_the_linearised_unit_is_confirmed_on_the_fmu(fcr_fmu_dir: Path) -> None:
     """The reference gains (rule inputs Tw = 1.5 s, Tm = 6 s) fail the FCR-N performance requirement, as the
     nonlinear prequalification finds too; a 10/3 times larger Tm (both gains) passes on the linearised unit, and the
-    sine tests simulated on the FMU at +-10 mHz with that setting confirm it (margin and performance within 3 % of the
-    linear prediction)."""
+    sine tests simulated on the FMU at +-1 mHz with that setting confirm it, margin and performance within 1 % of
+    the linear prediction (measured: 0.02 %).
+
+    Why +-1 mHz and not +-10 mHz: the hill chart's unit-torque table kT(n11, b) has a node at n11 = 143.3, and the
+    unit runs at n11 = n_r D/sqrt(H_r) = 143.3116, 8.1e-5 above it. With these faster gains the head swings enough
+    at the short periods (10-25 s) for n11 to cross the node at +-10 mHz, where the slope of kT changes: the unit
+    is nonlinear there (at T = 10 s the gain is 1.15 % higher and the phase 0.72 degrees later at +-10 mHz than at
+    +-1 mHz, the stability margin 1.5 % lower), while at +-1 mHz n11 stays on one side and the FMU agrees with the
+    linearisation (one-sided slope) to 0.02 % in gain and 0.01 degrees in phase at every period. Moving the node
+    (chart.n11[4] = 143.0) removes the amplitude dependence. The reference gains' smaller head swing keeps the
+    +-10 mHz comparison of the test above within 0.1 %."""
     from kaplantools.fcr.criteria import fcrn_performance, stability_margin
     from kaplantools.fcr.grid import grid_model
     from kaplantools.fcr.normalise import normalised_response
@@ -162,7 +171,7 @@ def test_tuning_on_the_linearised_unit_is_confirmed_on_the_fmu(fcr_fmu_dir: Path
     assert rule_gains(1.5, 6.0) == pytest.approx((1 / 0.55625, 1 / (0.55625 * 7.125)))  # Kundur's rule by hand
     assert reference.worst_ratio > 1 and not reference.admissible
     assert res["best"] == faster and faster.admissible
-    cases = [{**faster.settings(), "y_op": 0.7, "signal.shape": 1, "signal.T_period": float(T), "signal.A": 0.01,
+    cases = [{**faster.settings(), "y_op": 0.7, "signal.shape": 1, "signal.T_period": float(T), "signal.A": 0.001,
               STOP_KEY: sine_stop_time(T, n, 1200), PERIODS_KEY: float(n)} for T, n in sorted(FCRN_PERIODS.items())]
     rows = run_cases(FcrRunnerFactory(fmu, output_interval=0.1, relative_tolerance=1e-9), cases, (), 0.0, workers=2)
     assert all(r.ok for r in rows), [r.error for r in rows]
@@ -174,9 +183,30 @@ def test_tuning_on_the_linearised_unit_is_confirmed_on_the_fmu(fcr_fmu_dir: Path
     worst = fcrn_performance(omega, F, grid_model("FCR-N", "performance")).worst_ratio
     # Confirmed on the nonlinear FMU: the requirements hold there too.
     assert margin > 0.43 and worst < 1
-    # The linear prediction is close, but not within 1 %: measured 1.6 % lower margin on the FMU at any solver
-    # tolerance (1e-6 or 1e-9) and transient (600 s or 1200 s); the cause is not established (the operating point
-    # is a node of the piecewise-linear hill-chart and cam tables, where the central-difference linearisation and
-    # the sine's describing function need not agree). The reference gains at gate 0.6 agree to 0.1 %.
-    assert margin == pytest.approx(faster.margin, rel=0.03)
-    assert worst == pytest.approx(faster.worst_ratio, rel=0.03)
+    assert margin == pytest.approx(faster.margin, rel=0.01)
+    assert worst == pytest.approx(faster.worst_ratio, rel=0.01)
+
+
+def _ramp_case(settings: dict[str, float], hold: float = 100.0) -> dict[str, float]:
+    t_return = 10.0 + 0.9 / 0.24 + hold
+    return {**settings, "y_op": 0.7, "signal.shape": 3, "signal.rate": 0.24, "signal.t_ramp": 10.0,
+            "signal.t_return": t_return, STOP_KEY: t_return + 1.0 / 0.24 + 60.0}
+
+
+def test_fcrd_activation_is_limited_by_the_pi_gains_not_by_the_servo_rates(fcr_fmu_dir: Path) -> None:
+    """The cause of the FCR-D activation shortfall: with the gains of the FCR-N tuning (rule inputs Tw = 1 s,
+    Tm = 8.81 s) the ramp's activation at 7.5 s is the same with the gate and blade servos ten times faster (so
+    their rate limits do not bind), and far below the document's 0.86 dP_ss; with nine times the gains (Tm = 80 s,
+    the reset time unchanged) both criteria of the document (0.86 dP_ss, 3.2 s dP_ss) hold at the same servo
+    rates."""
+    slow = {"fcr.Tw": 1.0, "fcr.Tm": 8.81}
+    fast_servos = {**slow, "governor.rate_open": 1.0, "governor.rate_close": 1.0, "bladeServo.rate_open": 10 / 30,
+                   "bladeServo.rate_close": 10 / 30}
+    strong = {"fcr.Tw": 1.0, "fcr.Tm": 80.0}
+    rows = run_cases(FcrRunnerFactory(fcr_fmu_dir / "FCRDTest.fmu", output_interval=0.1),
+                     [_ramp_case(s) for s in (slow, fast_servos, strong)], (), 0.0, workers=2)
+    assert all(r.ok for r in rows), [r.error for r in rows]
+    a = [r.results for r in rows]
+    assert a[1]["power_7p5"] == pytest.approx(a[0]["power_7p5"], rel=1e-3)
+    assert a[0]["power_7p5"] < 0.5 * 0.86 * abs(a[0]["dP_ss"])
+    assert a[2]["power_7p5"] >= 0.86 * abs(a[2]["dP_ss"]) and a[2]["energy_7p5"] >= 3.2 * abs(a[2]["dP_ss"])

@@ -101,9 +101,9 @@ class FcrdCandidate:
         return {"fcr.Tw": self.Tw, "fcr.Tm": self.Tm, "fcr.capacity": self.capacity}
 
 
-def tune_fcrd(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.2, 0.225, 0.25, 0.275),
-              tws: Sequence[float] = (0.75, 1.0, 1.5), tms: Sequence[float] = tuple(np.geomspace(20, 160, 7)),
-              ramp: tuple[float, float] = (49.9, 49.0), ramp_rate: float = 0.24, t_hold: float = 200.0,
+def tune_fcrd(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.2, 0.225, 0.25),
+              tws: Sequence[float] = (1.0,), tms: Sequence[float] = (40.0, 60.0, 80.0, 120.0),
+              ramp: tuple[float, float] = (49.9, 49.0), ramp_rate: float = 0.24, t_hold: float = 100.0,
               p_rated: float = 30.0, workers: int = 2, stable_below: float = 1e-4) -> dict[str, Any]:
     """FCR-D settings of the largest qualifying capacity (see the module and docs/fcr.md section 8).
 
@@ -146,7 +146,8 @@ def tune_fcrd(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.2, 0
     cases = [{**c.settings(), "y_op": y_op, "signal.shape": 3, "signal.rate": ramp_rate, "signal.t_ramp": t_ramp,
               "signal.f_from": f_from, "signal.f_to": f_to, "signal.f_return": 50.0, "signal.t_return": t_return,
               STOP_KEY: t_return + abs(f_to - 50.0) / ramp_rate + 60.0} for c in to_run]
-    rows = run_cases(FcrRunnerFactory(Path(fmu_path)), cases, (), 0.0, workers=workers) if cases else []
+    rows = run_cases(FcrRunnerFactory(Path(fmu_path), output_interval=0.1), cases, (), 0.0,
+                     workers=workers) if cases else []
     done: dict[tuple[float, float, float], FcrdCandidate] = {}
     for c, row in zip(to_run, rows):
         if not row.ok:
