@@ -19,7 +19,10 @@ def run_fcr_study(fmu_dir: Path, workers: int = 2) -> list[dict[str, Any]]:
     for spec in PRODUCTS.values():
         if not (fmu_dir / f"{spec['model']}.fmu").is_file():
             build_fmu(f"KaplanHydro.Examples.FCR.{spec['model']}", fmu_dir)
-    return run_prequalification(fmu_dir, default_conditions()[:1], FcrTestPlan(), workers=workers)
+    # FCR-N and FCR-D upwards: the section shows the reference unit's result; the downward direction (the
+    # same bench, a mirror test) is in the prequalification script's report, which keeps this section's cost.
+    return run_prequalification(fmu_dir, default_conditions()[:1], FcrTestPlan(), workers=workers,
+                                products=("FCR-N", "FCR-D"))
 
 
 def write_fcr_figures(results: list[dict[str, Any]], out_dir: Path) -> list[Path]:
