@@ -4,8 +4,9 @@ Pipeline: :mod:`.sine` (gain and phase of the power response to a sine test, lea
 periods after the transient) → :mod:`.normalise` (the unit's normalised response F(jw)) → :mod:`.grid`
 (the requirement document's grid model G(s) and disturbance profile D(s)) → :mod:`.criteria`
 (stability, FCR-N performance, step-response steady state) and :mod:`.activation` (FCR-D activation
-power and energy, deactivation) → :mod:`.capacity` (the capacity reduction factor K_red and the
-headroom check). The requirement texts, section numbers and choices are in docs/fcr.md.
+power and energy, deactivation, the FCR-D capacity a ramp qualifies for) → :mod:`.capacity` (the
+capacity reduction factor K_red and the headroom check) and :mod:`.limits` (linearity, per-entity
+limits); :mod:`.tuning` searches FCR-N and FCR-D settings. The requirement texts, section numbers and choices are in docs/fcr.md.
 
 The names below are imported from their modules on first use (:mod:`kaplantools.lazy`)."""
 from __future__ import annotations
@@ -37,6 +38,10 @@ _EXPORTS: dict[str, str] = {
     "HeadroomResult": ".capacity",
     "capacity_reduction": ".capacity",
     "headroom_check": ".capacity",
+    "LinearityResult": ".limits",
+    "EntityLimitResult": ".limits",
+    "linearity_check": ".limits",
+    "entity_limits": ".limits",
     "linearise_bench": ".linear",
     "frequency_ratio": ".linear",
 }
