@@ -7,50 +7,33 @@ import shutil
 import subprocess
 import sys
 import time
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from kaplantools.library import example_models, short_name
-from kaplantools.omc.compare import deviations
-from kaplantools.simulation.trajectories import Trajectories
 from kaplantools.paths import REPO_ROOT
 
 
-#: Examples whose omc result (simulation at tolerance 1e-9, and omc's FMU) lies outside the bound of
-#: :func:`tight_deviations` from rumoca's native run and the project FMU; each must still fail (strict), so a fix
-#: shows up as an unexpected pass.
-OMC_TIGHT_KNOWN_OPEN: dict[str, str] = {}
-
-#: Variables whose swing is so small against their size that 1e-4 of the swing lies below what a solver at the
-#: comparison's relative tolerance resolves. The FCR benches' generator speed is held by the 50 Hz bus: it swings
-#: by 2.4e-6 (FCRNTest) and 5.4e-6 (FCRDTest) of its 14.28 rad/s, so 1e-4 of the swing is 2.4e-10 of |w|, a
-#: quarter of rtol = 1e-9. Measured: the project FMU at 1e-9 against itself at 1e-11 deviates by 1.0e-2 and
-#: 4.3e-3 of the swing (24 and 23 rtol |w|), omc at 1e-9 against the project FMU at 1e-11 by 1.8e-3 and 1.0e-3
-#: (4 and 5 rtol |w|): the deviations are the solvers' own global error on a tiny swing, not a difference between
-#: the compilers' equations. These variables are bounded by RTOL_BOUND_FACTOR rtol max|x| instead: two solvers'
-#: errors add, each measured up to 25 rtol |x|.
-OMC_TIGHT_RTOL_BOUNDED: dict[str, tuple[str, ...]] = {
-    "KaplanHydro.Examples.FCR.FCRNTest": ("generator.w",),
-    "KaplanHydro.Examples.FCR.FCRDTest": ("generator.w",),
+#: Examples whose omc result (simulation at tolerance 1e-9, and omc's FMU) lies outside 1e-4 of a variable's
+#: range from rumoca's native run and the project FMU; each must still fail (strict), so a fix shows up as an
+#: unexpected pass. The FCR benches: solver error, not a difference between the compilers' equations. The
+#: generator speed is held by the 50 Hz bus and swings by 2.4e-6 (FCRNTest) and 5.4e-6 (FCRDTest) of its
+#: 14.28 rad/s, so 1e-4 of the swing is a quarter of rtol = 1e-9 of |w|. Measured (docs/fcr.md section 8): the
+#: project FMU at 1e-9 against itself at 1e-11 deviates 1.0e-2 and 4.3e-3 of the swing (24 rtol |w|); omc's
+#: simulation at 1e-9 against the project FMU at 1e-11 1.8e-3 and 1.0e-3, omc's FMU 9.3e-3 and 3.3e-3. The
+#: electrical power follows the speed's error through the bus angle (omc's FMU vs the project FMU, both at 1e-9:
+#: 1.3e-4 of its range in FCRNTest). The comparison that fits is one against a reference solved at 1e-11, with the
+#: speed bounded by a multiple of rtol |w|.
+OMC_TIGHT_KNOWN_OPEN = {
+    "KaplanHydro.Examples.FCR.FCRNTest": "solver error on a tiny swing: generator.w deviates 4.5e-3 (omc vs native) "
+                                         "and 1.5e-2 (omc FMU vs project FMU) of its range, the project FMU at 1e-9 "
+                                         "1.0e-2 from itself at 1e-11",
+    "KaplanHydro.Examples.FCR.FCRDTest": "solver error on a tiny swing: generator.w deviates 2.4e-3 (omc vs native) "
+                                         "and 5.5e-3 (omc FMU vs project FMU) of its range, the project FMU at 1e-9 "
+                                         "4.3e-3 from itself at 1e-11",
 }
-RTOL_BOUND_FACTOR = 50.0
-
-
-def tight_deviations(model: str, reference: Trajectories, other: Trajectories, names: Sequence[str],
-                     grid: np.ndarray, rtol: float) -> dict[str, float]:
-    """Each variable's deviation from ``reference`` as a share of its bound (<= 1 passes): 1e-4 of its range,
-    or for the variables of :data:`OMC_TIGHT_RTOL_BOUNDED` RTOL_BOUND_FACTOR * rtol * max|x|."""
-    found = {n: d / 1e-4 for n, d in deviations(reference, other, names, grid).items()}
-    for name in OMC_TIGHT_RTOL_BOUNDED.get(model, ()):
-        if name in found:
-            ref = np.interp(grid, reference.time, reference[name])
-            err = np.abs(np.interp(grid, other.time, other[name]) - ref).max()
-            found[name] = float(err / (RTOL_BOUND_FACTOR * rtol * np.abs(ref).max()))
-    return found
 
 
 def with_known_open(models: list[str], known: dict[str, str]) -> list:

@@ -9,12 +9,12 @@ import pytest
 from fmpy import read_model_description
 from fmpy import simulate_fmu as fmpy_simulate
 
-from omc_support import OMC_TIGHT_KNOWN_OPEN, OmcFmus, tight_deviations, with_known_open
+from omc_support import OMC_TIGHT_KNOWN_OPEN, OmcFmus, with_known_open
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus, recorded_key_variables
 from kaplantools.fmu.compliance import check_fmu, euler_check_step
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation, short_name
-from kaplantools.omc.compare import comparison_grid
+from kaplantools.omc.compare import comparison_grid, deviations
 
 TIGHT = 1e-9
 ME_STEPS = 1000
@@ -145,7 +145,6 @@ def test_omc_fmu_agrees_with_the_project_fmu_within_1e_4_of_the_range(omc_fmus: 
     theirs = simulate_fmu(omc_fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names,
                           rtol=TIGHT)
     grid = comparison_grid([ours, theirs], 0.0, exp["StopTime"], exp["Interval"])
-    found = tight_deviations(model, ours, theirs, names, grid, TIGHT)
+    found = deviations(ours, theirs, names, grid)
     worst = max(found, key=found.get)
-    assert found[worst] <= 1, (f"{model}: omc FMU vs project FMU: {worst} deviates {found[worst]:.2f} of its bound "
-                               "(omc_support.tight_deviations)")
+    assert found[worst] <= 1e-4, f"{model}: omc FMU vs project FMU: {worst} deviates {found[worst]:.2e} of its range"

@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 
 from fmu_support import EXAMPLES, NATIVE_TWIN, BuiltFmus, built_fmus, recorded_key_variables
-from omc_support import OMC_TIGHT_KNOWN_OPEN, tight_deviations, with_known_open
+from omc_support import OMC_TIGHT_KNOWN_OPEN, with_known_open
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation
 from kaplantools.simulation.native import simulate_native
-from kaplantools.omc.compare import comparison_grid
+from kaplantools.omc.compare import comparison_grid, deviations
 from kaplantools.omc.simulation import OmcSimulation, simulate_models
 from kaplantools.simulation.trajectories import Trajectories
 
@@ -83,7 +83,6 @@ def test_omc_agrees_with_native_and_fmu_within_1e_4_of_the_range(omc_runs, fmus:
     for label, ref in _references(model, fmus, names, TIGHT).items():
         grid = comparison_grid([omc, ref], 0.0, exp["StopTime"], exp["Interval"])
         assert len(grid) >= 0.9 * exp["StopTime"] / exp["Interval"]
-        found = tight_deviations(model, ref, omc, names, grid, TIGHT)
+        found = deviations(ref, omc, names, grid)
         worst = max(found, key=found.get)
-        assert found[worst] <= 1, (f"{model}: omc vs {label}: {worst} deviates {found[worst]:.2f} of its bound "
-                                   "(omc_support.tight_deviations)")
+        assert found[worst] <= 1e-4, f"{model}: omc vs {label}: {worst} deviates {found[worst]:.2e} of its range"
