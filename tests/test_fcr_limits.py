@@ -176,3 +176,22 @@ def test_entity_summary_of_three_products() -> None:
            {"condition": "only one", "product": "FCR-N", "prequalified_capacity_MW": 1.0}]
     (s,) = entity_summary(res)
     assert s["upward_MW"] == pytest.approx(100.1) and s["products_passed"] and not s["passed"]
+
+
+def test_downward_ramp_evaluation_of_a_synthetic_record() -> None:
+    # The mirror of tests/test_fcr_prequalification.py's upward record: 50.1 -> 51.0 Hz at 0.24 Hz/s from t = 10 s,
+    # back to 50 Hz from 70 s; an instantaneous droop of -10 MW per 0.4 Hz beyond 50.1 Hz, saturating at 50.5 Hz:
+    # activation 10 MW at 7.5 s, E = 10 (7.5 - 0.5 (0.4/0.24)) MWs (closed form of the saturating ramp).
+    from kaplantools.fcr.runner import evaluate_run
+
+    t = np.arange(0, 150.0001, 1 / 600)
+    f = 50.1 + 0.24 * np.clip(t - 10, 0, 0.9 / 0.24) - 1.0 * np.clip((t - 70) / (1.0 / 0.24), 0, 1)
+    p = 20.0 - 10 * np.clip((f - 50.1) / 0.4, 0, 1)
+    out = evaluate_run({"signal.shape": 3, "signal.f_from": 50.1, "signal.f_to": 51.0}, t, f, p)
+    assert out["t0"] == pytest.approx(10.0, abs=1e-9)
+    assert out["dP_ss"] == pytest.approx(-10.0)
+    assert out["power_7p5"] == pytest.approx(10.0)
+    assert out["energy_7p5"] == pytest.approx(10 * (7.5 - 0.5 * (0.4 / 0.24)), rel=1e-6)
+    assert out["t1"] == pytest.approx(70 + 0.9 / 0.24, abs=1e-6)
+    assert out["remaining_7p5"] == pytest.approx(0.0, abs=1e-9)
+    assert fcrd_capacity(out["dP_ss"], out["power_7p5"], out["energy_7p5"]) == pytest.approx(10.0)
