@@ -187,7 +187,7 @@ def test_tuning_on_the_linearised_unit_is_confirmed_on_the_fmu(fcr_fmu_dir: Path
     assert worst == pytest.approx(faster.worst_ratio, rel=0.01)
 
 
-def _ramp_case(settings: dict[str, float], hold: float = 100.0) -> dict[str, float]:
+def _ramp_case(settings: dict[str, float], hold: float = 40.0) -> dict[str, float]:
     t_return = 10.0 + 0.9 / 0.24 + hold
     return {**settings, "y_op": 0.7, "signal.shape": 3, "signal.rate": 0.24, "signal.t_ramp": 10.0,
             "signal.t_return": t_return, STOP_KEY: t_return + 1.0 / 0.24 + 60.0}
@@ -207,6 +207,9 @@ def test_fcrd_activation_is_limited_by_the_pi_gains_not_by_the_servo_rates(fcr_f
                      [_ramp_case(s) for s in (slow, fast_servos, strong)], (), 0.0, workers=2)
     assert all(r.ok for r in rows), [r.error for r in rows]
     a = [r.results for r in rows]
+    capacity = 0.2 * 30.0  # FCRD: 0.2 pu of 30 MW at full activation (49.5 Hz and below)
     assert a[1]["power_7p5"] == pytest.approx(a[0]["power_7p5"], rel=1e-3)
-    assert a[0]["power_7p5"] < 0.5 * 0.86 * abs(a[0]["dP_ss"])
-    assert a[2]["power_7p5"] >= 0.86 * abs(a[2]["dP_ss"]) and a[2]["energy_7p5"] >= 3.2 * abs(a[2]["dP_ss"])
+    assert a[0]["power_7p5"] < 0.5 * 0.86 * capacity
+    # With the strong gains the droop's steady state is reached within the 40 s hold (integrator at rest).
+    assert a[2]["dP_ss"] == pytest.approx(capacity, rel=2e-3)
+    assert a[2]["power_7p5"] >= 0.86 * capacity and a[2]["energy_7p5"] >= 3.2 * capacity
