@@ -58,22 +58,36 @@ def matching(text: str, start: int) -> int:
     raise ValueError(f"unbalanced bracket at offset {start}")
 
 
-def statements(text: str) -> list[str]:
-    """Split at semicolons outside strings and brackets."""
-    out, depth, i, begin = [], 0, 0, 0
+def top_level(text: str):
+    """Offsets of the characters outside brackets, string literals included by their opening quote.
+
+    The one bracket-depth scan behind ``statements`` and the docs' search for top-level keywords:
+    a string literal is yielded once, at its quote, and then skipped, so nothing inside it counts.
+    """
+    depth, i = 0, 0
     while i < len(text):
         c = text[i]
         if c == '"':
+            if depth == 0:
+                yield i
             i = string_end(text, i)
             continue
         if c in "([{":
             depth += 1
         elif c in ")]}":
             depth -= 1
-        elif c == ";" and depth == 0:
+        elif depth == 0:
+            yield i
+        i += 1
+
+
+def statements(text: str) -> list[str]:
+    """Split at semicolons outside strings and brackets."""
+    out, begin = [], 0
+    for i in top_level(text):
+        if text[i] == ";":
             out.append(text[begin:i].strip())
             begin = i + 1
-        i += 1
     tail = text[begin:].strip()
     if tail:
         out.append(tail)

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Mapping
 
 from ..library import ModelicaClass
-from .scan import annotation_string, matching, statements, string_end, strip_comments, unescape
+from .scan import annotation_string, matching, statements, string_end, strip_comments, top_level, unescape
 
 _PREFIXES = r"(?:(?:final|parameter|constant|input|output|flow|stream|discrete|inner|outer|replaceable|redeclare|each)\s+)*"
 _DECLARATION = re.compile(rf"(?P<prefixes>{_PREFIXES})(?P<type>[A-Za-z_][\w.]*)\s*(?P<tdims>\[[^\]]*\])?\s+(?P<name>[A-Za-z_]\w*)\s*")
@@ -70,21 +70,12 @@ class _Own:
 def _top_level(text: str, pattern: str) -> int:
     """Offset of the first match of ``pattern`` outside strings and brackets, else -1."""
     regex = re.compile(pattern)
-    i, depth = 0, 0
-    while i < len(text):
-        c = text[i]
-        if c == '"':
-            if depth == 0 and pattern == '"':
+    for i in top_level(text):
+        if text[i] == '"':
+            if pattern == '"':
                 return i
-            i = string_end(text, i)
-            continue
-        if c in "([{":
-            depth += 1
-        elif c in ")]}":
-            depth -= 1
-        elif depth == 0 and regex.match(text, i) and (i == 0 or not (text[i - 1].isalnum() or text[i - 1] == "_")):
+        elif regex.match(text, i) and (i == 0 or not (text[i - 1].isalnum() or text[i - 1] == "_")):
             return i
-        i += 1
     return -1
 
 
