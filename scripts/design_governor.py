@@ -93,12 +93,16 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def write_outputs(out: Path, design, island, numbers: dict) -> list[Path]:
-    """Figures, governor.json and governor.md, written to a staging folder first and then moved into ``out``."""
+    """Figures, governor.json and governor.md, written to a staging folder first and then moved into ``out``.
+
+    The staging folder lies inside ``out`` (checked before the work), not beside it: the folder
+    that holds ``out`` may be one this user cannot write.
+    """
     from kaplantools.governor.figures import plot_bode, plot_load_steps
 
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    with tempfile.TemporaryDirectory(dir=out.parent, prefix=f".{out.name}.") as staging_name:
+    with tempfile.TemporaryDirectory(dir=out, prefix=".staging-") as staging_name:
         staging = Path(staging_name)
         figures = [plot_bode([design], staging / "governor_bode.png"),
                    plot_load_steps([design], staging / "governor_load_step.png", island)]

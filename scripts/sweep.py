@@ -32,7 +32,9 @@ Exit status:
   2    nothing was run: a bad option or spec, a set-up error (e.g. a variable the model
        does not have, a parameter that cannot be set), an output that cannot be written,
        is locked by another sweep, or a partial output that --resume cannot continue
-  3    the sweep stopped on an infrastructure failure (e.g. a lost cluster); rows kept
+  3    the sweep did not complete: an infrastructure failure after cases had run (e.g. a
+       lost cluster, a worker process that can no longer be started, a full disk); the
+       finished rows are kept for --resume
   130  interrupted by SIGINT (Ctrl-C), 143 by SIGTERM; the finished rows are kept
 """
 from __future__ import annotations
@@ -187,8 +189,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"sweep: {error}", file=sys.stderr)
         return 2
     except (OSError, RuntimeError) as error:
-        print(f"sweep: stopped by {type(error).__name__}: {error}; the finished rows are in "
-              f"{out.with_name(out.name + '.partial')} (--resume continues)", file=sys.stderr)
+        # After work had started (SweepBroken, a full disk, a lost cluster): the sweep did not complete.
+        partial = out.with_name(out.name + ".partial")
+        kept = (f"the finished rows are kept in {partial}; run again with --resume to continue"
+                if partial.exists() else "no row was kept")
+        print(f"sweep: did not complete, stopped by {type(error).__name__}: {error}; {kept}", file=sys.stderr)
         return EXIT_INFRASTRUCTURE
     finally:
         for sig, handler in previous.items():

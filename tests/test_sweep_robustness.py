@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import errno
+import io
 import os
 import signal
 import subprocess
@@ -147,16 +148,66 @@ def test_the_lock_is_exclusive_and_released_by_a_killed_holder(tmp_path):
 # --- interrupts, kills and resume ---------------------------------------------------------------
 
 
-def _assert_prefix(partial: Path, full: bytes) -> int:
-    """The partial output is the first rows of the complete table, row by row; their number."""
+def _assert_closed_form(row: dict[str, str], may_crash: frozenset[int] = frozenset()) -> None:
+    if int(row["case"]) in may_crash and row["status"] == FAILED:
+        assert "killed by SIGKILL, also when run again" in row["error"], row
+        return
+    a = float(row["a"])
+    assert row["status"] == OK, row
+    assert float(row["y:final"]) == pytest.approx(10 * a) and float(row["y:integral"]) == pytest.approx(50 * a)
+
+
+def _assert_prefix(partial: Path, full: bytes | None, may_crash: frozenset[int] = frozenset()) -> int:
+    """The partial output is the first rows of the complete table, row by row; their number.
+
+    ``full`` None: no complete table to compare with; the rows are checked against the closed form only.
+    """
     data = partial.read_bytes()
-    assert full.startswith(data), "the partial output is not a prefix of the complete table"
+    assert full is None or full.startswith(data), "the partial output is not a prefix of the complete table"
     rows = list(csv.DictReader(data.decode().splitlines()))
     for k, row in enumerate(rows):
-        assert row["case"] == str(k) and row["status"] == OK
-        a = float(row["a"])
-        assert float(row["y:final"]) == pytest.approx(10 * a) and float(row["y:integral"]) == pytest.approx(50 * a)
+        assert row["case"] == str(k)
+        _assert_closed_form(row, may_crash)
     return len(rows)
+
+
+def _journal(out: Path) -> Path:
+    return out.with_name(out.name + ".partial.rows")
+
+
+def _assert_kept(out: Path, full: bytes | None, may_crash: frozenset[int] = frozenset()) -> tuple[int, set[int]]:
+    """The prefix in <out>.partial and the cases in the journal past it, each line that case's line of the table."""
+    prefix = _assert_prefix(out.with_name(out.name + ".partial"), full, may_crash)
+    journal = _journal(out)
+    if not journal.exists():
+        return prefix, set()
+    data = journal.read_bytes()
+    header = out.with_name(out.name + ".partial").read_bytes().split(b"\r\n")[0]
+    assert data.startswith(header + b"\r\n") and data.endswith(b"\r\n")
+    lines = data.split(b"\r\n")[1:-1]
+    table = set(full.split(b"\r\n")) if full is not None else None
+    ids: set[int] = set()
+    for line, row in zip(lines, csv.DictReader(data.decode().splitlines())):
+        case = int(row["case"])
+        assert case >= prefix and case not in ids, "a journal row in the prefix or twice"
+        assert table is None or line in table, f"journal row of case {case} differs from the complete table"
+        _assert_closed_form(row, may_crash)
+        ids.add(case)
+    assert len(ids) == len(lines)
+    return prefix, ids
+
+
+def _runs_logged(folder: Path) -> list[int]:
+    """Cases that finished a run (the fake back end's log, ``--set log=1``): a = case + 1."""
+    try:
+        text = (folder / "runs.log").read_text()
+    except FileNotFoundError:
+        return []
+    return [int(float(a)) - 1 for a in text.split()]
+
+
+def _leftovers(out: Path) -> list[str]:
+    return sorted(p.name for p in out.parent.glob(out.name + ".*"))
 
 
 @pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
@@ -176,8 +227,10 @@ def test_an_interrupt_half_way_keeps_the_finished_rows_and_resume_completes_the_
     summary = [line for line in stderr.splitlines() if line.startswith("sweep:")]
     assert len(summary) == 1 and signal.Signals(sig).name in summary[0] and "--resume" in summary[0], stderr
     assert not out.exists()
-    kept = _assert_prefix(partial, reference(n, sleep))
-    assert n // 2 <= kept < n
+    prefix, journaled = _assert_kept(out, reference(n, sleep))
+    kept = prefix + len(journaled)
+    assert n // 2 <= prefix <= kept < n
+    assert f": {kept} of {n} cases done" in summary[0], summary
     resumed = _run(tmp_path, _args(out, n, sleep, "--resume"))
     assert resumed.returncode == 0, resumed.stderr
     assert f"({kept} from the earlier run)" in resumed.stdout
@@ -202,6 +255,117 @@ def test_a_killed_sweep_leaves_no_orphans_and_a_resumable_prefix(tmp_path, refer
     resumed = _run(tmp_path, _args(out, n, sleep, "--resume"))
     assert resumed.returncode == 0, resumed.stderr
     assert out.read_bytes() == reference(n, sleep)
+
+
+def _start_session(folder: Path, args: list[str]) -> subprocess.Popen:
+    """The sweep in a process group of its own, as a shell runs it in a terminal (Ctrl-C reaches the whole group)."""
+    return subprocess.Popen([sys.executable, str(FAKE_CLI), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=_env(folder), cwd=folder, start_new_session=True)
+
+
+def _wait_steady(path: Path, rows: int, proc: subprocess.Popen, timeout: float = 60, still: float = 1.0) -> int:
+    """Wait for ``rows`` rows in ``path`` and then until none arrives for ``still`` s; the number of rows."""
+    _wait_rows(path, rows, proc, timeout)
+    deadline = time.monotonic() + timeout
+    count, since = _rows_in(path), time.monotonic()
+    while time.monotonic() - since < still:
+        assert time.monotonic() < deadline and proc.poll() is None
+        time.sleep(0.05)
+        if _rows_in(path) != count:
+            count, since = _rows_in(path), time.monotonic()
+    return count
+
+
+@pytest.mark.parametrize("route", ["pool", "dask"])
+def test_ctrl_c_keeps_the_rows_finished_past_a_slow_case_and_resume_runs_only_the_unfinished(tmp_path, route):
+    """Before: the rows that finished after the first unfinished case were dropped and run again.
+
+    Case 1 sleeps 60 s the first time it runs (its retry does not: a marker remembers it), so the
+    other cases finish while it runs. Ctrl-C goes to the whole process group, as in a terminal.
+    Every case that finished (the fake back end logs it) must be kept, the partial output must be
+    a prefix of the complete table and the journal hold the later rows as that table has them;
+    ``--resume`` must run exactly the cases without a row and give the table of an uninterrupted run.
+    """
+    n, sleep = 24, 0.05
+    extra = ["--chunk-size", "2", "--grace", "1", "--set", "slow_once_a=2.0", "--set", "log=1"]
+    if route == "dask":
+        extra += ["--dask", "local:2"]
+    # The reference: an uninterrupted run of the same sweep, in which case 1 has been slow once already.
+    ref = tmp_path / "ref"
+    ref.mkdir()
+    (ref / "slow-2.0").touch()
+    done = _run(ref, _args(ref / "full.csv", n, sleep, *extra), timeout=120)
+    assert done.returncode == 0, done.stderr
+    full = (ref / "full.csv").read_bytes()
+    (ref / "runs.log").unlink()
+
+    work = tmp_path / "work"
+    work.mkdir()
+    out = work / "sweep.csv"
+    proc = _start_session(work, _args(out, n, sleep, *extra))
+    try:
+        # Pool: the other worker runs every case but 1-3 (2 and 3 wait behind case 1 on its worker); Dask:
+        # the chunks within the window that another worker takes.
+        _wait_steady(_journal(out), 6, proc)
+        descendants = psutil.Process(proc.pid).children(recursive=True)
+        assert descendants, "the sweep has no worker processes"
+        os.killpg(proc.pid, signal.SIGINT)
+        _stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, stderr
+    _gone, alive = psutil.wait_procs(descendants, timeout=15)
+    assert not alive, f"processes left behind: {[(p.pid, p.name()) for p in alive]}"
+    prefix, journaled = _assert_kept(out, full)
+    assert prefix <= 1 and journaled and 1 not in journaled, (prefix, journaled)
+    first = _runs_logged(work)
+    assert len(first) == len(set(first)) and set(first) == set(range(prefix)) | journaled, \
+        "a case that finished was not kept"
+    (work / "runs.log").unlink()
+
+    resumed = _run(work, _args(out, n, sleep, *extra, "--resume"), timeout=120)
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"({prefix + len(journaled)} from the earlier run)" in resumed.stdout, resumed.stdout
+    second = _runs_logged(work)
+    assert sorted(second) == sorted(set(range(n)) - set(first)), "--resume ran a case that was done, or missed one"
+    assert out.read_bytes() == full
+    assert _leftovers(out) == []
+    assert not list((work / "tmp").rglob("kaplan-*"))
+
+
+@pytest.mark.parametrize("route", ["pool", "dask"])
+def test_a_worker_that_cannot_start_mid_sweep_is_an_incomplete_sweep_with_its_rows_kept(tmp_path, route):
+    """Before: a set-up failure after work had started was a usage error (status 2) without a resume hint.
+
+    Case 10 kills its worker and breaks the back end's start for every later worker (a lost
+    licence, a deleted FMU): the fresh worker for its retry cannot start.
+    """
+    n, sleep = 20, 0.05
+    extra = ["--chunk-size", "2", "--set", "break_setup_a=11.0"]
+    if route == "dask":
+        extra += ["--dask", "local:1"]
+    out = tmp_path / "s.csv"
+    done = _run(tmp_path, _args(out, n, sleep, *extra), timeout=120)
+    assert done.returncode == 3, done.stderr
+    summary = [line for line in done.stderr.splitlines() if line.startswith("sweep:")]
+    assert len(summary) == 1 and "did not complete" in summary[0] and "--resume" in summary[0], done.stderr
+    assert "cannot start any more" in summary[0], summary
+    # Case 10 may have killed a second worker, one started before the breakage: then it is a crashed row.
+    crash = frozenset({10})
+    prefix, journaled = _assert_kept(out, None, crash)
+    assert prefix + len(journaled) >= 5
+    assert not out.exists() and not list((tmp_path / "tmp").rglob("kaplan-*"))
+    # Repaired (the back end starts again; the case that broke it does not break it twice): resume completes.
+    (tmp_path / "setup-broken").unlink()
+    (tmp_path / "setup-broken").with_name("setup-broken-once").touch()
+    resumed = _run(tmp_path, _args(out, n, sleep, *extra, "--resume"), timeout=120)
+    assert resumed.returncode == 0, resumed.stderr
+    rows = list(csv.DictReader(out.read_text().splitlines()))
+    assert [r["case"] for r in rows] == [str(k) for k in range(n)]
+    for row in rows:
+        _assert_closed_form(row, crash)
+    assert _leftovers(out) == []
 
 
 def test_resume_of_a_torn_partial_output_gives_the_uninterrupted_table(tmp_path, reference):
@@ -260,6 +424,102 @@ def test_a_killed_case_process_on_dask_costs_its_own_case_only(tmp_path, monkeyp
     assert [r.index for r in failed] == [7] and "SIGKILL" in failed[0].error
 
 
+def test_closing_a_case_process_while_it_runs_ends_the_run_and_leaves_no_process_or_folder(tmp_path, monkeypatch):
+    """Before: close() from the sweep's end (another thread) while a Dask task ran a case closed the pipes
+    under the running call, which failed on an assert in its crash handling (the task was retried and
+    started a new case process nobody closed), or started a fresh child after close, with its folder."""
+    import threading
+
+    from kaplantools.sweep.case_process import CaseProcess, CaseProcessClosed
+
+    monkeypatch.setenv("KAPLAN_FAKE_MARKERS", str(tmp_path))
+    workdir = tmp_path / "kaplan-dask-test"
+    workdir.mkdir()
+    process = CaseProcess(FakeFactory(), ["y"], 10.0, workdir)
+    assert [r.ok for r in process.run_chunk([(0, {"a": 1.0})], None)] == [True]
+    outcome: dict[str, object] = {}
+
+    def run() -> None:
+        try:
+            outcome["rows"] = process.run_chunk([(1, {"a": 2.0, "sleep": 30.0}), (2, {"a": 3.0})], None)
+        except Exception as error:  # the outcome is checked below
+            outcome["error"] = error
+
+    children = psutil.Process().children()
+    assert len(children) == 1
+    runner = threading.Thread(target=run)
+    runner.start()
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline:
+        # The child runs case 1 once its progress file says so (case + 1 = 2).
+        if process._child is not None and process._child.running() == 1:
+            break
+        time.sleep(0.05)
+    assert process._child is not None and process._child.running() == 1
+    t0 = time.monotonic()
+    process.close()
+    runner.join(20)
+    assert not runner.is_alive() and time.monotonic() - t0 < 10, "the running call did not end"
+    assert isinstance(outcome.get("error"), CaseProcessClosed), outcome
+    _gone, alive = psutil.wait_procs(children, timeout=10)
+    assert not alive and psutil.Process().children() == [], "a case process outlived close()"
+    assert not workdir.exists()
+    with pytest.raises(CaseProcessClosed):
+        process.run_chunk([(3, {"a": 4.0})], None)
+    assert psutil.Process().children() == [] and not workdir.exists()
+
+
+def test_a_dask_task_that_outlives_its_sweep_starts_no_case_process(tmp_path, monkeypatch):
+    """Before: a task still queued on a worker when its sweep ended made a new case process and a
+    kaplan-dask-* folder that nobody would close."""
+    import tempfile
+
+    pytest.importorskip("distributed")
+    from kaplantools.sweep import dask_engine
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    sweep = "ended-sweep"
+    dask_engine._close_case_processes(sweep)
+    result = dask_engine._run_chunk_task([(0, {"a": 1.0})], FakeFactory(), None, "", sweep, ["y"], 10.0, None)
+    assert result == ("closed", None)
+    assert list(tmp_path.iterdir()) == [] and psutil.Process().children() == []
+
+
+def test_a_killed_dask_worker_process_during_a_cli_sweep_costs_no_case(tmp_path, reference):
+    """SIGKILL of a Dask worker process itself (not of a case process) half-way through a streamed sweep.
+
+    The scheduler runs the lost worker's chunks again elsewhere: every case exactly once, at most
+    one failed (with the cause), and its case process ends with it (no orphan).
+    """
+    n, sleep = 40, 0.05
+    extra = ["--chunk-size", "2", "--dask", "local:2"]
+    out = tmp_path / "k.csv"
+    proc = _start(tmp_path, _args(out, n, sleep, *extra))
+    try:
+        _wait_rows(out.with_name("k.csv.partial"), 6, proc, timeout=90)
+        tree = psutil.Process(proc.pid).children(recursive=True)
+        case_processes = [p for p in tree if "kaplantools.sweep.case_process" in " ".join(p.cmdline())]
+        workers = [p for p in tree if any(c.pid in {q.pid for q in p.children()} for c in case_processes)]
+        assert workers, [p.cmdline() for p in tree]
+        victim = workers[0]
+        orphans = victim.children(recursive=True)
+        victim.kill()
+        _stdout, stderr = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, stderr
+    _gone, alive = psutil.wait_procs(orphans, timeout=15)
+    assert not alive, "the killed worker's case process was left behind"
+    rows = list(csv.DictReader(out.read_text().splitlines()))
+    assert [r["case"] for r in rows] == [str(k) for k in range(n)]
+    failed = [r for r in rows if r["status"] != OK]
+    assert len(failed) <= 1 and all(r["error"] for r in failed), failed
+    if not failed:
+        assert out.read_bytes() == reference(n, sleep)
+    assert _leftovers(out) == [] and not list((tmp_path / "tmp").rglob("kaplan-*"))
+
+
 def test_out_of_memory_is_said_only_when_the_kernel_counted_an_oom_kill(tmp_path):
     """The rule of the cause: a SIGKILL is "out of memory" only if the cgroup's oom_kill count rose."""
     from kaplantools.sweep.case_process import death_cause, oom_kill_count
@@ -308,21 +568,27 @@ def test_a_streamed_sweep_on_a_full_disk_keeps_the_old_table_and_its_finished_ro
     out = tmp_path / "table.csv"
     atomic_write_text(out, "the earlier result\n")
     spec = SweepSpec("OpenLoopPlant", 10.0, 1.0, tuple({"a": float(k)} for k in range(100)), ("y",))
-    original = csv.DictWriter.writerow
+    original = csv.writer
     count = {"n": 0}
 
-    def full_disk(self, row):
-        count["n"] += 1
-        if count["n"] > 30:
-            raise OSError(errno.ENOSPC, "No space left on device")
-        return original(self, row)
+    class FullDisk:  # the fake: a CSV writer on a file whose file system fills up after 30 rows
+        def __init__(self, handle):
+            self._writer = original(handle)
 
-    monkeypatch.setattr(csv.DictWriter, "writerow", full_disk)
+        def writerow(self, row):
+            count["n"] += 1
+            if count["n"] > 30:
+                raise OSError(errno.ENOSPC, "No space left on device")
+            return self._writer.writerow(row)
+
+    monkeypatch.setattr(csv, "writer", lambda f, *a, **k: original(f, *a, **k) if isinstance(f, io.StringIO)
+                        else FullDisk(f))
     with pytest.raises(OSError, match="No space"):
         run_sweep_to_csv(spec, out, workers=2)
     assert out.read_text() == "the earlier result\n"
-    kept = list(csv.DictReader(out.with_name("table.csv.partial").read_text().splitlines()))
-    assert [r["case"] for r in kept] == [str(k) for k in range(len(kept))] and len(kept) >= 20
+    # 30 lines reached the disk, a row at most twice (journal, then the table): at least 15 rows kept.
+    prefix, journaled = _assert_kept(out, None)
+    assert prefix + len(journaled) >= 15
 
 
 def test_too_little_free_space_is_refused_before_any_work(tmp_path, monkeypatch):
@@ -377,6 +643,27 @@ def test_a_read_only_folder_is_refused_before_any_work(tmp_path):
                               capture_output=True, text=True, timeout=60, env=_env(tmp_path))
         assert done.returncode == 2 and "not writable" in done.stderr, done.stderr
         assert list(folder.iterdir()) == []
+
+
+def test_a_read_only_parent_of_an_output_folder_is_checked_before_the_work(tmp_path):
+    """Before: design_governor.py and the report staged their files beside --out, in its parent folder;
+    with --out writable in a read-only folder the traceback came after all the work."""
+    from kaplantools.study.run import reproduce
+
+    parent = tmp_path / "parent"
+    parent.mkdir()
+    (parent / "figs").mkdir()
+    script = [sys.executable, str(ROOT / "scripts" / "design_governor.py"), "--no-fmu", "--out"]
+    with _read_only(parent):
+        done = subprocess.run(script + [str(parent / "figs")], capture_output=True, text=True, timeout=120,
+                              env=_env(tmp_path))
+        assert done.returncode == 0, done.stderr
+        assert sorted(p.name for p in (parent / "figs").iterdir()) == [
+            "governor.json", "governor.md", "governor_bode.png", "governor_load_step.png"]
+        # A folder that does not exist yet there is refused before any work (the scripts: the read-only test above).
+        with pytest.raises(OutputLocationError, match="not writable"):
+            reproduce(parent / "report", tmp_path / "no-fmus")  # raised before its minutes of work
+        assert sorted(p.name for p in parent.iterdir()) == ["figs"]
 
 
 # --- bounds and conflicting options --------------------------------------------------------------

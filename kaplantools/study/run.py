@@ -10,6 +10,7 @@ from kaplantools.control.report import control_markdown, run_design_study, write
 from kaplantools.control.simulation import Backend
 from kaplantools.fmu.provenance import describe
 from kaplantools.library import short_name
+from kaplantools.outputs import check_output_location
 from kaplantools.study.fcr import fcr_markdown, run_fcr_study, write_fcr_figures
 from kaplantools.study.governor import governor_markdown, governor_numbers, run_governor_study, write_governor_figures
 from kaplantools.study.kaplan import kaplan_markdown, run_kaplan_study, write_kaplan_figures
@@ -19,6 +20,9 @@ from kaplantools.study.experiments import EXPERIMENTS, PLANT_MODEL, run_experime
 from kaplantools.study.report import plot_experiment, write_report, write_results_json
 from kaplantools.study.river import river_markdown, river_numbers, run_river_study, write_river_figures
 from kaplantools.study.waterway import run_waterway_study, waterway_markdown, waterway_numbers, write_waterway_figures
+
+#: Free space asked for the report's figures and files: the bound scripts/reproduce.py checks too.
+REPORT_BYTES = 50 << 20
 
 PREAMBLE = (
     "Every experiment is a parameter variant of `KaplanHydro.Examples.OpenLoopPlant` "
@@ -40,6 +44,8 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
     for chosen in (simulator, waterway_simulator):
         if chosen not in ("fmu", "native"):
             raise ValueError(f"unknown simulator {chosen!r}: use 'fmu' or 'native'")
+    # Before the minutes of work: OutputLocationError if out_dir (and so the staging folder in it) cannot be written.
+    check_output_location(out_dir, REPORT_BYTES, folder=True)
     started = time.perf_counter()
     run = fmu_simulator(fmu_dir, tool=tool) if simulator == "fmu" else native_simulator
     results = run_experiments(run, progress=progress)
@@ -69,7 +75,8 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
     elapsed = time.perf_counter() - started
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=out_dir.parent, prefix=f".{out_dir.name}.") as staging_name:
+    # Staged inside out_dir, which was checked before the work; the folder holding it may be read-only.
+    with tempfile.TemporaryDirectory(dir=out_dir, prefix=".staging-") as staging_name:
         staging = Path(staging_name)
         figures = {exp.key: plot_experiment(exp, results[exp.key], staging) for exp in EXPERIMENTS}
         control_figures = write_figures(control_study, staging)

@@ -33,7 +33,7 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from multiprocessing.connection import Connection
 from pathlib import Path
 
@@ -172,25 +172,50 @@ class CaseChild:
         self._progress.close()
 
 
+class CaseProcessClosed(RuntimeError):
+    """:meth:`CaseProcess.close` was called (the sweep ended) while, or before, a chunk ran."""
+
+
+#: How often :meth:`CaseProcess.run_chunk` looks at the time limit and the stop request while a case runs [s].
+POLL_PERIOD = 0.2
+
+
 class CaseProcess:
     """One child for a Dask worker thread; ``run_chunk`` gives a row per case, whatever happens.
 
-    ``workdir`` (the child's unzipped FMU) is removed by :meth:`close`.
+    ``workdir`` (the child's unzipped FMU) is removed by :meth:`close`. :meth:`close` may come
+    from another thread while :meth:`run_chunk` runs (the sweep ends while a task is still on
+    the worker): it then kills the child, the running call raises CaseProcessClosed and does the
+    clean-up itself, and no child is started after ``close`` (it would be left behind with its folder).
     """
 
     def __init__(self, factory: RunnerFactory, outputs: Sequence[str], stop_time: float, workdir: Path) -> None:
         self._args = (factory, list(outputs), float(stop_time), workdir)
         self._workdir = workdir
         self._child: CaseChild | None = None
+        self._lock = threading.Lock()
+        self._closed = False
+        self._busy = False
 
     def _start(self) -> CaseChild:
         try:
             child = CaseChild(*self._args)
+        except OSError as error:
+            raise SweepSetupError(f"the case process did not start: {error}") from error
+        with self._lock:
+            if self._closed:
+                child.close()
+                raise CaseProcessClosed("the sweep ended")
+            self._child = child
+        try:
             kind, message = child.recv()
         except (EOFError, OSError) as error:
+            if self._closed:
+                raise CaseProcessClosed("the sweep ended") from error
+            self._drop()
             raise SweepSetupError(f"the case process did not start: {error}") from error
         if kind != "ready":
-            child.close()
+            self._drop()
             raise SweepSetupError(message)
         child.ready, child.batched = True, bool(message)
         return child
@@ -202,27 +227,51 @@ class CaseProcess:
         self._child = None
         return cause
 
-    def run_chunk(self, chunk: Sequence[tuple[int, Case]], time_limit: float | None) -> list[CaseRow]:
+    def run_chunk(self, chunk: Sequence[tuple[int, Case]], time_limit: float | None,
+                  stop: Callable[[], float | None] | None = None) -> list[CaseRow]:
         """Rows of ``chunk`` in its order; SweepSetupError when the runner cannot be built.
 
         The cases go to the child one at a time, so that the time limit is per case and a
-        crash is charged to the case that caused it.
+        crash is charged to the case that caused it. ``stop()`` returns None, or the time
+        (``time.monotonic``) after which a running case is abandoned once the sweep is stopping:
+        no case is started after a stop, and the rows so far are returned (fewer than the chunk).
         """
+        with self._lock:
+            if self._closed:
+                raise CaseProcessClosed("the sweep ended")
+            self._busy = True
+        try:
+            return self._run(chunk, time_limit, stop)
+        finally:
+            with self._lock:
+                self._busy = False
+                cleanup = self._closed
+            if cleanup:
+                self._cleanup()
+
+    def _run(self, chunk: Sequence[tuple[int, Case]], time_limit: float | None,
+             stop: Callable[[], float | None] | None) -> list[CaseRow]:
         rows: list[CaseRow] = []
         crashed_once: set[int] = set()
         pending = list(chunk)
         while pending:
+            if self._closed:
+                raise CaseProcessClosed("the sweep ended")
+            if stop is not None and stop() is not None:
+                break
             index, case = pending[0]
             if self._child is None or self._child.proc.poll() is not None:
                 if self._child is not None:
                     self._drop()
-                self._child = self._start()
+                self._start()
             child = self._child
+            assert child is not None
             try:
                 child.send([(index, case)])
-                arrived = child.inbox.poll(time_limit)
-                answer = child.recv() if arrived else None
+                answer, abandoned = self._await(child, time_limit, stop)
             except (EOFError, OSError):
+                if self._closed:
+                    raise CaseProcessClosed("the sweep ended") from None
                 cause = self._drop()
                 if index in crashed_once:
                     rows.append(CaseRow(index, dict(case), FAILED, crash_reason(cause)))
@@ -230,16 +279,54 @@ class CaseProcess:
                 else:  # run once more on a fresh process
                     crashed_once.add(index)
                 continue
-            if answer is None:
-                rows.append(CaseRow(index, dict(case), FAILED, time_limit_reason(time_limit or 0.0)))
+            if abandoned:
                 child.close()
                 self._child = None
+                if answer:  # its row came just before the limit
+                    rows.extend(answer)
+                elif abandoned == "stop":
+                    break  # unfinished: a resumed sweep runs it
+                else:
+                    rows.append(CaseRow(index, dict(case), FAILED, time_limit_reason(time_limit or 0.0)))
             else:
-                rows.extend(answer[1])
+                rows.extend(answer)
             pending.pop(0)
         return rows
 
+    @staticmethod
+    def _await(child: CaseChild, time_limit: float | None,
+               stop: Callable[[], float | None] | None) -> tuple[list[CaseRow], str]:
+        """The rows of the case sent, up to the child's end-of-chunk message; and "time"/"stop" if given up."""
+        started = time.monotonic()
+        rows: list[CaseRow] = []
+        while True:
+            if child.inbox.poll(POLL_PERIOD):
+                _kind, batch, end = child.recv()
+                rows.extend(batch)
+                if end:
+                    return rows, ""
+                continue
+            now = time.monotonic()
+            if time_limit is not None and now - started > time_limit:
+                return rows, "time"
+            deadline = stop() if stop is not None else None
+            if deadline is not None and now > deadline:
+                return rows, "stop"
+
     def close(self) -> None:
+        with self._lock:
+            if self._closed:
+                return
+            self._closed = True
+            busy, child = self._busy, self._child
+        if busy:
+            # The running call sees the child die, raises CaseProcessClosed and cleans up.
+            if child is not None and child.proc.poll() is None:
+                child.proc.kill()
+            return
+        self._cleanup()
+
+    def _cleanup(self) -> None:
         if self._child is not None:
             self._child.close()
             self._child = None
@@ -281,32 +368,53 @@ def _serve(read_fd: int, write_fd: int, progress_fd: int) -> None:
     def stop_requested() -> bool:
         return struct.unpack("q", os.pread(progress_fd, 8, 8))[0] != 0
 
+    # Rows of finished cases of the current chunk that the parent does not have yet. A thread sends
+    # them every ROW_FLUSH_PERIOD: the case after them may run for long inside C code (which releases
+    # the GIL), and a row held here would be lost with this process if the sweep stopped meanwhile.
+    unsent: list[CaseRow] = []
+    lock = threading.Lock()
+    alive = threading.Event()
+    alive.set()
+
+    def flush(end: bool) -> bool:
+        with lock:
+            if not unsent and not end:
+                return True
+            message = ("rows", list(unsent), end)
+            unsent.clear()
+            if not _send(outbox, message):
+                alive.clear()
+                return False
+            return True
+
+    def flush_periodically() -> None:
+        while alive.is_set():
+            time.sleep(ROW_FLUSH_PERIOD)
+            flush(False)
+
+    threading.Thread(target=flush_periodically, name="row-flusher", daemon=True).start()
     while True:
         try:
             chunk = inbox.recv()
         except (EOFError, OSError):
             return
-        rows: list[CaseRow] = []
         if chunk and not stop_requested():
             if batched:
                 # The compiled loop runs a whole chunk in one C call.
                 os.pwrite(progress_fd, struct.pack("q", chunk[0][0] + 1), 0)
                 rows = run_chunk_rows(runner, chunk, outputs, stop_time)
+                with lock:
+                    unsent.extend(rows)
             else:
-                sent_at = time.monotonic()
-                for k, (index, case) in enumerate(chunk):
+                for index, case in chunk:
                     if stop_requested():
                         break
                     os.pwrite(progress_fd, struct.pack("q", index + 1), 0)
-                    rows.append(run_case(runner, index, case, outputs, stop_time))
-                    # Slow cases: the rows so far go now, so that they reach the output without waiting for
-                    # the whole chunk; fast ones keep gathering, so that the parent wakes seldom.
-                    if k + 1 < len(chunk) and time.monotonic() - sent_at > ROW_FLUSH_PERIOD:
-                        if not _send(outbox, ("rows", rows, False)):
-                            return
-                        rows, sent_at = [], time.monotonic()
+                    row = run_case(runner, index, case, outputs, stop_time)
+                    with lock:
+                        unsent.append(row)
         # The last message of a chunk; its cases without a row were not started (a stop request).
-        if not _send(outbox, ("rows", rows, True)):
+        if not flush(True):
             return
 
 

@@ -33,7 +33,7 @@ from pathlib import Path
 from threading import Event
 from typing import Any
 
-from kaplantools.sweep.case_process import CaseProcess
+from kaplantools.sweep.case_process import CaseProcess, CaseProcessClosed
 from kaplantools.sweep.engine import FAILED, CaseRow, ProgressCallback, SweepSetupError
 from kaplantools.sweep.runners import FmuRunnerFactory, RunnerFactory
 from kaplantools.sweep.spec import Case
@@ -42,6 +42,10 @@ LOCAL_PREFIX = "local:"
 
 #: Task retries for a chunk whose task raised (not for a lost worker: the scheduler re-runs those).
 TASK_RETRIES = 2
+
+#: After a stop, how much longer than the grace the client waits for the chunks' rows [s]: the
+#: workers abandon their running cases at the grace, then the rows still have to travel back.
+STOP_MARGIN = 5.0
 
 
 @dataclass(frozen=True)
@@ -81,6 +85,10 @@ def dask_client(address: str) -> Iterator[Any]:
                                    scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
             client = Client(cluster)
         with cluster, client:
+            # The workers of a local cluster share the terminal's process group: a Ctrl-C reaches them
+            # too, and distributed turns it into a KeyboardInterrupt that ends the worker with the rows
+            # of its running chunk. The sweep decides what an interrupt does; also for restarted workers.
+            client.register_plugin(_IgnoreInterrupt(), name="kaplan-ignore-sigint")
             yield client
     else:
         with dask.config.set({"distributed.admin.low-level-log-length": 0}):
@@ -91,9 +99,32 @@ def dask_client(address: str) -> Iterator[Any]:
 
 # --- worker side ------------------------------------------------------------------------
 
+
+try:  # this module is imported for Dask sweeps only; the import keeps working without the extra
+    from distributed import WorkerPlugin as _WorkerPlugin
+except ImportError:  # pragma: no cover
+    _WorkerPlugin = object  # type: ignore[misc,assignment]
+
+
+class _IgnoreInterrupt(_WorkerPlugin):  # type: ignore[misc,valid-type]
+    """A worker plugin: the worker process ignores SIGINT."""
+
+    def setup(self, worker: Any) -> None:
+        import signal
+
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        else:  # signal handlers are set from the main thread only: the worker's event loop runs there
+            worker.loop.add_callback(signal.signal, signal.SIGINT, signal.SIG_IGN)
+
+
 # One case process per worker thread and sweep, kept between the sweep's tasks in the worker's process.
 _case_processes: dict[tuple[str, int], CaseProcess] = {}
 _cache_lock = threading.Lock()
+# Sweeps that ended (a late task of theirs must not start a case process nobody would close): ids, a few bytes each.
+_closed_sweeps: set[str] = set()
+# Sweeps asked to stop: the time (time.monotonic on the worker) after which a running case is abandoned.
+_stop_requests: dict[str, float] = {}
 
 
 def _worker_folder() -> Path:
@@ -123,28 +154,51 @@ def _local_fmu(fmu_bytes: bytes, digest: str, name: str) -> Path:
 def _run_chunk_task(chunk: Sequence[tuple[int, Case]], factory: RunnerFactory, fmu_bytes: bytes | None,
                     digest: str, sweep_id: str, outputs: Sequence[str], stop_time: float,
                     time_limit: float | None) -> tuple[str, Any]:
-    """("rows", rows) or ("setup_error", message): a set-up error is returned, as retrying it is pointless."""
+    """("rows", rows), ("setup_error", message) (retrying it is pointless) or ("closed", None).
+
+    After a stop request the rows may be fewer than the chunk's cases: the others did not finish.
+    """
     key = (sweep_id, threading.get_ident())
-    process = _case_processes.get(key)
+    with _cache_lock:
+        if sweep_id in _closed_sweeps:  # a task that outlived its sweep starts nothing
+            return "closed", None
+        process = _case_processes.get(key)
     if process is None:
         if fmu_bytes is not None:
             factory = replace(factory, fmu_path=_local_fmu(fmu_bytes, digest, factory.fmu_path.name))  # type: ignore[attr-defined]
         workdir = Path(tempfile.mkdtemp(prefix="kaplan-dask-", dir=_worker_folder()))
         process = CaseProcess(factory, outputs, stop_time, workdir)
-        _case_processes[key] = process
+        with _cache_lock:
+            closed = sweep_id in _closed_sweeps
+            if not closed:
+                _case_processes[key] = process
+        if closed:
+            process.close()
+            return "closed", None
     try:
-        return "rows", process.run_chunk(chunk, time_limit)
+        return "rows", process.run_chunk(chunk, time_limit, lambda: _stop_requests.get(sweep_id))
     except SweepSetupError as error:
         return "setup_error", str(error)
+    except CaseProcessClosed:
+        return "closed", None
+
+
+def _request_stop(sweep_id: str, grace: float) -> bool:
+    """No case of this sweep starts any more on this worker; a running one is abandoned after ``grace`` s."""
+    with _cache_lock:
+        _stop_requests.setdefault(sweep_id, time.monotonic() + grace)
+    return True
 
 
 def _close_case_processes(sweep_id: str) -> int:
-    """End this sweep's case processes; other sweeps sharing the worker keep theirs."""
-    closed = 0
-    for key in [k for k in _case_processes if k[0] == sweep_id]:
-        _case_processes.pop(key).close()
-        closed += 1
-    return closed
+    """End this sweep's case processes, also those of tasks still running; other sweeps keep theirs."""
+    with _cache_lock:
+        _closed_sweeps.add(sweep_id)
+        _stop_requests.pop(sweep_id, None)
+        closing = [_case_processes.pop(k) for k in [k for k in _case_processes if k[0] == sweep_id]]
+    for process in closing:
+        process.close()
+    return len(closing)
 
 
 # --- client side ------------------------------------------------------------------------
@@ -173,13 +227,17 @@ def run_cases_dask(
     stop: Event | None = None,
     grace: float = 10.0,
     total: int | None = None,
+    in_order: bool = True,
 ) -> bool:
     """Run ``cases`` on the cluster of ``client``, calling ``write(row)`` once per case in case order.
 
     ``cases``: a sequence of cases (numbered from 0) or ``(index, case)`` pairs in index order
-    (the cases a resumed sweep has left). When ``stop`` is set no chunk is submitted any more;
-    the running ones get ``grace`` seconds and their rows are written as far as they follow
-    on each other. Returns whether every case was written.
+    (the cases a resumed sweep has left). ``in_order=False``: each chunk's rows are written as
+    soon as it finishes, for a writer that orders them itself (:class:`~kaplantools.sweep.stream.PartialOutput`),
+    so that none is held back when the sweep stops. When ``stop`` is set no chunk is submitted
+    any more and the workers start no other case; the cases running get ``grace`` seconds, and
+    the rows finished by then are written (in case order: as far as they follow on each other).
+    Returns whether every case was written.
     """
     from distributed import wait
 
@@ -219,11 +277,16 @@ def run_cases_dask(
     next_submit = next_write = done = failed = 0
     exhausted = False
     deadline: float | None = None
+    short: int | None = None  # in order: the first chunk that came back without all its rows (a stop)
     try:
         while True:
             stopping = stop is not None and stop.is_set()
             if stopping and deadline is None:
-                deadline = time.monotonic() + grace
+                deadline = time.monotonic() + grace + STOP_MARGIN
+                try:
+                    client.run(_request_stop, sweep_id, grace)
+                except Exception:  # workers that are gone run nothing any more
+                    pass
             while not stopping and not exhausted and next_submit - next_write < window:
                 if submit(next_submit):
                     next_submit += 1
@@ -251,8 +314,21 @@ def run_cases_dask(
                 future.release()
                 if kind == "setup_error":
                     raise SweepSetupError(value)
-                finished[k] = value
-            while next_write in finished:
+                if kind != "rows" or (len(value) < len(chunks[k]) and not stopping):
+                    raise RuntimeError(f"chunk {k} came back without its rows ({kind}, "
+                                       f"{len(value or ())} of {len(chunks[k])})")
+                if in_order:
+                    finished[k] = value
+                    if len(value) < len(chunks[k]) and (short is None or k < short):
+                        short = k
+                else:
+                    for row in value:
+                        write(row)
+                        done += 1
+                        failed += not row.ok
+                    finished[k] = []
+            # In order, nothing after a chunk with missing rows: the rows written must stay a prefix.
+            while next_write in finished and (short is None or next_write <= short):
                 for row in finished.pop(next_write):
                     write(row)
                     done += 1

@@ -6,13 +6,14 @@ This pool keeps its own children and talks to them over their pipes from one loo
 calling thread:
 
 - **Feeding.** A child gets at most ``DEPTH`` chunks of cases ahead, so that it never waits
-  for the parent, and sends the rows of a chunk together (or those it has every
-  ``ROW_FLUSH_PERIOD`` when cases are slow), so that the parent wakes seldom (a wake-up per
-  case took a core from the workers on a small machine) and rows still reach the output soon. Which case a
+  for the parent, and sends the rows of a chunk together (and, from a thread of its own, those
+  it has every ``ROW_FLUSH_PERIOD``, also while a long case runs in compiled code), so that the
+  parent wakes seldom (a wake-up per case took a core from the workers on a small machine) and
+  no finished row waits in a child that may be killed. Which case a
   child is running it writes into a small file shared with the parent
   (:meth:`~kaplantools.sweep.case_process.CaseChild.running`): the case a dead child was
   running is known, and so is the start of a case for the time limit. Cases are taken in case order, at most ``window`` cases past the oldest unfinished
-  one, so the rows waiting for an earlier case stay few.
+  one, so the rows waiting for an earlier case stay few (they are kept in the output's journal meanwhile).
 - **A dead child** costs only the case it was running: that case is run once more on a fresh
   child and, if that dies too, becomes a failed row with the cause (the signal; out of memory
   when the kernel's OOM-kill count shows it). Its other cases run again untouched. After a

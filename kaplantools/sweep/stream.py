@@ -3,6 +3,11 @@
 - **Order and durability.** Rows go to ``<out>.partial`` in case order, each as soon as every
   earlier case has its row, and the file is flushed after each such batch. An interrupted
   sweep's partial output is therefore a prefix of the complete table, whatever stopped it.
+- **Rows that finish early.** A row whose earlier cases are still running is appended to the
+  journal ``<out>.partial.rows`` (the same CSV lines, in the order they arrive) and flushed at
+  once, so that no finished case is lost when the sweep stops: an interrupted sweep keeps its
+  journal (rewritten atomically to hold only the rows that are not yet in the partial output),
+  a killed one keeps what it had appended. The journal is removed with the partial output.
 - **One writer.** The sweep holds an exclusive lock on ``<out>.lock``
   (:class:`kaplantools.outputs.OutputLock`) from before its first case to after its last
   row; a second sweep to the same ``--out`` is refused with a message naming the holder.
@@ -12,8 +17,8 @@
   the horizon, the outputs, the columns, the number of cases); each case is identified by a
   hash of the model and its parameter values (:func:`case_key`). A resumed sweep checks that
   the partial output belongs to the same sweep and that its rows are the first cases, cuts a
-  row torn by a kill, skips the done cases and appends the others: the result is byte for
-  byte the table of an uninterrupted run.
+  row torn by a kill, takes over the journal's rows (checked in the same way), skips every done
+  case and runs the others only: the result is byte for byte the table of an uninterrupted run.
 """
 from __future__ import annotations
 
@@ -44,12 +49,24 @@ class ResumeError(ValueError):
     """The partial output cannot be continued by this sweep; the message says why."""
 
 
+class SweepBroken(RuntimeError):
+    """The sweep's machinery failed after cases had finished (e.g. a worker that can no longer be started).
+
+    Not a usage error: the finished rows are kept for ``--resume``. A set-up failure before
+    any row of this run is a :class:`~kaplantools.sweep.engine.SweepSetupError` instead.
+    """
+
+
 def partial_path(out: Path) -> Path:
     return out.with_name(out.name + ".partial")
 
 
 def meta_path(out: Path) -> Path:
     return out.with_name(out.name + ".partial.json")
+
+
+def journal_path(out: Path) -> Path:
+    return out.with_name(out.name + ".partial.rows")
 
 
 def case_key(model_key: str, case: Mapping[str, float]) -> str:
@@ -67,7 +84,8 @@ def file_digest(path: Path) -> str:
 
 
 def expected_csv_bytes(cases: int, columns: int) -> int:
-    return (cases + 1) * columns * BYTES_PER_FIELD
+    """The table's size; twice that, as the journal may hold up to every row while the sweep runs."""
+    return 2 * (cases + 1) * columns * BYTES_PER_FIELD
 
 
 @dataclass
@@ -95,6 +113,7 @@ class PartialOutput:
         self.out = Path(out)
         self.partial = partial_path(self.out)
         self.meta = meta_path(self.out)
+        self.journal = journal_path(self.out)
         self.columns = csv_columns(parameter_names, outputs, extra_columns)
         self._parameter_names = list(parameter_names)
         self._cases = cases
@@ -102,11 +121,14 @@ class PartialOutput:
         self.sweep_key = hashlib.sha256(json.dumps(
             [model_key, dict(setup), self.columns, len(cases)], sort_keys=True, default=repr).encode()).hexdigest()
         self.state = StreamState()
-        self._buffer: dict[int, CaseRow] = {}
+        # Rows whose earlier cases have no row yet: their CSV fields, ok, error (also kept in the journal).
+        self._buffer: dict[int, tuple[list[str], bool, str]] = {}
         check_output_location(self.out, expected_csv_bytes(len(cases), len(self.columns)))
         self._lock = OutputLock(self.out).acquire()
         try:
             self.next_index = self._resume() if resume else self._fresh()
+            self.taken_over = self.next_index + len(self._buffer)
+            self._drain()
         except BaseException:
             self._lock.release()
             raise
@@ -119,9 +141,13 @@ class PartialOutput:
                               f"to continue it, or delete it to start anew")
         atomic_write_text(self.meta, json.dumps({"sweep": self.sweep_key, "cases": len(self._cases)}) + "\n")
         self._handle = self.partial.open("w", newline="", encoding="utf-8")
-        self._writer = csv.DictWriter(self._handle, fieldnames=self.columns)
-        self._writer.writeheader()
+        self._writer = csv.writer(self._handle)
+        self._writer.writerow(self.columns)
         self._handle.flush()
+        self._journal = self.journal.open("w", newline="", encoding="utf-8")
+        self._journal_writer = csv.writer(self._journal)
+        self._journal_writer.writerow(self.columns)
+        self._journal.flush()
         return 0
 
     def _resume(self) -> int:
@@ -134,11 +160,39 @@ class PartialOutput:
         if meta.get("sweep") != self.sweep_key:
             raise ResumeError(f"--resume: {self.partial} was written by a different sweep (another model, FMU, "
                               f"horizon, outputs or set of cases); delete it or give the same sweep")
-        data = self.partial.read_bytes()
-        text = data.decode("utf-8")
+        records = self._whole_records(self.partial)
+        for k, record in enumerate(records):
+            index = self._check_record(self.partial, k, record)
+            if index != k:
+                raise ResumeError(f"--resume: row {k + 1} of {self.partial} is case {record[0]!r}, "
+                                  f"expected {k}: not a partial output of this sweep")
+            line = dict(zip(self.columns, record))
+            self.state.count(line["status"] == "ok", line["error"])
+        good = len(records)
+        self._handle = self.partial.open("a", newline="", encoding="utf-8")
+        self._writer = csv.writer(self._handle)
+        # The journal of the rows that finished before an earlier case (absent in partial outputs of older runs).
+        if self.journal.is_file():
+            for k, record in enumerate(self._whole_records(self.journal)):
+                index = self._check_record(self.journal, k, record)
+                if index >= good and index not in self._buffer:
+                    line = dict(zip(self.columns, record))
+                    self._buffer[index] = (record, line["status"] == "ok", line["error"])
+            self._journal = self.journal.open("a", newline="", encoding="utf-8")
+            self._journal_writer = csv.writer(self._journal)
+        else:
+            self._journal = self.journal.open("w", newline="", encoding="utf-8")
+            self._journal_writer = csv.writer(self._journal)
+            self._journal_writer.writerow(self.columns)
+            self._journal.flush()
+        return good
+
+    def _whole_records(self, path: Path) -> list[list[str]]:
+        """The rows of ``path`` after its header; a last row torn by a kill is cut off the file."""
+        text = path.read_bytes().decode("utf-8")
         records = list(csv.reader(io.StringIO(text, newline="")))
         if not records or records[0] != self.columns:
-            raise ResumeError(f"--resume: the columns of {self.partial} are not those of this sweep")
+            raise ResumeError(f"--resume: the columns of {path} are not those of this sweep")
         # Re-render the records: the longest prefix that matches the file byte for byte is kept,
         # which drops a last row torn by a kill (it is run again).
         kept = len(_render(records[0]))
@@ -149,42 +203,67 @@ class PartialOutput:
                 break
             kept += len(piece)
             good += 1
-        for k, record in enumerate(records[1:1 + good]):
-            line = dict(zip(self.columns, record))
-            if line["case"] != str(k) or k >= len(self._cases):
-                raise ResumeError(f"--resume: row {k + 1} of {self.partial} is case {line['case']!r}, "
-                                  f"expected {k}: not a partial output of this sweep")
+        os.truncate(path, len(text[:kept].encode("utf-8")))
+        return records[1:1 + good]
+
+    def _check_record(self, path: Path, k: int, record: Sequence[str]) -> int:
+        """The case index of row ``k`` of ``path``; ResumeError unless it is a case of this sweep with its values."""
+        line = dict(zip(self.columns, record))
+        index = int(line["case"]) if line["case"].isdigit() else -1
+        if not 0 <= index < len(self._cases):
+            raise ResumeError(f"--resume: row {k + 1} of {path} is case {line['case']!r}, which this sweep "
+                              f"does not have: not a partial output of this sweep")
+        try:
             done = {n: float(line[n]) for n in self._parameter_names if line.get(n, "") != ""}
-            if case_key(self._model_key, done) != case_key(self._model_key, self._cases[k]):
-                raise ResumeError(f"--resume: the parameters of case {k} in {self.partial} differ from this "
-                                  f"sweep's case {k}")
-            self.state.count(line["status"] == "ok", line["error"])
-        kept_bytes = len(text[:kept].encode("utf-8"))
-        os.truncate(self.partial, kept_bytes)
-        self._handle = self.partial.open("a", newline="", encoding="utf-8")
-        self._writer = csv.DictWriter(self._handle, fieldnames=self.columns)
-        return good
+        except ValueError as error:
+            raise ResumeError(f"--resume: row {k + 1} of {path}: {error}") from error
+        if case_key(self._model_key, done) != case_key(self._model_key, self._cases[index]):
+            raise ResumeError(f"--resume: the parameters of case {index} in {path} differ from this "
+                              f"sweep's case {index}")
+        return index
 
     # --- writing --------------------------------------------------------------------------
 
     def remaining(self) -> Iterator[tuple[int, Case]]:
-        """The cases without a row yet, in case order."""
+        """The cases without a row yet (neither in the partial output nor in the journal), in case order."""
         for index in range(self.next_index, len(self._cases)):
-            yield index, self._cases[index]
+            if index not in self._buffer:
+                yield index, self._cases[index]
 
     @property
     def complete(self) -> bool:
         return self.next_index == len(self._cases)
 
+    @property
+    def kept(self) -> int:
+        """Rows of finished cases held: in the partial output and (not yet there) in the journal."""
+        return self.next_index + len(self._buffer)
+
+    @property
+    def journaled_failed(self) -> int:
+        return sum(not ok for _record, ok, _error in self._buffer.values())
+
     def add(self, row: CaseRow) -> None:
         if row.index < self.next_index or row.index in self._buffer:
             raise DuplicateCase(f"case {row.index} arrived a second time")
-        self._buffer[row.index] = row
+        line = csv_line(row)
+        extra = set(line) - set(self.columns)
+        if extra:
+            raise ValueError(f"case {row.index} has fields that are not columns of the table: {sorted(extra)}")
+        record = [line.get(column, "") for column in self.columns]
+        self._buffer[row.index] = (record, row.ok, row.error)
+        if row.index != self.next_index:
+            # Kept at once: the sweep may stop before the cases in front of it are done.
+            self._journal_writer.writerow(record)
+            self._journal.flush()
+        self._drain()
+
+    def _drain(self) -> None:
         wrote = False
         while self.next_index in self._buffer:
-            ready = self._buffer.pop(self.next_index)
-            self._writer.writerow(csv_line(ready))
-            self.state.count(ready.ok, ready.error)
+            record, ok, error = self._buffer.pop(self.next_index)
+            self._writer.writerow(record)
+            self.state.count(ok, error)
             self.next_index += 1
             wrote = True
         if wrote:
@@ -198,6 +277,9 @@ class PartialOutput:
             self._handle.flush()
             os.fsync(self._handle.fileno())
             self._handle.close()
+            # The journal first: a complete partial output does not need it, a journal without one is never read.
+            self._journal.close()
+            self.journal.unlink(missing_ok=True)
             os.replace(self.partial, self.out)
             self.meta.unlink(missing_ok=True)
         finally:
@@ -205,19 +287,29 @@ class PartialOutput:
         return self.out
 
     def suspend(self) -> None:
-        """Keep the partial output (rows written so far) for --resume and release the lock.
+        """Keep the partial output and the journal of the rows past it for --resume; release the lock.
 
-        A partial output without a single row holds nothing to keep: it is removed, so that a
-        sweep that failed at its set-up can simply be run again.
+        The journal is rewritten (atomically) to hold just the rows that are not in the partial
+        output yet. A sweep that kept no row at all holds nothing to keep: its files are removed,
+        so that a sweep that failed at its set-up can simply be run again.
         """
         try:
             if not self._handle.closed:
                 self._handle.flush()
                 os.fsync(self._handle.fileno())
                 self._handle.close()
-            if self.next_index == 0:
+            if not self._journal.closed:
+                self._journal.close()
+            if self.kept == 0:
+                self.journal.unlink(missing_ok=True)
                 self.partial.unlink(missing_ok=True)
                 self.meta.unlink(missing_ok=True)
+            else:
+                lines = [_render(self.columns)] + [_render(self._buffer[i][0]) for i in sorted(self._buffer)]
+                try:
+                    atomic_write_text(self.journal, "".join(lines))
+                except OSError:  # e.g. the full disk that stopped the sweep: the appended journal still serves
+                    pass
         finally:
             self._lock.release()
 
@@ -249,7 +341,9 @@ class StreamOutcome:
     failures: dict[str, int]
     total: int
     resumed: int = 0
-    """Rows taken over from the partial output of an earlier run."""
+    """Rows taken over from the partial output and the journal of an earlier run."""
+    journaled: int = 0
+    """Of ``rows``, those kept in the journal (finished while an earlier case had not)."""
 
 
 def run_sweep_to_csv(spec, out: Path, *, backend: str = "fmu", fmu_dir: Path | None = None, driver: str = "lean",
@@ -259,7 +353,8 @@ def run_sweep_to_csv(spec, out: Path, *, backend: str = "fmu", fmu_dir: Path | N
     """Every case of ``spec`` in worker processes (or on the Dask cluster ``dask``), streamed into ``out``.
 
     Raises OutputLocationError (refused output, also OutputBusy), ResumeError, SweepSetupError
-    and the back end's errors before any case runs; returns with ``complete = False`` when
+    and the back end's errors before any case runs, SweepBroken when the machinery fails after
+    rows of this run were kept (they stay for ``resume``); returns with ``complete = False`` when
     ``stop`` was set (the partial output is kept for ``resume``). ``dask``: a scheduler address
     (``local:N`` for a new local cluster) or a ``distributed.Client``; None runs on the local process pool.
     """
@@ -272,13 +367,13 @@ def run_sweep_to_csv(spec, out: Path, *, backend: str = "fmu", fmu_dir: Path | N
     model_key, setup = sweep_setup(spec, backend, driver, factory)
     partial = PartialOutput(out, spec.parameter_names, spec.outputs, spec.cases, model_key, setup,
                             spec.indicator_columns, resume=resume)
-    resumed = partial.next_index
+    resumed = partial.taken_over
     total = len(spec.cases)
 
     def on_row(row: CaseRow) -> None:
         partial.add(row)
         if progress:
-            progress(partial.state.rows, total, partial.state.failed)
+            progress(partial.kept, total, partial.state.failed + partial.journaled_failed)
 
     try:
         if dask is None:
@@ -292,14 +387,23 @@ def run_sweep_to_csv(spec, out: Path, *, backend: str = "fmu", fmu_dir: Path | N
 
             with dask_client(dask) if isinstance(dask, str) else nullcontext(dask) as client:
                 run_cases_dask(client, factory, partial.remaining(), spec.outputs, spec.stop_time, on_row,
-                               chunk_size, time_limit, stop=stop, grace=grace, total=total - resumed)
+                               chunk_size, time_limit, stop=stop, grace=grace, total=total - resumed,
+                               in_order=False)
+    except engine.SweepSetupError as error:
+        finished = partial.kept - resumed
+        partial.suspend()
+        if finished:
+            raise SweepBroken(f"{error} (after {finished} cases of this run had finished)") from error
+        raise
     except BaseException:
         partial.suspend()
         raise
     state = partial.state
+    kept = partial.kept
+    failed = state.failed + partial.journaled_failed
     if partial.complete:
         partial.finish()
     else:
         partial.suspend()
-    return StreamOutcome(partial.complete, out if partial.complete else partial.partial, state.rows, state.failed,
-                         dict(state.failures), total, resumed)
+    return StreamOutcome(partial.complete, out if partial.complete else partial.partial, kept, failed,
+                         dict(state.failures), total, resumed, kept - state.rows)
