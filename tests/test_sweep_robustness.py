@@ -288,13 +288,14 @@ def test_ctrl_c_keeps_the_rows_finished_past_a_slow_case_and_resume_runs_only_th
     """
     n, sleep = 24, 0.05
     extra = ["--chunk-size", "2", "--grace", "1", "--set", "slow_once_a=2.0", "--set", "log=1"]
-    if route == "dask":
-        extra += ["--dask", "local:2"]
-    # The reference: an uninterrupted run of the same sweep, in which case 1 has been slow once already.
+    # The reference: an uninterrupted run of the same sweep on the pool (the table does not depend on
+    # the route), in which case 1 has been slow once already.
     ref = tmp_path / "ref"
     ref.mkdir()
     (ref / "slow-2.0").touch()
     done = _run(ref, _args(ref / "full.csv", n, sleep, *extra), timeout=120)
+    if route == "dask":
+        extra += ["--dask", "local:2"]
     assert done.returncode == 0, done.stderr
     full = (ref / "full.csv").read_bytes()
     (ref / "runs.log").unlink()
@@ -317,6 +318,7 @@ def test_ctrl_c_keeps_the_rows_finished_past_a_slow_case_and_resume_runs_only_th
     assert proc.returncode == 130, stderr
     _gone, alive = psutil.wait_procs(descendants, timeout=15)
     assert not alive, f"processes left behind: {[(p.pid, p.name()) for p in alive]}"
+    assert not list((work / "tmp").rglob("kaplan-*")), "temporary folders left by the interrupted sweep"
     prefix, journaled = _assert_kept(out, full)
     assert prefix <= 1 and journaled and 1 not in journaled, (prefix, journaled)
     first = _runs_logged(work)
