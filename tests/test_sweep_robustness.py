@@ -394,6 +394,45 @@ def test_resume_of_a_torn_partial_output_gives_the_uninterrupted_table(tmp_path,
     assert out.read_bytes() == reference(n, 0.3)
 
 
+def test_the_journal_keeps_rows_past_a_gap_and_resume_takes_them_over_or_refuses_a_foreign_one(tmp_path):
+    """In-process: rows 3 and 5 finish before 1, 2 and 4; after a stop they must survive in the journal,
+    a resumed sweep must leave only 1, 2, 4 to run and give the table written from the serial rows;
+    a journal row whose values are not those of the sweep's case is refused."""
+    from kaplantools.sweep.stream import PartialOutput, ResumeError
+
+    cases = [{"a": float(k)} for k in range(6)]
+    rows = run_cases(FakeFactory(), cases, ("y",), 10.0)
+    serial = write_csv(rows, ["a"], ["y"], tmp_path / "serial.csv").read_bytes()
+
+    def partial(out: Path, resume: bool) -> PartialOutput:
+        return PartialOutput(out, ["a"], ["y"], cases, "Model@digest", {"stop_time": "10.0"}, resume=resume)
+
+    out = tmp_path / "t.csv"
+    first = partial(out, False)
+    for k in (0, 3, 5):
+        first.add(rows[k])
+    assert first.kept == 3 and not first.complete
+    first.suspend()
+    prefix, journaled = _assert_kept(out, serial)
+    assert (prefix, journaled) == (1, {3, 5})
+    again = partial(out, True)
+    assert [i for i, _ in again.remaining()] == [1, 2, 4] and again.taken_over == 3
+    for k in (4, 2, 1):
+        again.add(rows[k])
+    again.finish()
+    assert out.read_bytes() == serial and _leftovers(out) == []
+
+    other = tmp_path / "u.csv"
+    first = partial(other, False)
+    first.add(rows[0])
+    first.add(rows[3])
+    first.suspend()
+    journal = _journal(other)
+    journal.write_bytes(journal.read_bytes().replace(b",3.0,", b",3.5,"))
+    with pytest.raises(ResumeError, match="parameters of case 3"):
+        partial(other, True)
+
+
 # --- dead workers ---------------------------------------------------------------------------
 
 
