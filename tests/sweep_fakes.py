@@ -74,3 +74,20 @@ class FakeRunner:
                 os.close(fd)
         t = np.linspace(0.0, 10.0, 11)
         return Trajectories(t, {"y": a * t})
+
+
+@dataclass(frozen=True)
+class FakeFmuFactory:
+    """The fake back end with an ``fmu_path``: the Dask route ships that file to its workers as it ships an FMU."""
+
+    fmu_path: Path
+
+    def create(self, workdir: Path) -> FakeRunner:
+        if not Path(self.fmu_path).read_bytes():  # the worker's copy of the shipped file
+            raise RuntimeError(f"{self.fmu_path} is empty")
+        return FakeRunner()
+
+
+def kaplan_folders_of_this_worker(dask_worker) -> list[str]:
+    """The sweep's folders in this Dask worker's own folder (``client.run`` passes ``dask_worker``)."""
+    return sorted(p.name for p in Path(dask_worker.local_directory).glob("kaplan-*"))

@@ -22,7 +22,7 @@ from kaplantools.sweep.dask_engine import dask_client, run_cases_dask, run_sweep
 from kaplantools.sweep.engine import FAILED, OK, CaseRow, run_cases, run_sweep
 from kaplantools.sweep.output import read_csv, write_csv
 from kaplantools.sweep.spec import SweepSpec, random_cases
-from sweep_fakes import FakeFactory
+from sweep_fakes import FakeFactory, FakeFmuFactory, kaplan_folders_of_this_worker
 
 OPEN_LOOP = "KaplanHydro.Examples.OpenLoopPlant"
 OUTPUTS = ("dam.h", "penstock.Q", "turbine.M_in")
@@ -148,3 +148,16 @@ def test_dask_inflow_sweep_writes_the_serial_csv(client, tmp_path):
     run_sweep_dask(spec, "", tmp_path / "dask.csv", fmu_dir=tmp_path / "fmus", chunk_size=1, client=client)
     assert (tmp_path / "dask.csv").read_bytes() == serial.read_bytes()
     assert "energy_MWh" in read_csv(serial)[0]
+
+
+def test_sweeps_on_a_long_lived_cluster_leave_no_folders_on_its_workers(client, tmp_path):
+    """Before: each worker kept the shipped FMU's copy (kaplan-fmu-*) for as long as it lived."""
+    shipped = tmp_path / "Fake.fmu"
+    shipped.write_bytes(b"the bytes of an FMU, shipped to the workers as one")
+    for _ in range(2):
+        rows: list[CaseRow] = []
+        cases = [{"a": float(k)} for k in range(1, 5)]
+        assert run_cases_dask(client, FakeFmuFactory(shipped), cases, ["y"], 10.0, rows.append, chunk_size=1)
+        assert [r.status for r in rows] == [OK] * 4
+        left = client.run(kaplan_folders_of_this_worker)
+        assert all(names == [] for names in left.values()), left

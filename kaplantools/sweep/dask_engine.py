@@ -22,6 +22,7 @@ import hashlib
 import itertools
 import logging
 import os
+import shutil
 import tempfile
 import threading
 import time
@@ -123,6 +124,8 @@ _case_processes: dict[tuple[str, int], CaseProcess] = {}
 _cache_lock = threading.Lock()
 # Sweeps that ended (a late task of theirs must not start a case process nobody would close): ids, a few bytes each.
 _closed_sweeps: set[str] = set()
+# The sweeps using each FMU copy in this worker's folder.
+_fmu_users: dict[Path, set[str]] = {}
 # Sweeps asked to stop: the time (time.monotonic on the worker) after which a running case is abandoned.
 _stop_requests: dict[str, float] = {}
 
@@ -137,8 +140,12 @@ def _worker_folder() -> Path:
         return Path(tempfile.gettempdir())
 
 
-def _local_fmu(fmu_bytes: bytes, digest: str, name: str) -> Path:
-    """The FMU written once into this worker's folder (atomically: threads may race)."""
+def _local_fmu(fmu_bytes: bytes, digest: str, name: str, sweep_id: str) -> Path:
+    """The FMU written once into this worker's folder (atomically: threads may race), for the sweeps using it.
+
+    The copy is removed when the last sweep using it ends (:func:`_close_case_processes`): a worker of
+    a long-lived cluster would otherwise keep a copy of every FMU it was ever sent.
+    """
     base = _worker_folder()
     folder = base / f"kaplan-fmu-{digest[:16]}"
     path = folder / name
@@ -148,6 +155,7 @@ def _local_fmu(fmu_bytes: bytes, digest: str, name: str) -> Path:
             partial = folder / f"{name}.{os.getpid()}.partial"
             partial.write_bytes(fmu_bytes)
             partial.replace(path)
+        _fmu_users.setdefault(folder, set()).add(sweep_id)
     return path
 
 
@@ -165,7 +173,7 @@ def _run_chunk_task(chunk: Sequence[tuple[int, Case]], factory: RunnerFactory, f
         process = _case_processes.get(key)
     if process is None:
         if fmu_bytes is not None:
-            factory = replace(factory, fmu_path=_local_fmu(fmu_bytes, digest, factory.fmu_path.name))  # type: ignore[attr-defined]
+            factory = replace(factory, fmu_path=_local_fmu(fmu_bytes, digest, factory.fmu_path.name, sweep_id))  # type: ignore[attr-defined]
         workdir = Path(tempfile.mkdtemp(prefix="kaplan-dask-", dir=_worker_folder()))
         process = CaseProcess(factory, outputs, stop_time, workdir)
         with _cache_lock:
@@ -191,13 +199,23 @@ def _request_stop(sweep_id: str, grace: float) -> bool:
 
 
 def _close_case_processes(sweep_id: str) -> int:
-    """End this sweep's case processes, also those of tasks still running; other sweeps keep theirs."""
+    """End this sweep's case processes, also those of tasks still running, and the FMU copies no other sweep uses."""
     with _cache_lock:
         _closed_sweeps.add(sweep_id)
         _stop_requests.pop(sweep_id, None)
         closing = [_case_processes.pop(k) for k in [k for k in _case_processes if k[0] == sweep_id]]
+        unused = []
+        for folder, users in list(_fmu_users.items()):
+            users.discard(sweep_id)
+            if not users:
+                del _fmu_users[folder]
+                unused.append(folder)
     for process in closing:
         process.close()
+    with _cache_lock:
+        for folder in unused:
+            if folder not in _fmu_users:  # no sweep took it up meanwhile
+                shutil.rmtree(folder, ignore_errors=True)
     return len(closing)
 
 
