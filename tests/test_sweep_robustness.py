@@ -476,6 +476,8 @@ def test_closing_a_case_process_while_it_runs_ends_the_run_and_leaves_no_process
     monkeypatch.setenv("KAPLAN_FAKE_MARKERS", str(tmp_path))
     workdir = tmp_path / "kaplan-dask-test"
     workdir.mkdir()
+    # Other processes of this test process (e.g. multiprocessing's resource tracker after a Dask test) are not ours.
+    others = {p.pid for p in psutil.Process().children()}
     process = CaseProcess(FakeFactory(), ["y"], 10.0, workdir)
     assert [r.ok for r in process.run_chunk([(0, {"a": 1.0})], None)] == [True]
     outcome: dict[str, object] = {}
@@ -486,7 +488,7 @@ def test_closing_a_case_process_while_it_runs_ends_the_run_and_leaves_no_process
         except Exception as error:  # the outcome is checked below
             outcome["error"] = error
 
-    children = psutil.Process().children()
+    children = [p for p in psutil.Process().children() if p.pid not in others]
     assert len(children) == 1
     runner = threading.Thread(target=run)
     runner.start()
@@ -503,11 +505,11 @@ def test_closing_a_case_process_while_it_runs_ends_the_run_and_leaves_no_process
     assert not runner.is_alive() and time.monotonic() - t0 < 10, "the running call did not end"
     assert isinstance(outcome.get("error"), CaseProcessClosed), outcome
     _gone, alive = psutil.wait_procs(children, timeout=10)
-    assert not alive and psutil.Process().children() == [], "a case process outlived close()"
+    assert not alive and {p.pid for p in psutil.Process().children()} <= others, "a case process outlived close()"
     assert not workdir.exists()
     with pytest.raises(CaseProcessClosed):
         process.run_chunk([(3, {"a": 4.0})], None)
-    assert psutil.Process().children() == [] and not workdir.exists()
+    assert {p.pid for p in psutil.Process().children()} <= others and not workdir.exists()
 
 
 def test_a_dask_task_that_outlives_its_sweep_starts_no_case_process(tmp_path, monkeypatch):
@@ -519,11 +521,12 @@ def test_a_dask_task_that_outlives_its_sweep_starts_no_case_process(tmp_path, mo
     from kaplantools.sweep import dask_engine
 
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    others = {p.pid for p in psutil.Process().children()}
     sweep = "ended-sweep"
     dask_engine._close_case_processes(sweep)
     result = dask_engine._run_chunk_task([(0, {"a": 1.0})], FakeFactory(), None, "", sweep, ["y"], 10.0, None)
     assert result == ("closed", None)
-    assert list(tmp_path.iterdir()) == [] and psutil.Process().children() == []
+    assert list(tmp_path.iterdir()) == [] and {p.pid for p in psutil.Process().children()} <= others
 
 
 def test_a_killed_dask_worker_process_during_a_cli_sweep_costs_no_case(tmp_path, reference):
