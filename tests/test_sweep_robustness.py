@@ -257,7 +257,7 @@ def test_a_killed_sweep_leaves_no_orphans_and_a_resumable_prefix(tmp_path, refer
     assert out.read_bytes() == reference(n, sleep)
 
 
-def _start_session(folder: Path, args: list[str]) -> subprocess.Popen:
+def _start_in_own_group(folder: Path, args: list[str]) -> subprocess.Popen:
     """The sweep in a process group of its own, as a shell runs it in a terminal (Ctrl-C reaches the whole group)."""
     return subprocess.Popen([sys.executable, str(FAKE_CLI), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, env=_env(folder), cwd=folder, start_new_session=True)
@@ -303,7 +303,7 @@ def test_ctrl_c_keeps_the_rows_finished_past_a_slow_case_and_resume_runs_only_th
     work = tmp_path / "work"
     work.mkdir()
     out = work / "sweep.csv"
-    proc = _start_session(work, _args(out, n, sleep, *extra))
+    proc = _start_in_own_group(work, _args(out, n, sleep, *extra))
     try:
         # Pool: the other worker runs every case but 1-3 (2 and 3 wait behind case 1 on its worker); Dask:
         # the chunks within the window that another worker takes.
