@@ -5,15 +5,23 @@ tests/models/NoRealRoot.mo has the nonlinear block z*z = t_end - time with t_end
 z = sqrt(t_end - t) ends at t_end, so that every simulator must stop there.  Before these checks the FMU
 kept Newton's last iterate and reported success up to t = 3.  The expected values are that closed form
 (z, and x = 2/3 (t_end^1.5 - (t_end - t)^1.5) for x' = z, x(0) = 0) and the time t_end where the root ends.
+tests/models/NoRealRootEvents.mo reads the same block in event indicators and a when-clause, so that the paths
+other than the model evaluation can be called on their own after t_end.
+
+tests/models/SlowRoot.mo has triple roots (k*e^3 + c*e = 0, c tiny), where Newton converges linearly (e shrinks
+by 2/3 an iteration) and stops once k*|e|^3 < 1e-12, i.e. |e| < 1e-6 for k = 1e6: the scaled Newton step there is
+|e|/3 / (1 + |z|), between about 1e-7 and 3.4e-7 (closed form) -- a solve accepted at rtol 1e-6 and refused at 1e-9.
 """
 from __future__ import annotations
 
 import re
 import shutil
 import time
+from ctypes import c_double as ca_double
 from pathlib import Path
 from typing import Any
 
+import casadi as ca
 import fmpy
 import numpy as np
 import pytest
@@ -24,12 +32,15 @@ from fmpy.simulation import instantiate_fmu
 from fmu_support import BuiltFmus, built_fmus
 from time_limit import time_limit
 from kaplantools.fmu import FmuSimulationError, ModelAssertionError, simulate_fmu
+from kaplantools.fmu.blt import BACKWARD_ERROR, _newton_check
 from kaplantools.fmu.build import build_fmu_from_dae
 from kaplantools.fmu.dae import load_dae_source
 from kaplantools.sweep.engine import FAILED, OK, run_cases
 from kaplantools.sweep.runners import FmuRunnerFactory
 
-MODEL_FILE = Path(__file__).resolve().parent / "models" / "NoRealRoot.mo"
+MODELS = Path(__file__).resolve().parent / "models"
+MODEL_FILE = MODELS / "NoRealRoot.mo"
+SLOW_BLOCK_TEXT = "unknowns z; equations @1=(z-time), ((k*(@1*sq(@1)))+(c*(z-time))) = 0"
 T_END = 0.999  # NoRealRoot.t_end
 BLOCK_TEXT = "unknowns z; equations sq(z) = (t_end-time)"  # the block as solved: CasADi writes z*z as sq(z)
 FAILED_AT = re.compile(r"did not converge at t = ([0-9.eE+-]+)")
@@ -56,6 +67,21 @@ def no_root_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture(scope="session")
 def fmus(tmp_path_factory: pytest.TempPathFactory) -> BuiltFmus:
     return built_fmus(tmp_path_factory)
+
+
+def _build(tmp_path_factory: pytest.TempPathFactory, name: str, stop_time: float) -> Path:
+    dae = load_dae_source((MODELS / f"{name}.mo").read_text(), name)
+    return build_fmu_from_dae(dae, tmp_path_factory.mktemp(name), experiment={"StopTime": stop_time, "Tolerance": 1e-6})
+
+
+@pytest.fixture(scope="module")
+def slow_root_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return _build(tmp_path_factory, "SlowRoot", 1.0)
+
+
+@pytest.fixture(scope="module")
+def no_root_events_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return _build(tmp_path_factory, "NoRealRootEvents", 3.0)
 
 
 def _failure_times(text: str) -> list[float]:
@@ -131,10 +157,14 @@ def test_setup_experiment_refuses_a_stop_time_before_the_start(no_root_fmu: Path
         with pytest.raises(FMICallException) as error:
             fmu.setupExperiment(startTime=10.0, stopTime=5.0)
         assert error.value.status == 3  # fmi2Error
-        assert logged and "the stop time must not lie before the start time" in logged[-1], logged
-        # Without stopTimeDefined the stop time is no end of the experiment, and equal times are allowed.
+        assert logged and "the stop time must lie after the start time" in logged[-1], logged
+        # A stop time equal to the start leaves nothing to simulate (before: accepted).
+        with pytest.raises(FMICallException) as error:
+            fmu.setupExperiment(startTime=10.0, stopTime=10.0)
+        assert error.value.status == 3
+        assert "start time 10 and stop time 10: the stop time must lie after the start time" in logged[-1], logged
+        # Without stopTimeDefined the stop time is no end of the experiment.
         fmu.setupExperiment(startTime=10.0)
-        fmu.setupExperiment(startTime=10.0, stopTime=10.0)
     finally:
         fmu.freeInstance()
         shutil.rmtree(unzipped, ignore_errors=True)
@@ -201,3 +231,115 @@ def test_automatic_co_simulation_switches_to_rodas3_on_a_stiff_plant(fmus: Built
                             stop_time=200000.0, output_interval=100.0, output=["dam.h"],
                             start_values={"dam.A": 1e-6, "_cs_integrator": 2})
     assert res["dam.h"][-1] == pytest.approx(ref["dam.h"][-1], rel=1e-4)
+
+
+@pytest.mark.parametrize("route", ["simulate_fmu", "lean", "compiled"])
+def test_the_block_tolerance_follows_the_experiments_tolerance(slow_root_fmu: Path, route: str) -> None:
+    # Before, every route called fmi2SetupExperiment without the tolerance: the FMU checked at its default 1e-6
+    # and accepted the solves of SlowRoot (scaled step ~3e-7) at rtol 1e-9 too.
+    def run(rtol: float) -> tuple[bool, str, float]:
+        if route == "simulate_fmu":
+            try:
+                res = simulate_fmu(slow_root_fmu, 1.0, 0.1, outputs=["z"], rtol=rtol)
+            except FmuSimulationError as error:
+                return False, str(error), np.nan
+            return True, "", float(np.max(np.abs(res["z"] - res.time)))
+        factory = FmuRunnerFactory(slow_root_fmu, 1.0, 0.1, ("z",), rtol, route)
+        row = run_cases(factory, [{}], ("z",), 1.0)[0]
+        return row.status == OK, row.error or "", abs(row.results["z:final"] - 1.0) if row.status == OK else np.nan
+
+    solved, _, deviation = run(1e-6)
+    assert solved
+    # The block's iterates lie within 1e-6 of the root z = time (Newton's stop at k*|e|^3 < 1e-12); not closer
+    # than 1e-8 either: the solve really is only that good (it is the tolerance that accepts it).
+    assert 1e-8 < deviation < 1e-6, deviation
+    solved, message, _ = run(1e-9)
+    assert not solved
+    assert SLOW_BLOCK_TEXT in message and "did not converge" in message, message
+    assert "(tolerance 1e-09)" in message, message
+
+
+def test_the_start_is_judged_by_the_blocks_measures_and_tolerance(slow_root_fmu: Path) -> None:
+    # y_start = 1: the start problem's Newton ends within 1e-6 of the root y = 0 of k*y^3 + c*y = 0, with a scaled
+    # residual of ~1e-12 (below the old fixed 1e-8, which accepted it at any rtol) and a scaled step of ~3e-7.
+    res = simulate_fmu(slow_root_fmu, 1.0, 0.5, outputs=["y"], rtol=1e-6, start_values={"y_start": 1.0})
+    assert 1e-8 < abs(res["y"][0]) < 1e-6
+    with pytest.raises(FmuSimulationError) as error:
+        simulate_fmu(slow_root_fmu, 1.0, 0.5, outputs=["y"], rtol=1e-9, start_values={"y_start": 1.0})
+    text = str(error.value)
+    assert "the initialization did not converge: largest scaled residual" in text, text
+    step = re.search(r"largest scaled Newton step ([0-9.e+-]+) in y \(tolerance 1e-09\)", text)
+    assert step and 1e-7 < float(step.group(1)) < 3.4e-7, text
+    # The default start lies on the roots: nothing to refuse at the tight tolerance (the start alone: the run-time
+    # block would fail after it, as the test above shows).
+    md = read_model_description(str(slow_root_fmu))
+    fmu = instantiate_fmu(extract(str(slow_root_fmu)), md, "ModelExchange")
+    unzipped = fmu.unzipDirectory
+    try:
+        fmu.setupExperiment(tolerance=1e-9, startTime=0.0, stopTime=1.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        assert fmu.getReal([next(v.valueReference for v in md.modelVariables if v.name == "y")]) == [0.0]
+    finally:
+        fmu.freeInstance()
+        shutil.rmtree(unzipped, ignore_errors=True)
+
+
+def _ready_after_the_root_ends(fmu_path: Path, logged: list[tuple[int, str]]):  # noqa: ANN202 - fmpy's FMU2Model
+    """An ME instance of NoRealRootEvents initialised at t = 0 and set to t = 2 (no root), nothing evaluated there."""
+    md = read_model_description(str(fmu_path))
+
+    def logger(_env: Any, _name: Any, status: int, _category: Any, message: bytes) -> None:
+        logged.append((int(status), message.decode()))
+
+    fmu = instantiate_fmu(extract(str(fmu_path)), md, "ModelExchange", logger=logger)
+    fmu.setupExperiment(tolerance=1e-6, startTime=0.0, stopTime=3.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    while fmu.newDiscreteStates()[0]:
+        pass
+    fmu.enterContinuousTimeMode()
+    fmu.setTime(2.0)
+    return fmu, {v.name: v.valueReference for v in md.modelVariables}
+
+
+@pytest.mark.parametrize("path", ["event indicators", "discrete update", "directional derivative"])
+def test_every_path_that_solves_the_block_fails_on_it(no_root_events_fmu: Path, path: str) -> None:
+    # Before, these functions re-solved the block unchecked: at t = 2 they returned fmi2OK with Newton's last iterate.
+    logged: list[tuple[int, str]] = []
+    fmu, refs = _ready_after_the_root_ends(no_root_events_fmu, logged)
+    unzipped = fmu.unzipDirectory
+    try:
+        with pytest.raises(FMICallException) as error:
+            if path == "event indicators":
+                z = (ca_double * 2)()
+                fmu.getEventIndicators(z, 2)
+            elif path == "discrete update":
+                fmu.enterEventMode()
+                fmu.newDiscreteStates()
+            else:
+                fmu.getDirectionalDerivative([refs["der(x)"]], [refs["x"]], [1.0])
+        assert error.value.status == 3  # fmi2Error
+        errors = [m for s, m in logged if s == 3]
+        assert len(errors) == 1, errors
+        assert "solving the nonlinear block" in errors[0] and BLOCK_TEXT in errors[0], errors
+        assert "did not converge at t = 2," in errors[0] and "scaled residual" in errors[0], errors
+    finally:
+        fmu.freeInstance()
+        shutil.rmtree(unzipped, ignore_errors=True)
+
+
+def test_a_scalar_block_at_round_off_is_not_reported_as_failed() -> None:
+    # r = (a + 0.01 z^2) - (a + 0.01) with a = 1e10: the root z = 1 is only determined to about 1e-4, since one unit
+    # in the last place of a (2^-19 = 1.9e-6) moves 0.01 z^2 by that much (closed form). At z = 1 + 1e-4 the residual
+    # is one or two such units, 1e-16 of its terms; r / r' = 1e-4 / 2 there measured only that, and failed the solve.
+    z, a = ca.SX.sym("z"), ca.SX.sym("a")
+    r = (a + 0.01 * z * z) - (a + 0.01)
+    check = _newton_check(0, z, [a], r, ca.jacobian(r, z))
+    residual, step = (float(v) for v in check(1.0 + 1e-4, 1e10).full().ravel())
+    assert 0.0 < residual <= 2 * 2.0 ** -19 / 2e10 < BACKWARD_ERROR
+    assert step == 0.0
+    # An iterate above round-off is measured as before: at z = 1.5, r = 0.0125, r' = 0.03, step = (0.0125/0.03) / 2.5.
+    residual, step = (float(v) for v in check(1.5, 1e10).full().ravel())
+    assert residual > BACKWARD_ERROR
+    assert step == pytest.approx(0.0125 / 0.03 / 2.5, rel=1e-3)

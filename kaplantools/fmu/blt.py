@@ -375,6 +375,13 @@ def _terms(e: ca.SX) -> list[ca.SX]:
     return [e]
 
 
+def scaled_residuals(r: ca.SX) -> ca.SX:
+    """|r_i| / (1 + sum_k |t_ik|) for each equation r_i with additive terms t_ik (see _newton_check)."""
+    n = r.numel()
+    scale = ca.vertcat(*[1.0 + sum(ca.fabs(t) for t in _terms(r[i])) for i in range(n)]) if n else ca.SX(0, 1)
+    return ca.fabs(r) / scale if n else ca.SX(0, 1)
+
+
 def _newton_check(b: int, z: ca.SX, others: list[ca.SX], r: ca.SX, jac: ca.SX) -> ca.Function:
     """The convergence measures of a nonlinear block at a returned iterate ``z``.
 
@@ -387,18 +394,20 @@ def _newton_check(b: int, z: ca.SX, others: list[ca.SX], r: ca.SX, jac: ca.SX) -
     Both are ~1e-16 at a converged solution; the FMU compares them with a tolerance derived from the
     experiment's relative tolerance (wrapper.c, solve_tolerance).  The step is not finite where the
     Jacobian is singular at the iterate: then the residual alone decides.  A block of more than one
-    unknown solves for the step by numeric sparse QR at run time, and only where the residual is above
-    round-off: the Jacobian and its QR cost as much as a Newton iteration.  An iterate whose scaled
-    residual is below BACKWARD_ERROR solves the block exactly for equations perturbed by that fraction
-    of their terms, as well as floating point can: a large step there would only measure the block's
-    condition, not a failed iteration.
+    unknown solves for the step by numeric sparse QR at run time: the Jacobian and its QR cost as much
+    as a Newton iteration.  In every block the step counts only where the residual is above round-off:
+    an iterate whose scaled residual is below BACKWARD_ERROR solves the block exactly for equations
+    perturbed by that fraction of their terms, as well as floating point can, and a large step there
+    would only measure the block's condition (or a slope that is small next to the terms), not a failed
+    iteration.
     """
     k = ca.vertcat(*others) if others else ca.SX(0, 1)
     n = z.numel()
-    scale = ca.vertcat(*[1.0 + sum(ca.fabs(t) for t in _terms(r[i])) for i in range(n)])
-    residual = ca.mmax(ca.fabs(r) / scale)
+    residual = ca.mmax(scaled_residuals(r))
     if n == 1:
-        step = ca.fabs(r / jac) / (1.0 + ca.fabs(z))
+        # The same round-off cut-off as below: at a residual of a few units in the last place of its
+        # terms, r / jac is noise divided by a small slope (a flat or badly scaled equation).
+        step = ca.if_else(residual > BACKWARD_ERROR, ca.fabs(r / jac) / (1.0 + ca.fabs(z)), 0.0, True)
         return ca.Function(f"check{b}", [z, k], [ca.vertcat(residual, step)])
     measure = ca.Function(f"check{b}_residual", [z, k], [residual])
     newton = ca.Function(f"check{b}_newton", [z, k], [jac, r])

@@ -7,7 +7,8 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_factor(t, x, u, p_all) -> cache`` -- the factors of the linear blocks whose matrix does not
   depend on time (:mod:`.blt`), for the parameters and the key states/inputs at hand
 * ``<id>_start(t, u, p_all) -> (x0, p_free, residual)`` -- the initialisation problem solved by
-  Newton (:mod:`.initialization`): initial states, fixed=false parameters, scaled residuals
+  Newton (:mod:`.initialization`): initial states, fixed=false parameters, scaled residuals and
+  scaled Newton steps
 * ``<id>_eval(t, x, u, p) -> (xdot, others, z, checks)`` -- derivatives, every other variable, the
   solution of the nonlinear blocks (the next evaluation's warm start) and the convergence measures
   of the blocks that can fail (:func:`.blt._newton_check`, :func:`.blt._finite_check`), which the
@@ -15,7 +16,12 @@ Generated functions (prefixed with the model identifier):
 * ``<id>_assert(t, x, u, p_all) -> (failed, message_values)`` -- assert guards and String() arguments
 * ``<id>_passert(p_all) -> (failed, message_values)`` -- the asserts whose condition and message read
   parameters only (the others' entries are 0), checked before the start is solved
-* ``<id>_events(t, x, u, p_all) -> z`` -- event indicators (lhs - rhs of the model's relations)
+* ``<id>_events(t, x, u, p_all) -> (z, checks)`` -- event indicators (lhs - rhs of the model's relations)
+  and the convergence measures of the blocks they were computed on
+* ``<id>_checks(t, x, u, p) -> checks`` -- the convergence measures alone: the wrapper evaluates them
+  before every other function that solves the blocks (asserts, discrete update, derivatives), at the
+  same point and from the same warm start, so that those functions never use a block that did not solve;
+  ``<id>_dchecks`` the same on the plain model where the derivatives solve on it (see below)
 * ``<id>_update(t, x, u, p_all, pre_d, pre_c, ticks, init) -> (d, x_new, c, terminate)`` -- one event
   iteration of the discrete equations (:mod:`.discrete`)
 * ``<id>_scales(t, x, u, p_all) -> s`` -- hysteresis scale of the event indicators of stored relations
@@ -36,7 +42,7 @@ import casadi as ca
 from .blt import CHECK_WIDTH, CausalModel
 from .discrete import (RELATION_HYSTERESIS, discrete_start_function, discrete_start_values, discrete_update_function,
                        indicator_hysteresis, indicator_scale_function)
-from .initialization import CONVERGENCE_TOLERANCE, initial_problem
+from .initialization import initial_problem
 from .jacobian import jacobian_functions
 from .layout import FmuLayout
 
@@ -62,7 +68,7 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     f_factor = ca.Function(f"{prefix}_factor", [plain.t, plain.x, plain.u, plain.p], [plain.cache],
                            ["t", "x", "u", "p"], ["cache"])
 
-    f_start = initial_problem(plain, f"{prefix}_start", warn=False).function
+    f_start = initial_problem(plain, f"{prefix}_start", warn=False).checked
 
     ins = [model.t, model.x, model.u, model.p]
     f_eval = _eval_function(model, plain, layout, f"{prefix}_eval")
@@ -80,21 +86,28 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
     )
     f_passert = parameter_assert_function(system, f"{prefix}_passert")
     events = model.substitute_mx(system.event_indicators)
-    f_events = ca.Function(f"{prefix}_events", ins, [ca.vertcat(*events) if events else ca.MX(0, 1)],
-                           ["t", "x", "u", "p"], ["z"])
+    # The checks share the indicators' block solves (one graph): the indicators are evaluated on every
+    # integrator step, so they are not solved twice.
+    f_events = ca.Function(f"{prefix}_events", ins, [ca.vertcat(*events) if events else ca.MX(0, 1), model.checks],
+                           ["t", "x", "u", "p"], ["z", "checks"])
+    f_checks = ca.Function(f"{prefix}_checks", ins, [model.checks], ["t", "x", "u", "p"], ["checks"])
     f_update = discrete_update_function(model, f"{prefix}_update")
     f_scales = indicator_scale_function(model, f"{prefix}_scales")
     f_dstart = discrete_start_function(plain, f"{prefix}_dstart")
     # Generated C writes only structural non-zeros; the wrapper expects dense vectors.
+    f_dchecks = None
     if plain.cache_key_x or plain.cache_key_u:
         # The cache depends on states or inputs: the derivatives must see that dependence, so they
         # factorise on every call (the plain model) and ignore the cache part of p.
         f_jac, f_dd = (_on_extended_p(f, plain.n_extra) for f in jacobian_functions(plain, layout, prefix))
+        # Their blocks are the plain model's (Newton from the start values): checked on it.
+        f_dchecks = _on_extended_p(ca.Function(f"{prefix}_dchecks", [plain.t, plain.x, plain.u, plain.p],
+                                               [plain.checks], ["t", "x", "u", "p"], ["checks"]), plain.n_extra)
     else:
         f_jac, f_dd = jacobian_functions(model, layout, prefix)
     # The derivatives last: write_sources puts them in a C file of their own.
     base = (f_param, f_factor, f_start, f_eval, *([f_direct] if f_direct else []), f_assert, f_passert, f_events,
-            f_update, f_scales, f_dstart)
+            f_checks, *([f_dchecks] if f_dchecks else []), f_update, f_scales, f_dstart)
     return [_dense(f) for f in (*base, f_jac, f_dd)]
 
 
@@ -300,10 +313,14 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         f"#define FN_ASSERT {identifier}_assert",
         f"#define FN_PASSERT {identifier}_passert",
         f"#define FN_EVENTS {identifier}_events",
+        f"#define FN_CHECKS {identifier}_checks",
+        f"#define FN_DCHECKS {identifier}_{'dchecks' if model.cache_key_x or model.cache_key_u else 'checks'}",
         f"#define FN_JAC {identifier}_jac",
         f"#define FN_DD {identifier}_dd",
         f"#define N_EVENT_INDICATORS {len(system.event_indicators)}",
         f"#define FN_UPDATE {identifier}_update",
+        # The update also solves the blocks at the pre() values of the discrete variables (discrete.py).
+        f"#define UPDATE_AT_PRE {int(any(role == 'pre_algebraic' for role, _ in system.discrete.pre_sym))}",
         f"#define RELATION_HYSTERESIS {RELATION_HYSTERESIS!r}",
         f"#define FN_SCALES {identifier}_scales",
         f"#define FN_DSTART {identifier}_dstart",
@@ -328,9 +345,10 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         _c_array("int", "ASSERT_IS_WARNING", warnings),
         f"#define N_FREE {len(init.free_parameters)}",
         f"#define N_INIT_EQ {len(init.equation_texts)}",
-        f"#define INIT_TOL {CONVERGENCE_TOLERANCE!r}",
+        f"#define N_INIT_UNKNOWNS {len(init.unknown_texts)}",
         _c_array("int", "FREE_PARAM", [str(k) for k in init.free_parameters]),
         _c_array("char *const", "INIT_EQ_TEXT", [_c_string(t) for t in init.equation_texts]),
+        _c_array("char *const", "INIT_UNKNOWN_TEXT", [_c_string(t) for t in init.unknown_texts]),
         _c_array("char *const", "PARAMETER_NAMES", [_c_string(p.variable.name) for p in system.parameters]),
         f"#define N_CHECKS {len(check_texts)}",
         f"#define CHECK_WIDTH {CHECK_WIDTH}",

@@ -24,26 +24,30 @@ The square system is solved with Newton's method on the exact sparse
 Jacobian (CasADi ``fast_newton``, code-generated), started from the states'
 start values and the causal solution there (start values where that is not
 finite), with each equation divided by the size of its terms at the default
-solution so that the stopping test is relative.  The generated function also returns every
-equation's residual scaled by the size of its terms, so that the FMU can
-refuse a start that did not converge and name the equation with the largest
-residual.
+solution so that the stopping test is relative.  The generated function also returns the
+convergence measures of the run-time blocks (:func:`.blt._newton_check`) at Newton's result: every
+equation's residual scaled by the size of its additive terms, and every unknown's scaled Newton step
+``|s_j| / (1 + |z_j|)`` with ``s = J⁻¹ r`` (computed only where the residual is above round-off), so
+that the FMU can refuse a start that did not converge -- with the tolerance rule of the blocks,
+``max(rtol, 1e-10)`` -- and name the equation with the largest residual or the unknown with the
+largest step.
 """
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
-from .blt import CausalModel
+from .blt import BACKWARD_ERROR, CausalModel, scaled_residuals
 from .discrete import discrete_start_values
 from .errors import StructuralError
 from .system import Node, node_name
 
-# A start counts as converged when every equation's residual is below this
-# fraction of the sum of its terms' magnitudes (1 + sum |dr/dz_j * z_j|).
+# The build's check of the start at the default parameters: every equation's scaled residual
+# (1 + the sum of its terms' magnitudes) below this.  The FMU applies the run-time blocks' rule instead
+# (scaled residual and scaled Newton step within max(rtol, 1e-10): wrapper.c, solve_start).
 CONVERGENCE_TOLERANCE = 1e-8
 NEWTON_ITERATIONS = 100
 # Newton stops when every row-scaled residual is below this (see _newton_function).
@@ -67,6 +71,10 @@ class InitialProblem:
     completed: list[str]  # states that had to start at their start values
     # (t, u, p) -> Jacobian of the equations at Newton's start point, for diagnosing a singular start.
     jacobian_at_guess: ca.Function | None = None
+    # (t, u, p) -> (x0, p_free, residual, step): the same plus each unknown's scaled Newton step; the
+    # unknowns' Modelica names in that order.
+    checked: ca.Function | None = None
+    unknown_texts: list[str] = field(default_factory=list)
 
     def singular_equations(self, t: float, u: list[float], p: list[float], limit: int = 6) -> list[str]:
         """The equations that are numerically dependent at Newton's start point (empty if none)."""
@@ -161,9 +169,10 @@ def initial_problem(model: CausalModel, name: str, warn: bool = True) -> Initial
                 UnderdeterminedStartWarning,
                 stacklevel=3,
             )
-    function, jacobian_at_guess = _newton_function(model, name, nodes, free, unknown_syms, equations)
+    function, jacobian_at_guess, checked = _newton_function(model, name, nodes, free, unknown_syms, equations)
+    unknown_texts = [node_name(dae, n) for n in nodes] + [system.parameters[k].variable.name for k in free]
     return InitialProblem(function=function, equation_texts=texts, free_parameters=free, completed=completed,
-                          jacobian_at_guess=jacobian_at_guess)
+                          jacobian_at_guess=jacobian_at_guess, checked=checked, unknown_texts=unknown_texts)
 
 
 def initial_state_function(model: CausalModel, name: str) -> ca.Function:
@@ -174,7 +183,8 @@ def initial_state_function(model: CausalModel, name: str) -> ca.Function:
 
 
 def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: list[int],
-                     unknown_syms: list[ca.SX], equations: list[ca.SX]) -> tuple[ca.Function, ca.Function]:
+                     unknown_syms: list[ca.SX], equations: list[ca.SX]
+                     ) -> tuple[ca.Function, ca.Function, ca.Function]:
     system = model.reduced.system
     inputs = system.known_symbols()  # FMU inputs, then the discrete variables
     u_syms = [s for _, s, _, _ in inputs]
@@ -227,6 +237,9 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     params = ca.vertcat(t, u, p)
     jac_s = ca.jacobian(r_s, z_s)
     g_jac_unscaled = ca.Function(f"{name}_unscaled_jacobian", [z_s, prm_s], [jac_s])
+    # The run-time blocks' measures (blt._newton_check): residuals scaled by their additive terms.
+    measure = ca.Function(f"{name}_measure", [z_s, prm_s], [scaled_residuals(r_s)])
+    newton = ca.Function(f"{name}_newton_step", [z_s, prm_s], [jac_s, r_s])
 
     def solve(row_scale: ca.DM) -> tuple[ca.MX, ca.MX]:
         """Newton on the equations divided by ``row_scale``; the solution and the scaled residuals."""
@@ -237,9 +250,7 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
                            {"abstol": NEWTON_TOLERANCE, "abstolStep": 1e-15, "max_iter": NEWTON_ITERATIONS,
                             "error_on_fail": False, "jacobian_function": g_jac})
         z_sol = rf(guess, params)
-        jac_sol, r_sol = g_jac(z_sol, params)
-        # r_i / (1 + sum_j |dr_i/dz_j * z_j|) of the unscaled equations.
-        return z_sol, r_sol / (inv + ca.mtimes(ca.fabs(jac_sol), ca.fabs(z_sol)))
+        return z_sol, measure(z_sol, params)
 
     # Rows scaled by the size of their terms at the default solution: Newton's
     # absolute tolerance then acts relatively, so it stops after a few iterations
@@ -254,8 +265,19 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     x0 = z_sol[:nx] if nx else ca.MX(0, 1)
     p_free = z_sol[n_nodes:] if free else ca.MX(0, 1)
     jacobian_at_guess = ca.Function(f"{name}_jacobian_at_guess", [t, u, p], [g_jac_unscaled(guess, params)])
-    return (ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], ["x0", "p_free", "residual"]),
-            jacobian_at_guess)
+    n_z = z_s.numel()
+    if n_z:
+        # The scaled Newton step at the result, where the residual is above round-off (as in the blocks:
+        # below it a large step measures the system's condition, not a failed iteration).
+        jac_sol, r_sol = newton(z_sol, params)
+        step = ca.fabs(ca.solve(jac_sol, r_sol, "qr")) / (1.0 + ca.fabs(z_sol))
+        step = ca.if_else(ca.mmax(scaled) > BACKWARD_ERROR, step, ca.MX.zeros(n_z, 1), True)
+    else:
+        step = ca.MX(0, 1)
+    outs = ["x0", "p_free", "residual"]
+    return (ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], outs),
+            jacobian_at_guess,
+            ca.Function(name, [t, u, p], [x0, p_free, scaled, step], ["t", "u", "p"], [*outs, "step"]))
 
 
 def _default_inputs(system) -> list[float]:

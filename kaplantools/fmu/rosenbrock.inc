@@ -94,6 +94,7 @@ static int ros_step(Instance *c, double t0, double t1, const double *x, double h
         const double *in[4] = {&t0, x, &c->v[OFF_INPUT], params_for_derivatives(c, t0, x)};
         double *out[2] = {w->J, w->dfdt};
         c->n_jac++;
+        if (cs_jacobian_blocks_solve(c, t0, x)) return 1;
         if (call_fn(c, FN_JAC, in, 4, out, 2)) return 1;
     }
     double norm1 = 0.0, norm_inf = 0.0;

@@ -119,6 +119,21 @@ def _apply_inputs_at_every_time(fmu: Any, md: Any, table: np.ndarray) -> None:
     fmu.setTime = set_time_and_inputs
 
 
+def pass_tolerance(fmu: Any, rtol: float) -> None:
+    """Make the instance's ``fmi2SetupExperiment`` carry ``rtol`` when the caller gives none.
+
+    fmpy's Model Exchange loop calls it without a tolerance (CVode alone gets one), but the FMU derives
+    the tolerance of its block convergence checks from the experiment's (docs/solver-failures.md).
+    """
+    setup = fmu.setupExperiment
+
+    def setup_with_tolerance(tolerance: float | None = None, startTime: float = 0.0,  # noqa: N803 - fmpy's names
+                             stopTime: float | None = None) -> Any:
+        return setup(tolerance=rtol if tolerance is None else tolerance, startTime=startTime, stopTime=stopTime)
+
+    fmu.setupExperiment = setup_with_tolerance
+
+
 def simulate_fmu(
     fmu_path: Path | str,
     stop_time: float,
@@ -196,6 +211,7 @@ def simulate_fmu(
     fmu = None
     try:
         fmu = instantiate_fmu(str(unzipdir), md, fmi_type="ModelExchange", logger=logger)
+        pass_tolerance(fmu, rtol)
         if input_arr is not None:
             _apply_inputs_at_every_time(fmu, md, input_arr)
         res = fmpy.simulate_fmu(

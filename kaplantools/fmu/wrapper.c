@@ -27,7 +27,10 @@
  * (blt.py: the nonlinear blocks' scaled residual and Newton step, the linear
  * blocks' finiteness); a block that fails even from the start values makes the
  * FMI function return fmi2Error with a message naming the block, its equations,
- * the measures and the time (block_failure, see docs/solver-failures.md).
+ * the measures and the time (block_failure, see docs/solver-failures.md).  Every
+ * other function that solves the blocks (event indicators, asserts, discrete
+ * update, derivatives) is checked the same way at the point where it is called
+ * (blocks_solve_at), and the start problem with the same tolerance (solve_start).
  */
 #include <math.h>
 #include <stdarg.h>
@@ -165,6 +168,7 @@ typedef struct {
     int fail_block;
     double fail_residual, fail_step, fail_time, fail_tolerance;
     int cs_unsolved; /* a trial point of the current Co-Simulation step had a block that did not solve */
+    int warm_here;   /* the warm start is the checked solution at (time, v) (eval_here) */
 } Instance;
 
 static size_t ros_work_size(void); /* rosenbrock.inc */
@@ -186,6 +190,8 @@ static int call_fn(Instance *c, int (*fn)(const casadi_real **, casadi_real **, 
                    const double **in, int n_in, double **out, int n_out) {
     for (int i = 0; i < n_in; i++) c->arg[i] = in[i];
     for (int i = 0; i < n_out; i++) c->res[i] = out[i];
+    /* Outputs the caller does not ask for are not written (generated code skips NULL results). */
+    for (int i = n_out; i < MAX_RES; i++) c->res[i] = NULL;
     return fn(c->arg, c->res, c->iw, c->w, 0);
 }
 
@@ -198,6 +204,7 @@ static fmi2Status compute_parameters(Instance *c) {
     memcpy(c->p, &c->v[OFF_PARAM], N_PARAMETERS * sizeof(double));
     c->cache_valid = c->seen_valid = 0; /* factors of the old parameters */
     memcpy(&c->p[OFF_WARM], c->warm0, N_WARM * sizeof(double)); /* a solution for the old ones */
+    c->warm_here = 0;
     return fmi2OK;
 }
 
@@ -330,6 +337,7 @@ static void log_solve_failure(Instance *c) {
 #define EVAL_UNSOLVED 2
 static int eval_model(Instance *c, double t, const double *x, double *xdot, double *w) {
     double z[NW1], chk[NCHK1];
+    c->warm_here = 0;
     int (*fn)(const casadi_real **, casadi_real **, casadi_int *, casadi_real *, int) = FN_EVAL;
 #if N_CACHE > 0
     double key[NKEY1];
@@ -360,33 +368,95 @@ static int eval_model(Instance *c, double t, const double *x, double *xdot, doub
     return unsolved ? EVAL_UNSOLVED : 0;
 }
 
+/* Whether the blocks solve at (t, x) with inputs u from the current warm start, before a function other
+ * than FN_EVAL solves them there (FN_ASSERT, FN_UPDATE, FN_DD, FN_JAC): FN_CHECKS evaluates the same
+ * solves from the same start, so that function then computes on the iterates checked here.  As in
+ * eval_model, a failure is retried once from the start values (which the function then starts from
+ * too).  derivatives: the blocks of the derivative functions (FN_DCHECKS: the plain model's where they
+ * solve on it).  0, 1 when the generated function fails, or EVAL_UNSOLVED (recorded by block_failure). */
+static int blocks_solve_at(Instance *c, int derivatives, double t, const double *x, const double *u) {
+#if N_CHECKS > 0
+    double chk[NCHK1];
+    const double *in[4] = {&t, x, u, derivatives ? params_for_derivatives(c, t, x) : params_for(c, t, x)};
+    double *out[1] = {chk};
+    if (call_fn(c, derivatives ? FN_DCHECKS : FN_CHECKS, in, 4, out, 1)) return 1;
+    if (block_failure(c, chk, t) < 0) return 0;
+#if N_WARM > 0
+    c->n_restarts++;
+    c->warm_here = 0;
+    memcpy(&c->p[OFF_WARM], c->warm0, N_WARM * sizeof(double));
+    if (call_fn(c, derivatives ? FN_DCHECKS : FN_CHECKS, in, 4, out, 1)) return 1;
+    if (block_failure(c, chk, t) < 0) return 0;
+#endif
+    return EVAL_UNSOLVED;
+#else
+    (void)c;
+    (void)derivatives;
+    (void)t;
+    (void)x;
+    (void)u;
+    return 0;
+#endif
+}
+
+/* FN_EVENTS at (t, x) with the current inputs: the indicators and the measures of the blocks they
+ * were computed on (one graph), retried once from the start values.  0, 1 or EVAL_UNSOLVED. */
+static int events_at(Instance *c, double t, const double *x, double *z) {
+    double chk[NCHK1];
+    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
+    double *out[2] = {z, chk};
+    if (call_fn(c, FN_EVENTS, in, 4, out, 2)) return 1;
+    if (block_failure(c, chk, t) < 0) return 0;
+#if N_WARM > 0
+    c->n_restarts++;
+    c->warm_here = 0;
+    memcpy(&c->p[OFF_WARM], c->warm0, N_WARM * sizeof(double));
+    if (call_fn(c, FN_EVENTS, in, 4, out, 2)) return 1;
+    if (block_failure(c, chk, t) < 0) return 0;
+#endif
+    return EVAL_UNSOLVED;
+}
+
 /* The initialisation problem (initial equations, fixed start values; see
- * initialization.py), solved by the generated Newton iteration.  It returns
- * every equation's scaled residual: a start that did not converge is an error
- * naming the equation with the largest one. */
+ * initialization.py), solved by the generated Newton iteration.  It returns the
+ * measures of the run-time blocks for the whole start problem: every equation's
+ * scaled residual and every unknown's scaled Newton step, judged with the blocks'
+ * tolerance (solve_tolerance).  A start that did not converge is an error naming
+ * the equation with the largest residual and the unknown with the largest step. */
 static fmi2Status solve_start(Instance *c) {
     double x0[N_STATES > 0 ? N_STATES : 1], p_free[N_FREE > 0 ? N_FREE : 1], r[N_INIT_EQ > 0 ? N_INIT_EQ : 1];
+    double step[N_INIT_UNKNOWNS > 0 ? N_INIT_UNKNOWNS : 1];
     const double *in[3] = {&c->time, &c->v[OFF_INPUT], &c->v[OFF_PARAM]};
-    double *out[3] = {x0, p_free, r};
-    if (call_fn(c, FN_START, in, 3, out, 3)) return fmi2Error;
-    int worst = -1;
-    double largest = 0.0;
+    double *out[4] = {x0, p_free, r, step};
+    if (call_fn(c, FN_START, in, 3, out, 4)) return fmi2Error;
+    int worst = -1, worst_step = -1;
+    double largest = 0.0, largest_step = 0.0;
     for (int i = 0; i < N_INIT_EQ; i++) {
         if (isnan(r[i])) {
             worst = i;
             largest = NAN;
             break;
         }
-        if (fabs(r[i]) > largest) {
+        if (fabs(r[i]) > largest || worst < 0) {
             largest = fabs(r[i]);
             worst = i;
         }
     }
-    if (worst >= 0 && !(largest <= INIT_TOL)) {
+    /* A step that is not finite (a Jacobian singular at the result) leaves the residual to decide. */
+    for (int j = 0; j < N_INIT_UNKNOWNS; j++) {
+        if (isfinite(step[j]) && (worst_step < 0 || step[j] > largest_step)) {
+            largest_step = step[j];
+            worst_step = j;
+        }
+    }
+    const double tol = solve_tolerance(c);
+    if ((worst >= 0 && !(largest <= tol)) || (worst_step >= 0 && largest_step > tol)) {
         char msg[2048];
         snprintf(msg, sizeof msg,
-                 "the initialization did not converge: largest scaled residual %.3g (tolerance %.1g) in %s",
-                 largest, INIT_TOL, INIT_EQ_TEXT[worst]);
+                 "the initialization did not converge: largest scaled residual %.3g in %s; largest scaled Newton "
+                 "step %.3g in %s (tolerance %.3g)",
+                 largest, worst >= 0 ? INIT_EQ_TEXT[worst] : "-", largest_step,
+                 worst_step >= 0 ? INIT_UNKNOWN_TEXT[worst_step] : "-", tol);
         log_message(c, fmi2Error, "logStatusError", msg);
         return fmi2Error;
     }
@@ -463,7 +533,17 @@ static fmi2Status update_parameters(Instance *c) {
 static fmi2Status eval_here(Instance *c, double *w) {
     const int r = eval_model(c, c->time, &c->v[0], &c->v[OFF_DER], w);
     if (r == EVAL_UNSOLVED) log_solve_failure(c);
+    c->warm_here = r == 0;
     return r ? fmi2Error : fmi2OK;
+}
+
+/* blocks_solve_at at the FMU's own time and states, failures logged: 0 when the blocks solve. */
+static int blocks_solve_here(Instance *c, int derivatives) {
+    /* Just evaluated here: the warm start is that checked solution, from which Newton does not move. */
+    if (!derivatives && c->warm_here) return 0;
+    const int r = blocks_solve_at(c, derivatives, c->time, &c->v[0], &c->v[OFF_INPUT]);
+    if (r == EVAL_UNSOLVED) log_solve_failure(c);
+    return r;
 }
 
 static fmi2Status update_values(Instance *c) {
@@ -513,6 +593,10 @@ static void format_part(const MessagePart *part, const double *values, char *out
 static fmi2Status check_asserts(Instance *c) {
     if (N_ASSERTS == 0) return fmi2OK;
     if (update_values(c) != fmi2OK) return fmi2Error;
+    if (blocks_solve_here(c, 0)) {
+        c->mode = MODE_ERROR;
+        return fmi2Error;
+    }
     const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
     double *out[2] = {c->assert_failed, c->assert_values};
     if (call_fn(c, FN_ASSERT, in, 4, out, 2)) return fmi2Error;
@@ -573,8 +657,30 @@ static double event_eval_time(double t) {
     return t;
 }
 
+/* The blocks that FN_UPDATE solves at the event time t: at the current discrete values and, where the
+ * discrete equations read pre() of algebraic variables, at their pre() values. */
+static int update_blocks_solve(Instance *c, double t) {
+    const long restarts = c->n_restarts;
+    int r = blocks_solve_at(c, 0, t, &c->v[0], &c->v[OFF_INPUT]);
+#if UPDATE_AT_PRE && N_DISCRETE > 0
+    if (r == 0) {
+        double u_pre[N_INPUTS];
+        for (int k = 0; k < N_INPUTS; k++)
+            u_pre[k] = k < N_INPUTS - N_DISCRETE ? c->v[OFF_INPUT + k] : c->pre_d[k - (N_INPUTS - N_DISCRETE)];
+        r = blocks_solve_at(c, 0, t, &c->v[0], u_pre);
+        /* A restart from the start values there is where the first point is solved from as well. */
+        if (r == 0 && c->n_restarts != restarts) r = blocks_solve_at(c, 0, t, &c->v[0], &c->v[OFF_INPUT]);
+    }
+#else
+    (void)restarts;
+#endif
+    if (r == EVAL_UNSOLVED) log_solve_failure(c);
+    return r;
+}
+
 static int call_update(Instance *c, double *d_new, double *x_new, double *c_now) {
     double t = event_eval_time(c->time);
+    if (update_blocks_solve(c, t)) return 1;
     const double *in[8] = {&t, &c->v[0], &c->v[OFF_INPUT], params_for(c, t, &c->v[0]),
                            c->pre_d, c->cond_pre, c->ticks, &c->init_flag};
     double *out[4] = {d_new, x_new, c_now, c->terminate_fired};
@@ -791,11 +897,12 @@ FMI2_EXPORT void fmi2FreeInstance(fmi2Component comp) {
 FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tolDefined, fmi2Real tol,
                                            fmi2Real start, fmi2Boolean stopDefined, fmi2Real stop) {
     Instance *c = (Instance *)comp;
-    if (!isfinite(start) || (stopDefined && !(stop >= start))) {
-        /* An experiment that ends before it starts would integrate backwards or never end. */
+    if (!isfinite(start) || (stopDefined && !(stop > start))) {
+        /* An experiment that ends before it starts would integrate backwards or never end; one that ends
+         * where it starts has nothing to simulate (a stop time left at its default by mistake). */
         char msg[256];
-        snprintf(msg, sizeof msg, "fmi2SetupExperiment: start time %.17g and stop time %.17g: the stop time must not "
-                 "lie before the start time", start, stopDefined ? stop : NAN);
+        snprintf(msg, sizeof msg, "fmi2SetupExperiment: start time %.17g and stop time %.17g: the stop time must "
+                 "lie after the start time", start, stopDefined ? stop : NAN);
         log_message(c, fmi2Error, "logStatusError", msg);
         return fmi2Error;
     }
@@ -1036,6 +1143,7 @@ FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fm
         }
     }
     if (update_parameters(c) != fmi2OK) return fmi2Error;
+    if (blocks_solve_here(c, 1)) return fmi2Error;
     const double *in[6] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for_derivatives(c, c->time, &c->v[0]),
                            seed_x, seed_u};
     double *out[2] = {d_der, d_other};
@@ -1145,9 +1253,10 @@ FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], 
     if (nz != (size_t)N_EVENT_INDICATORS) return fmi2Error;
     if (nz == 0) return fmi2OK;
     if (update_parameters(c) != fmi2OK) return fmi2Error;
-    const double *in[4] = {&c->time, &c->v[0], &c->v[OFF_INPUT], params_for(c, c->time, &c->v[0])};
-    double *out[1] = {z};
-    if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return fmi2Error;
+    const int r = events_at(c, c->time, &c->v[0], z);
+    if (r == EVAL_UNSOLVED) log_solve_failure(c);
+    if (r) return fmi2Error;
+    /* FN_SCALES solves the blocks from the warm start that events_at has just checked (same point). */
     if (apply_hysteresis(c, c->time, &c->v[0], z)) return fmi2Error;
     return fmi2OK;
 }
@@ -1216,10 +1325,18 @@ static int cs_rhs(Instance *c, double t, const double *x, double *dx) {
 
 static int cs_indicators(Instance *c, double t, const double *x, double *z) {
     if (N_EVENT_INDICATORS == 0) return 0;
-    const double *in[4] = {&t, x, &c->v[OFF_INPUT], params_for(c, t, x)};
-    double *out[1] = {z};
-    if (call_fn(c, FN_EVENTS, in, 4, out, 1)) return 1;
+    const int r = events_at(c, t, x, z);
+    if (r == EVAL_UNSOLVED) c->cs_unsolved = 1; /* cs_fail reports the block */
+    if (r) return 1;
     return apply_hysteresis(c, t, x, z);
+}
+
+/* Before the Rosenbrock method's Jacobian at (t, x): its blocks must solve there (blocks_solve_at);
+ * a failure rejects the step as a failed right-hand side does. */
+static int cs_jacobian_blocks_solve(Instance *c, double t, const double *x) {
+    const int r = blocks_solve_at(c, 1, t, x, &c->v[OFF_INPUT]);
+    if (r == EVAL_UNSOLVED) c->cs_unsolved = 1;
+    return r;
 }
 
 static int is_time_event(double t) {

@@ -469,7 +469,8 @@ static int run_case(Driver *d, const Chunk *ch, int i, double *values, double *w
     } else if (d->f.reset(d->comp) > fmi2Warning) {
         FAIL("fmi2Reset failed");
     }
-    if (d->f.setup_experiment(d->comp, 0, 0.0, 0.0, 1, ch->stop_time) > fmi2Warning) FAIL("fmi2SetupExperiment failed");
+    /* The lean loop's call: the tolerance reaches the FMU (its block convergence checks derive theirs from it). */
+    if (d->f.setup_experiment(d->comp, 1, ch->rtol, 0.0, 1, ch->stop_time) > fmi2Warning) FAIL("fmi2SetupExperiment failed");
     if (set_values(d, ch, i, 1)) FAIL("setting the start values failed");
     if (d->f.enter_initialization(d->comp) > fmi2Warning) FAIL("fmi2EnterInitializationMode failed");
     if (set_values(d, ch, i, 2)) FAIL("setting the start values failed");

@@ -122,7 +122,8 @@ def simulate_me(fmu, model_description, start_values: Mapping[str, float], stop_
         experiment = model_description.defaultExperiment
         rtol = float(experiment.tolerance) if experiment is not None and experiment.tolerance else 1e-5
 
-    fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
+    # The tolerance reaches the FMU too: its block convergence checks derive theirs from it.
+    fmu.setupExperiment(tolerance=rtol, startTime=0.0, stopTime=stop_time)
     remaining = apply_start_values(fmu, model_description, dict(start_values), settable=settable_in_instantiated)
     fmu.enterInitializationMode()
     remaining = apply_start_values(fmu, model_description, remaining, settable=settable_in_initialization_mode)
