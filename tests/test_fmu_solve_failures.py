@@ -233,7 +233,7 @@ def test_automatic_co_simulation_switches_to_rodas3_on_a_stiff_plant(fmus: Built
     assert res["dam.h"][-1] == pytest.approx(ref["dam.h"][-1], rel=1e-4)
 
 
-@pytest.mark.parametrize("route", ["simulate_fmu", "lean", "compiled"])
+@pytest.mark.parametrize("route", ["simulate_fmu", "lean", "fmpy", "compiled"])
 def test_the_block_tolerance_follows_the_experiments_tolerance(slow_root_fmu: Path, route: str) -> None:
     # Before, every route called fmi2SetupExperiment without the tolerance: the FMU checked at its default 1e-6
     # and accepted the solves of SlowRoot (scaled step ~3e-7) at rtol 1e-9 too.

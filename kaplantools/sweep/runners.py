@@ -170,6 +170,11 @@ class FmuRunner:
         if self._instance is None:
             self._instance = instantiate_fmu(self._unzipdir, self._model_description, "ModelExchange",
                                              logger=self._log)
+            if self._rtol is not None:
+                from kaplantools.fmu.simulate import pass_tolerance
+
+                # fmpy's ME loop gives the FMU no tolerance; its block checks derive theirs from it.
+                pass_tolerance(self._instance, self._rtol)
         else:
             self._instance.reset()
         return self._instance
