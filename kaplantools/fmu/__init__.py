@@ -44,8 +44,10 @@ conditions and their variables; an under-determined one is completed as
 Modelica 8.6 says (free states start at their ``start`` values) with an
 :class:`~.initialization.UnderdeterminedStartWarning` naming them; a start that
 does not converge (at build time for the defaults, in the FMU for other
-parameters) fails with the equation of the largest scaled residual
-(fmi2Error, :class:`FmuSimulationError` from :func:`simulate_fmu`).
+parameters) fails with the equation of the largest scaled residual (in the FMU
+also the unknown of the largest scaled Newton step, judged as the run-time
+blocks are: docs/solver-failures.md) (fmi2Error, :class:`FmuSimulationError`
+from :func:`simulate_fmu`).
 
 Discrete behaviour (:mod:`.discrete`): ``when``/``elsewhen`` with ``pre``,
 ``reinit``, ``edge``, ``change``, ``initial()`` and ``sample(start, interval)``,
