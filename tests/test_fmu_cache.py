@@ -12,6 +12,7 @@ import sys
 import textwrap
 import zipfile
 from pathlib import Path
+from typing import Callable
 
 import pytest
 from fmpy import read_model_description
@@ -196,3 +197,43 @@ def test_a_hit_gives_the_warnings_of_the_build_again(tmp_path: Path, log: Path) 
         with pytest.warns(UnderdeterminedStartWarning, match="leave 1 state.*: x"):
             build_fmu_from_dae(load_dae_source(source, "Free"), tmp_path / folder, cache=store)
     assert _outcomes(log) == ["built", "cache"]
+
+
+def _tiny_fmu(path: Path, text: str) -> Path:
+    """A zip that passes the cache's integrity check (the lock test needs no real build)."""
+    with zipfile.ZipFile(path, "w") as zf:
+        zf.writestr("modelDescription.xml", text)
+    return path
+
+
+def test_a_second_build_of_a_key_waits_on_its_lock_and_then_takes_the_entry(tmp_path: Path) -> None:
+    """What two pytest-xdist workers that need the same FMU do: the one that holds the key's lock builds,
+    the other blocks on the lock (it does not build) and copies the entry once the lock is released.
+    A lock of another key does not block (one lock per key, not one for the cache)."""
+    import threading
+
+    store = FmuCache(tmp_path / "cache")
+    key, other = "c" * 64, "d" * 64
+    built: list[str] = []
+
+    def build(name: str) -> Callable[[], Path]:
+        def run() -> Path:
+            built.append(name)
+            return _tiny_fmu(tmp_path / f"{name}.fmu", name)
+        return run
+
+    result: dict[str, Path] = {}
+    waiter = threading.Thread(target=lambda: result.update(
+        path=store.get_or_build(key, tmp_path / "out" / "M.fmu", build("waiter"), "M")))
+    with store.lock(key):
+        waiter.start()
+        waiter.join(2.0)
+        assert waiter.is_alive() and built == [], "the second build did not wait for the key's lock"
+        # Meanwhile another key is built at once.
+        assert store.get_or_build(other, tmp_path / "out" / "N.fmu", build("other"), "N").is_file()
+        assert built == ["other"]
+        store.store(key, _tiny_fmu(tmp_path / "holder.fmu", "holder"))
+    waiter.join(60.0)
+    assert not waiter.is_alive()
+    assert built == ["other"]  # the waiter took the holder's entry instead of building
+    assert result["path"].read_bytes() == (tmp_path / "holder.fmu").read_bytes()

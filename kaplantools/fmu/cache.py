@@ -146,6 +146,9 @@ class FmuCache:
                 yield True
                 return
             fcntl.flock(handle, fcntl.LOCK_EX)
+            # prune() reads a lock's age from its mtime: a lock in use must not look a month old, or it
+            # would be deleted under a waiting process and a third one would lock a new file beside it.
+            os.utime(handle.fileno())
             try:
                 yield True
             finally:
