@@ -1,4 +1,4 @@
-"""Fixtures shared by the test modules, built once per test run."""
+"""Fixtures shared by the test modules, built once per test run, and the order in which files run."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,6 +7,32 @@ import pytest
 
 from omc_support import OmcFmus, shared_omc_fmus
 from tool_gate import tool_or_skip
+
+#: The files that take longest (docs/test-suite.md, measured with --durations), longest first. They are
+#: run first so that under pytest-xdist (README's command: -n 2 --dist loadfile) the other worker fills the
+#: time with the many short files, instead of one long file starting last and running alone at the end.
+SLOW_FIRST = (
+    "test_omedit_gui.py",
+    "test_omc_simulate.py",
+    "test_fmu_build.py",
+    "test_omc_fmu.py",
+    "test_fmu_stiff.py",
+    "test_governor_design.py",
+    "test_library.py",
+    "test_dask_sweep.py",
+)
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    # xdist's loadfile scheduler would sort the files by their number of tests; keep the order above.
+    if hasattr(config.option, "loadscopereorder"):
+        config.option.loadscopereorder = False
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    rank = {name: i for i, name in enumerate(SLOW_FIRST)}
+    # sorted() is stable: the files not listed, and the tests inside every file, keep their order.
+    items[:] = sorted(items, key=lambda item: rank.get(item.path.name, len(rank)))
 
 
 @pytest.fixture(scope="session")
