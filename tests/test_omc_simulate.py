@@ -32,7 +32,10 @@ TIGHT = 1e-9
 
 @pytest.fixture(scope="session")
 def omc_runs(omc_path: Path, tmp_path_factory: pytest.TempPathFactory) -> dict[tuple[str, float | None], OmcSimulation]:
-    return simulate_models(EXAMPLES, tmp_path_factory.mktemp("omc_simulate"), omc=omc_path, tolerances=(None, TIGHT))
+    # Each example is compiled once; the run at 1e-9 reruns that executable (checked against omc's own
+    # simulate(..., tolerance=1e-9) below), which halves omc's compilations in the suite.
+    return simulate_models(EXAMPLES, tmp_path_factory.mktemp("omc_simulate"), omc=omc_path, tolerances=(None, TIGHT),
+                           reuse_build=True)
 
 
 @pytest.fixture(scope="session")
@@ -86,3 +89,17 @@ def test_omc_agrees_with_native_and_fmu_within_1e_4_of_the_range(omc_runs, fmus:
         found = deviations(ref, omc, names, grid)
         worst = max(found, key=found.get)
         assert found[worst] <= 1e-4, f"{model}: omc vs {label}: {worst} deviates {found[worst]:.2e} of its range"
+
+
+def test_the_rerun_at_1e_9_gives_what_omcs_own_simulation_at_1e_9_gives(omc_runs, omc_path: Path, tmp_path: Path) -> None:
+    """The session's runs at 1e-9 rerun the executable compiled for the experiment, with the tolerance of its
+    setup file changed. omc's own simulate(..., tolerance=1e-9), compiled afresh, must give the same numbers
+    to the bit: nothing but that setting differs between the two routes."""
+    model = "KaplanHydro.Examples.DamLevelControl"
+    own = simulate_models([model], tmp_path, omc=omc_path, tolerances=(TIGHT,))[(model, TIGHT)].trajectories
+    rerun = omc_runs[(model, TIGHT)].trajectories
+    assert "The simulation finished successfully" in omc_runs[(model, TIGHT)].log
+    assert own.names == rerun.names and len(own.names) > 5
+    np.testing.assert_array_equal(own.time, rerun.time)
+    for name in own.names:
+        np.testing.assert_array_equal(own[name], rerun[name], err_msg=name)
