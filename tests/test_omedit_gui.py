@@ -12,14 +12,15 @@ from __future__ import annotations
 import os
 import time
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 import numpy as np
 import pytest
 
-from kaplantools.library import example_models, short_name
-from kaplantools.omedit.app import CANVAS, DIAGRAM_VIEW, ICON_VIEW, PLOT, OMEdit, find_omedit
+from kaplantools.library import example_models, library_classes, short_name
+from kaplantools.omedit.app import CANVAS, DIAGRAM_VIEW, ICON_VIEW, LAST_ROW, PLOT, OMEdit, find_omedit
 from kaplantools.omedit.log import Message, messages
+from kaplantools.omedit.tree import groups_that_fit, rows_of_all, visible_rows
 from kaplantools.paths import LIBRARY_PACKAGE
 from tool_gate import REQUIRE_OMEDIT_ENV, tool_or_skip
 
@@ -41,6 +42,23 @@ def omedit(tmp_path_factory: pytest.TempPathFactory) -> Iterator[OMEdit]:
         yield app
     finally:
         app.close()
+
+
+@pytest.fixture(scope="module")
+def example_rows(omedit: OMEdit) -> Callable[[str], tuple[int, int]]:
+    """The row of an example: the Libraries browser is filtered down to a group of examples at a time (as
+    many as it shows without scrolling), and each then opens with one double-click on its row (a filter
+    and an expansion per example cost 3-4 s each)."""
+    groups = groups_that_fit(EXAMPLES, LAST_ROW)
+    shown: dict[str, tuple[int, int]] = {}
+
+    def row(name: str) -> tuple[int, int]:
+        if name not in shown:
+            shown.clear()  # another filter moves every row
+            shown.update(omedit.show_all_in_tree(next(g for g in groups if name in g)))
+        return shown[name]
+
+    return row
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +90,25 @@ def _drawn_fraction(path: Path) -> float:
     return float((rgb.std(axis=2) > 0.08).mean())
 
 
+def test_one_filter_shows_every_example_and_only_the_packages_on_their_way() -> None:
+    """The rows the examples are opened from (no OMEdit needed): the combined filter keeps exactly the
+    examples and the packages that hold them, in package.order order, as the filter of each one alone does."""
+    pattern, rows = rows_of_all(EXAMPLES)
+    shown = visible_rows(pattern)
+    packages = {".".join(n.split(".")[:k]) for n in EXAMPLES for k in range(1, n.count(".") + 1)}
+    assert set(shown) == set(EXAMPLES) | packages
+    assert [shown[rows[n]] for n in EXAMPLES] == EXAMPLES
+    # The order of the examples among the rows is their order under their own filters (package.order).
+    library_order = [c.name for c in library_classes()]
+    assert sorted(EXAMPLES, key=rows.get) == sorted(EXAMPLES, key=library_order.index)
+    with pytest.raises(ValueError, match="NoSuchExample"):
+        rows_of_all(["KaplanHydro.Examples.NoSuchExample"])
+    # Cut into groups that the browser shows without scrolling: every example once, in order, every row on screen.
+    groups = groups_that_fit(EXAMPLES, LAST_ROW)
+    assert [n for g in groups for n in g] == EXAMPLES and len(groups) >= 2
+    assert all(max(rows_of_all(g)[1].values()) <= LAST_ROW for g in groups)
+
+
 def test_omedit_starts_with_the_library_and_no_message_about_it(omedit: OMEdit) -> None:
     found = messages(omedit.log.since(0))
     assert not _library_problems(found), "\n".join(map(str, found))
@@ -84,9 +121,10 @@ def test_omedit_starts_with_the_library_and_no_message_about_it(omedit: OMEdit) 
 @pytest.mark.parametrize("name", EXAMPLES, ids=short_name)
 def test_example_opens_in_both_views_and_checks_from_the_gui(omedit: OMEdit, shots: Path, tmp_path: Path,
                                                              browser_entries: dict[str, list[str]],
+                                                             example_rows: Callable[[str], tuple[int, int]],
                                                              name: str) -> None:
     mark = omedit.log.mark()
-    omedit.open_class(name)
+    omedit.open_class(name, at=example_rows(name))
     diagram = omedit.screenshot(shots / f"omedit_{short_name(name)}.png", CANVAS)
     omedit.click(ICON_VIEW)
     time.sleep(1.0)

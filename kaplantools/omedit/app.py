@@ -12,11 +12,11 @@ import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 from ..paths import REPO_ROOT
 from .log import Call, CommunicationLog
-from .tree import row_of
+from .tree import row_of, rows_of_all
 
 #: The launcher printed by ../shared/tools/omedit/setup.sh; overrides the default location.
 OMEDIT_ENV = "KAPLANHYDRO_OMEDIT"
@@ -25,10 +25,12 @@ SETUP_SCRIPT = REPO_ROOT.parent / "shared" / "tools" / "omedit" / "setup.sh"
 HELPERS = ("Xvfb", "xdotool", "import", "convert")
 SCREEN = (1600, 1000)
 
-#: The Libraries browser's filter box, its "expand all" button and its first row (24 px per row).
+#: The Libraries browser's filter box, its "expand all" button, its first row (24 px per row), and the
+#: number of the lowest row it shows whole without scrolling (the Elements browser starts below it).
 FILTER_BOX = (92, 92)
 EXPAND_ALL = (197, 93)
 FIRST_ROW_Y, ROW_HEIGHT = 125, 24
+LAST_ROW = 15
 #: The model window's view buttons and the Check Model button of the tool bar.
 ICON_VIEW, DIAGRAM_VIEW = (276, 107), (300, 107)
 CHECK_MODEL = (821, 41)
@@ -230,9 +232,29 @@ class OMEdit:
             self.wait_idle(timeout)
         return 150, FIRST_ROW_Y + ROW_HEIGHT * row
 
-    def open_class(self, name: str, timeout: float = 90.0) -> list[Call]:
-        """Find ``name`` in the Libraries browser and double-click it: it opens in its default view."""
-        xy = self.show_in_tree(name, timeout)
+    def show_all_in_tree(self, names: Sequence[str], timeout: float = 90.0) -> dict[str, tuple[int, int]]:
+        """Filter the Libraries browser down to all of ``names`` at once and expand it; the screen position of
+        each row. The rows stay put while classes are opened from them, so each then takes one double-click
+        (``open_class(name, at=...)``) instead of a filter and an expansion of its own."""
+        pattern, rows = rows_of_all(names)
+        low = [n for n, row in rows.items() if row > LAST_ROW]
+        if low:
+            raise ValueError(f"show_all_in_tree: {low} would be below the Libraries browser's visible rows "
+                             "(kaplantools.omedit.tree.groups_that_fit cuts a list into groups that fit)")
+        self.click(FILTER_BOX)
+        self.key("ctrl+a")
+        self.type_text(pattern)
+        self.wait_idle(timeout)
+        for _ in range(max(n.count(".") for n in names)):  # each click expands the level OMEdit has just loaded
+            self.click(EXPAND_ALL)
+            self.wait_idle(timeout)
+        return {n: (150, FIRST_ROW_Y + ROW_HEIGHT * row) for n, row in rows.items()}
+
+    def open_class(self, name: str, timeout: float = 90.0, at: tuple[int, int] | None = None) -> list[Call]:
+        """Double-click ``name`` in the Libraries browser (at its row ``at`` from :meth:`show_all_in_tree`, else
+        found by filtering): it opens in its default view. A wrong row opens another class, and the wait for
+        ``name``'s ``getModelInstance`` then fails."""
+        xy = at if at is not None else self.show_in_tree(name, timeout)
         mark = self.log.mark()
         self.click(xy, repeat=2)
         return self.wait_call(mark, lambda c: c.command.startswith(f'getModelInstance("{name}"'), timeout,
