@@ -12,14 +12,16 @@ from tool_gate import tool_or_skip
 #: run first so that under pytest-xdist (README's command: -n 2 --dist loadfile) the other worker fills the
 #: time with the many short files, instead of one long file starting last and running alone at the end.
 SLOW_FIRST = (
+    "test_fcr_prequalification.py",  # one test of 1014 s at load 25 (test_fcrn_step_activation_on_the_fmu_...)
     "test_omedit_gui.py",
     "test_omc_simulate.py",
     "test_fmu_build.py",
     "test_omc_fmu.py",
+    "test_dask_sweep.py",
+    "test_fmu_arrays.py",
     "test_fmu_stiff.py",
     "test_governor_design.py",
     "test_library.py",
-    "test_dask_sweep.py",
 )
 
 
