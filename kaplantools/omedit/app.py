@@ -321,3 +321,73 @@ class OMEdit:
         self.click(CHECK_MODEL)
         calls = self.wait_call(mark, lambda c: c.command == f'checkModel("{name}")', timeout, f"check {name}")
         return next(c for c in calls if c.command == f'checkModel("{name}")')
+
+    # -- building a model by hand --------------------------------------------------------------
+    def connect(self, start: tuple[int, int], end: tuple[int, int], model: str, timeout: float = 60.0) -> Call:
+        """Draw a connection from the connector at ``start`` to the one at ``end``, as a user does.
+
+        OMEdit starts a connection when the mouse moves with the button held on a connector, and ends
+        it on the next press over a connector (GraphicsView's mouse press, not the release): a drag to
+        the end connector followed by a click there.
+        """
+        mark = self.log.mark()
+        self.drag(start, end, steps=20)
+        time.sleep(0.3)
+        self.xdo("click", "1")
+
+        def added(c: Call) -> bool:
+            return c.command.startswith("addConnection(") and f",{model}," in c.command
+
+        return next(c for c in self.wait_call(mark, added, timeout, f"connect {start} to {end}") if added(c))
+
+    def set_parameter(self, component: tuple[int, int], name: str, model: str, field: tuple[int, int],
+                      value: str, timeout: float = 90.0) -> Call:
+        """Double-click the component ``name`` at ``component``, type ``value`` into its parameter dialog's
+        field at ``field`` (relative to the dialog's top-left corner) and confirm with Return (OK)."""
+        mark = self.log.mark()
+        end = time.monotonic() + timeout
+        for attempt in range(3):
+            # Under a heavy load the two clicks can arrive too far apart to make a double-click.
+            self.click(component, repeat=2)
+            try:
+                dialog = self.wait_window(f"Element Parameters - {name} in {model}$",
+                                          min(30.0, max(1.0, end - time.monotonic())))
+                break
+            except OMEditError:
+                if attempt == 2 or time.monotonic() >= end:
+                    raise
+        geometry = self.xdo("getwindowgeometry", dialog)
+        x0, y0 = (int(v) for v in geometry.split("Position:")[1].split("(")[0].strip().split(","))
+        self.click((x0 + field[0], y0 + field[1]))
+        self.key("ctrl+a")
+        self.type_text(value)
+        self.key("Return")
+
+        def modified(c: Call) -> bool:
+            return "ModifierValue(" in c.command and name in c.command
+
+        call = next(c for c in self.wait_call(mark, modified, timeout, f"set a parameter of {name}") if modified(c))
+        while time.monotonic() < end:  # the dialog closes after the compiler has taken the value
+            try:
+                self.xdo("search", "--onlyvisible", "--name", f"Element Parameters - {name} in {model}$")
+            except OMEditError:
+                return call
+            time.sleep(0.3)
+        raise OMEditError(f"the parameter dialog of {name} did not close within {timeout:.0f} s")
+
+    def save_as(self, path: Path, model: str, timeout: float = 90.0) -> Path:
+        """Ctrl+S on the new, never saved ``model``: OMEdit asks for a file; the file once it is written."""
+        path = Path(path)
+        self.key("ctrl+s")
+        self.wait_window(f"Save model {model} as", timeout)
+        time.sleep(0.5)
+        self.key("ctrl+a")
+        self.type_text(str(path))
+        self.key("Return")
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if path.is_file() and f"end {model};" in path.read_text(encoding="utf-8", errors="replace"):
+                self.wait_idle(max(1.0, end - time.monotonic()))
+                return path
+            time.sleep(0.5)
+        raise OMEditError(f"OMEdit did not save {model} to {path} within {timeout:.0f} s")
