@@ -76,6 +76,8 @@ _BINARY_OPERATORS: dict[str, Callable[[Symbolic, Symbolic], Symbolic]] = {
     "and": ca.logic_and,
     "or": ca.logic_or,
 }
+# Roles of the coordinates that are parameters (as kaplantools.fmu.system reads them).
+_PARAMETER_ROLES = ("parameter", "constant")
 _BOOLEAN_OPERATORS = {"greater", "greater_equal", "less", "less_equal", "equal", "not_equal", "and", "or"}
 
 _UNARY_OPERATORS: dict[str, Callable[[Symbolic], Symbolic]] = {
@@ -388,6 +390,9 @@ class ExpressionTranslator:
         # Values of the loop binders in scope: (domain, ordinal) -> integer.
         self._binders: dict[tuple[int, int], int] = {}
         self.functions = FunctionInliner(self, dae.functions, dae.sources)
+        # Parameter symbols met so far, by name: the variable behind each (see structural_value).
+        self._parameter_of: dict[str, int] = {}
+        self._structural: dict[int, float | None] = {}
 
     def expr(self, node: int) -> Symbolic:
         """The value of ``node``: a CasADi scalar or float, or an object array of them (:mod:`.arrays`)."""
@@ -505,8 +510,8 @@ class ExpressionTranslator:
                 return self.functions.argument(index["function"], index["ordinal"])
             coordinate = self.dae.coordinates[index] if self.dae.coordinates else index
             if isinstance(coordinate, np.ndarray):
-                return np.frompyfunc(lambda i: self.lookup(role, i), 1, 1)(coordinate) if coordinate.size else coordinate
-            return self.lookup(role, coordinate)
+                return np.frompyfunc(lambda i: self._coordinate(role, i), 1, 1)(coordinate) if coordinate.size else coordinate
+            return self._coordinate(role, coordinate)
         if kind == "binary":
             op = body["operator"]
             lhs, rhs = self.expr(body["lhs"]), self.expr(body["rhs"])
@@ -591,6 +596,48 @@ class ExpressionTranslator:
             return self.functions.value(body["function"], body["value"])
         raise UnsupportedModelError(f"{self.dae.model}: expression kind {kind!r} is not supported")
 
+    def _coordinate(self, role: str, index: int) -> Symbolic:
+        symbol = self.lookup(role, index)
+        if role in _PARAMETER_ROLES and isinstance(symbol, (ca.SX, ca.MX)) and symbol.is_symbolic():
+            self._parameter_of[symbol.name()] = index
+        return symbol
+
+    def structural_value(self, value: Symbolic) -> float | None:
+        """The number of ``value`` when it reads only parameters that cannot change after the build
+        (rumoca's evaluable and not tunable ones, such as array sizes and ``final`` parameters bound to
+        them), else None.
+
+        Those parameters are constants of the FMU (:mod:`.layout`), so a subscript such as ``p[n]``
+        with ``final parameter Integer n = max(N, 1)`` is one element, not a run-time choice among
+        all of them: the choice would couple every element into one equation and grow the code with
+        the square of the array's size.
+        """
+        number = arrays.constant(value)
+        if number is not None or arrays.is_array(value) or not isinstance(value, (ca.SX, ca.MX)):
+            return number
+        symbols = ca.symvar(value)
+        numbers = []
+        for symbol in symbols:
+            index = self._parameter_of.get(symbol.name())
+            number = self._fixed_parameter(index) if index is not None else None
+            if number is None:
+                return None
+            numbers.append(number)
+        result = ca.evalf(ca.substitute([ca.SX(value)], symbols, numbers)[0]) if symbols else ca.evalf(value)
+        return float(result)
+
+    def _fixed_parameter(self, index: int) -> float | None:
+        if index in self._structural:
+            return self._structural[index]
+        var = self.dae.variables[index]
+        self._structural[index] = None  # a cyclic binding stays unevaluated
+        node = var.binding if var.binding is not None else var.start
+        if var.role not in _PARAMETER_ROLES or not var.evaluable or var.is_tunable or var.fixed is False or node is None:
+            return None
+        number = self.structural_value(self.element(node, var.element))
+        self._structural[index] = number
+        return number
+
     def _subscripts(self, node: int) -> list[tuple[str, Symbolic]]:
         out: list[tuple[str, Symbolic]] = []
         for sub in self.dae.subscripts_of(node):
@@ -598,7 +645,9 @@ class ExpressionTranslator:
             if kind == "whole":
                 out.append(("whole", None))
             elif "index" in kind:
-                out.append(("index", self.expr(kind["index"])))
+                position = self.expr(kind["index"])
+                number = self.structural_value(position)
+                out.append(("index", position if number is None else number))
             elif "slice" in kind:
                 out.append(("slice", self.expr(kind["slice"])))
             else:
