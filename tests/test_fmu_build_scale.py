@@ -7,7 +7,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from kaplantools.fmu import arrays
+from kaplantools.fmu import arrays, blt
+from kaplantools.fmu.blt import causalize
+from kaplantools.fmu.index_reduction import reduce_index
 from kaplantools.fmu.dae import ExpressionTranslator, load_dae, load_dae_source
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.fmu.system import build_system
@@ -74,22 +76,58 @@ def test_the_last_cell_of_the_penstock_couples_to_the_valve_only(tmp_path: Path)
         assert _readers(system, f"penstock.p[{i}]") == 3, i
 
 
-def test_structural_subscripts_keep_the_trajectories(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    # Old and new translation side by side at rtol 1e-10 (the water hammer: the valve closes at 0.1-0.4 s, the
-    # pressure wave returns at 2L/a = 1.2 s): the same equations, solved as one block before and cell by cell
-    # now, so the trajectories agree to the integration error, within 10 rtol of each signal's range.
-    source = _water_hammer_source(tmp_path, N_SMALL)
-    names = ["valve.Q", "penstock.p[1]", f"penstock.p[{N_SMALL}]", "penstock.Q_segment[2]"]
-    rtol = 1e-10
-    results = []
-    with time_limit(240):
-        for label in ("new", "old"):
-            if label == "old":
-                _without_structural_subscripts(monkeypatch)
-            fmu = build_user_fmu(source, model_name(N_SMALL), tmp_path / label, cache=False)
-            results.append(simulate_fmu(fmu, 2.0, output_interval=0.01, outputs=names, rtol=rtol))
-    new, old = results
-    for name in names:
+NAMES = ["valve.Q", "penstock.p[1]", f"penstock.p[{N_SMALL}]", "penstock.Q_segment[2]"]
+RTOL = 1e-10
+
+
+def _run(fmu: Path):
+    # The water hammer: the valve closes at 0.1-0.4 s, the pressure wave returns at 2L/a = 1.2 s.
+    return simulate_fmu(fmu, 2.0, output_interval=0.01, outputs=NAMES, rtol=RTOL)
+
+
+@pytest.fixture(scope="module")
+def small_water_hammer(tmp_path_factory: pytest.TempPathFactory):
+    """(model file, trajectories) of the small WaterHammer built by the current route, without the cache."""
+    tmp = tmp_path_factory.mktemp("scale_new")
+    source = _water_hammer_source(tmp, N_SMALL)
+    with time_limit(180):
+        fmu = build_user_fmu(source, model_name(N_SMALL), tmp / "fmus", cache=False)
+        return source, _run(fmu)
+
+
+def _old_beside_new(small_water_hammer, out: Path) -> None:
+    """Rebuild (without the cache: its key does not see a patched route) and compare with the current build."""
+    source, new = small_water_hammer
+    with time_limit(180):
+        old = _run(build_user_fmu(source, model_name(N_SMALL), out, cache=False))
+    for name in NAMES:
         span = float(np.ptp(old[name]))
         assert span > 0, name
-        assert np.max(np.abs(new[name] - old[name])) <= 10 * rtol * span, name
+        assert np.max(np.abs(new[name] - old[name])) <= 10 * RTOL * span, name
+
+
+def test_structural_subscripts_keep_the_trajectories(small_water_hammer, tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    # The same equations, solved as one nonlinear block with the valve before and cell by cell now: the
+    # trajectories agree to the integration error at rtol 1e-10, within 10 rtol of each signal's range.
+    _without_structural_subscripts(monkeypatch)
+    _old_beside_new(small_water_hammer, tmp_path)
+
+
+def test_inlined_blocks_keep_the_trajectories(small_water_hammer, tmp_path: Path,
+                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    # The blocks' operations written into the evaluation instead of called: the same arithmetic.
+    monkeypatch.setattr(blt, "inline_call", lambda f, args: f(*args))
+    _old_beside_new(small_water_hammer, tmp_path)
+
+
+def test_blocks_of_one_equation_are_inlined() -> None:
+    # der(x[i]) = -i x[i], y = x[3], z = x[k]: every block is one equation, so the evaluation calls no function.
+    model = causalize(reduce_index(build_system(load_dae_source(SUBSCRIPTS, "M"))))
+    xdot = ca.Function("xdot", [model.t, model.x, model.u, model.p], [model.state_derivatives()])
+    calls = [k for k in range(xdot.n_instructions()) if xdot.instruction_id(k) == ca.OP_CALL]
+    assert not calls
+    # The closed form of the right-hand side, which reads no parameter: der(x[i]) = -i x[i].
+    x = np.array([1.0, 2.0, 3.0])
+    value = xdot(0.0, x, ca.DM.zeros(model.u.numel()), ca.DM.zeros(model.p.numel()))
+    assert np.array(value).ravel().tolist() == [-1.0, -4.0, -9.0]

@@ -120,7 +120,7 @@ class CausalModel:
                 out.append(ca.MX(ca.evalf(e)))
                 continue
             f = ca.Function("f", syms, [e])
-            out.append(f(*[self.symbols[s.name()] for s in syms]))
+            out.append(inline_call(f, [self.symbols[s.name()] for s in syms]))
         return out
 
 
@@ -346,6 +346,16 @@ def _known_symbols(reduced: ReducedSystem, t: ca.MX, x: ca.MX, u: ca.MX, p: ca.M
     return known, values
 
 
+def inline_call(f: ca.Function, args: list[ca.MX]) -> ca.MX:
+    """The one output of the SX function ``f`` on ``args``, its operations written into the MX graph.
+
+    A call node per small block costs the generated C a dozen lines of argument set-up per call and
+    per derivative (the Jacobian and directional derivatives call a derivative function of each
+    block): inlined, a block of one equation is its few arithmetic lines (docs/scale.md).
+    """
+    return f.call(args, True, False)[0]
+
+
 def _solve_plain(solve: _Solve, known: dict[str, ca.MX], newton_start: ca.MX | None = None) -> ca.MX:
     """The block's solution on the symbols ``known``, factorising a linear block on every call.
 
@@ -353,7 +363,7 @@ def _solve_plain(solve: _Solve, known: dict[str, ca.MX], newton_start: ca.MX | N
     """
     args = [known[s.name()] for s in solve.others]
     if solve.kind == "scalar":
-        return solve.fn(*args) if args else ca.MX(solve.constant)
+        return inline_call(solve.fn, args) if args else ca.MX(solve.constant)
     if solve.kind == "qr":
         a_mx, b_mx = (ca.MX(m) for m in solve.fn.call(args))
         return ca.solve(a_mx, -b_mx, "qr")
@@ -420,7 +430,7 @@ def _check_values(solve: _Solve, res: ca.MX, known: dict[str, ca.MX]) -> ca.MX:
     if solve.kind == "newton":
         args = [known[s.name()] for s in solve.others]
         return solve.check(res, ca.vertcat(*args) if args else ca.MX(0, 1))
-    return solve.check(res, ca.MX(0, 1))
+    return inline_call(solve.check, [res, ca.MX(0, 1)])
 
 
 def _assign(solve: _Solve, res: ca.MX, known: dict[str, ca.MX], values: dict[Node, ca.MX], system) -> None:
