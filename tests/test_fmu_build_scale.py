@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from kaplantools.fmu import arrays, blt
+from kaplantools.fmu import arrays, blt, codegen
 from kaplantools.fmu.blt import causalize
 from kaplantools.fmu.index_reduction import reduce_index
 from kaplantools.fmu.dae import ExpressionTranslator, load_dae, load_dae_source
@@ -131,3 +131,36 @@ def test_blocks_of_one_equation_are_inlined() -> None:
     x = np.array([1.0, 2.0, 3.0])
     value = xdot(0.0, x, ca.DM.zeros(model.u.numel()), ca.DM.zeros(model.p.numel()))
     assert np.array(value).ravel().tolist() == [-1.0, -4.0, -9.0]
+
+
+def test_functions_of_the_start_at_o0_give_the_same_numbers(small_water_hammer, tmp_path: Path,
+                                                            monkeypatch: pytest.MonkeyPatch) -> None:
+    # The parameters, start values and parameter asserts compiled at -O2 as before: the same IEEE operations on
+    # x86-64, so the same trajectories to the bit.
+    assert codegen.ONCE_PER_RUN_OPTIMIZATION == "-O0"
+    monkeypatch.setattr(codegen, "ONCE_PER_RUN_OPTIMIZATION", "-O2")
+    source, new = small_water_hammer
+    with time_limit(180):
+        old = _run(build_user_fmu(source, model_name(N_SMALL), tmp_path, cache=False))
+    for name in NAMES:
+        assert np.array_equal(np.asarray(new[name]), np.asarray(old[name])), name
+
+
+def test_each_c_file_is_compiled_at_its_level(tmp_path: Path) -> None:
+    # SUBSCRIPTS' FMU: the start's functions in a C file of their own at -O0, the rest at -O2.
+    sources = _sources_of(SUBSCRIPTS, "M", tmp_path)
+    levels = {c.name: sources.optimization_of(c) for c in sources.c_files}
+    assert levels == {"fmi2_wrapper.c": "-O2", "M_casadi_init.c": "-O0", "M_casadi.c": "-O2", "M_casadi_deriv.c": "-O2"}
+    init = (tmp_path / "M_casadi_init.c").read_text()
+    assert "M_start(" in init and "M_param(" in init and "M_eval(" not in init
+    assert "M_eval(" in (tmp_path / "M_casadi.c").read_text()
+
+
+def _sources_of(source: str, model: str, out: Path):
+    from kaplantools.fmu.build import _default_point, _unknown_guess
+    from kaplantools.fmu.layout import make_layout
+
+    reduced = reduce_index(build_system(load_dae_source(source, model)))
+    causal = causalize(reduced, _unknown_guess(reduced))
+    x0, _, _ = _default_point(causal)
+    return codegen.write_sources(causal, make_layout(causal, model, x0), model, "{0}", out)

@@ -126,7 +126,8 @@ def _build(dae: FlatDae, out_dir: Path, identifier: str, experiment: dict[str, f
         sources = write_sources(causal, layout, identifier, guid, work / "sources", tolerance=tolerance)
         binary = work / "binaries" / "linux64" / f"{identifier}.so"
         binary.parent.mkdir(parents=True)
-        _compile(compiler, sources.c_files, work / "sources", binary, identifier)
+        _compile(compiler, sources.c_files, work / "sources", binary, identifier,
+                 [sources.optimization_of(c) for c in sources.c_files])
         md = model_description_xml(layout, identifier, guid, experiment=experiment,
                                    description=f"{dae.model} (index-reduced, {len(reduced.states)} states)",
                                    dependencies=dependencies(causal, layout))
@@ -144,12 +145,14 @@ def _build(dae: FlatDae, out_dir: Path, identifier: str, experiment: dict[str, f
     return fmu
 
 
-def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path, identifier: str) -> None:
-    """Compile the C files in parallel (the generated derivatives take the longest), then link."""
+def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path, identifier: str,
+             levels: Sequence[str] | None = None) -> None:
+    """Compile the C files in parallel, each at its -O level (``levels``; default -O2), then link."""
     objects = [binary.parent / f"{c.stem}.o" for c in c_files]
-    procs = [subprocess.Popen([compiler, "-c", "-fPIC", "-O2", "-o", str(o), str(c), f"-I{include}"],
+    levels = list(levels) if levels is not None else ["-O2"] * len(c_files)
+    procs = [subprocess.Popen([compiler, "-c", "-fPIC", level, "-o", str(o), str(c), f"-I{include}"],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-             for c, o in zip(c_files, objects)]
+             for c, o, level in zip(c_files, objects, levels)]
     errors = []
     for proc in procs:
         _, err = proc.communicate()

@@ -28,7 +28,7 @@ wrapper keeps the cache current before every call (:mod:`.blt`).
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import casadi as ca
@@ -44,10 +44,25 @@ WRAPPER_TEMPLATE = Path(__file__).with_name("wrapper.c")
 STIFF_TEMPLATE = Path(__file__).with_name("rosenbrock.inc")
 
 
+#: gcc's optimisation level of the functions an FMU calls once per run (parameters, start values, parameter
+#: asserts, discrete start values): their code is as large as the evaluation's (the start problem's
+#: Jacobian is the largest function of all), and -O2 took 6x the time of -O0 on it, for a call per run.
+#: On x86-64 every level does the same IEEE double operations (SSE2, no contraction into FMA without
+#: -march), so the values do not depend on it (tests/test_fmu_build_scale.py).
+ONCE_PER_RUN_OPTIMIZATION = "-O0"
+#: The functions of every step (evaluation, asserts, events, Jacobian, directional derivatives).
+RUN_TIME_OPTIMIZATION = "-O2"
+
+
 @dataclass(frozen=True)
 class GeneratedSources:
     files: list[Path]
     c_files: list[Path]
+    # gcc's -O option of each C file (by name); compiled in parallel, one process per file.
+    optimization: dict[str, str] = field(default_factory=dict)
+
+    def optimization_of(self, c_file: Path) -> str:
+        return self.optimization.get(c_file.name, RUN_TIME_OPTIMIZATION)
 
 
 def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[ca.Function]:
@@ -92,10 +107,16 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
         f_jac, f_dd = (_on_extended_p(f, plain.n_extra) for f in jacobian_functions(plain, layout, prefix))
     else:
         f_jac, f_dd = jacobian_functions(model, layout, prefix)
-    # The derivatives last: write_sources puts them in a C file of their own.
-    base = (f_param, f_factor, f_start, f_eval, *([f_direct] if f_direct else []), f_assert, f_passert, f_events,
-            f_update, f_scales, f_dstart)
-    return [_dense(f) for f in (*base, f_jac, f_dd)]
+    # In the order of write_sources' C files: once per run, then every step, then the derivatives.
+    once = (f_param, f_start, f_passert, f_dstart)
+    steps = (f_factor, f_eval, *([f_direct] if f_direct else []), f_assert, f_events, f_update, f_scales)
+    return [_dense(f) for f in (*once, *steps, f_jac, f_dd)]
+
+
+#: write_sources' C files: (suffix of the file name, number of model_functions in it, gcc -O option).
+def _source_groups(n_functions: int) -> list[tuple[str, int, str]]:
+    return [("_casadi_init", 4, ONCE_PER_RUN_OPTIMIZATION), ("_casadi", n_functions - 6, RUN_TIME_OPTIMIZATION),
+            ("_casadi_deriv", 2, RUN_TIME_OPTIMIZATION)]
 
 
 def parameter_assert_function(system, name: str) -> ca.Function:
@@ -219,15 +240,19 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     """Sources of the FMU; ``tolerance`` is the Co-Simulation integrator's default relative tolerance."""
     out_dir.mkdir(parents=True, exist_ok=True)
     functions = model_functions(model, layout, identifier)
-    # The derivatives (:mod:`.jacobian`) go to a file of their own so that the two compile in parallel.
-    casadi_name = f"{identifier}_casadi.c"
-    deriv_name = f"{identifier}_casadi_deriv.c"
-    n_base = len(functions) - 2
-    for name, group in ((casadi_name, functions[:n_base]), (deriv_name, functions[n_base:])):
+    # One C file per group, compiled in parallel, each at the -O level its calls are worth.
+    c_names, h_names, optimization = [], [], {}
+    offset = 0
+    for suffix, count, level in _source_groups(len(functions)):
+        name = f"{identifier}{suffix}.c"
         gen = ca.CodeGenerator(name, {"with_header": True, "casadi_real": "double"})
-        for f in group:
+        for f in functions[offset: offset + count]:
             gen.add(f)
+        offset += count
         gen.generate(str(out_dir) + "/")
+        c_names.append(name)
+        h_names.append(f"{identifier}{suffix}.h")
+        optimization[name] = level
 
     system = model.reduced.system
     init = initial_problem(model, f"{identifier}_start", warn=False)
@@ -265,8 +290,7 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         "/* Generated model data for the FMI wrapper. */",
         "#ifndef MODEL_DATA_H",
         "#define MODEL_DATA_H",
-        f'#include "{identifier}_casadi.h"',
-        f'#include "{identifier}_casadi_deriv.h"',
+        *[f'#include "{h}"' for h in h_names],
         f"#define MODEL_GUID {_c_string(guid)}",
         f"#define MODEL_IDENTIFIER_STRING {_c_string(identifier)}",
         f"#define DEFAULT_TOLERANCE {float(tolerance)!r}",
@@ -348,9 +372,6 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
     # Included by the wrapper, not compiled on its own.
     stiff = out_dir / STIFF_TEMPLATE.name
     stiff.write_text(STIFF_TEMPLATE.read_text())
-    casadi_c = out_dir / casadi_name
-    casadi_h = out_dir / f"{identifier}_casadi.h"
-    deriv_c = out_dir / deriv_name
-    deriv_h = out_dir / f"{identifier}_casadi_deriv.h"
-    return GeneratedSources(files=[wrapper, stiff, data_h, casadi_c, casadi_h, deriv_c, deriv_h],
-                            c_files=[wrapper, casadi_c, deriv_c])
+    generated = [out_dir / n for pair in zip(c_names, h_names) for n in pair]
+    return GeneratedSources(files=[wrapper, stiff, data_h, *generated], c_files=[wrapper, *(out_dir / n for n in c_names)],
+                            optimization=optimization)
