@@ -38,11 +38,20 @@ def model_source(n: int) -> str:
             f"end {model_name(n)};\n")
 
 
-def timed_process(cmd: Sequence[str], cwd: Path, timeout: float) -> tuple[float, float, int, str]:
+def timed_process(cmd: Sequence[str], cwd: Path, timeout: float,
+                  env: dict[str, str] | None = None) -> tuple[float, float, int, str]:
     """(wall seconds, peak memory [bytes] of the largest process, exit status, last output) of ``cmd``."""
+    return timed_process_cpu(cmd, cwd, timeout, env)[:4]
+
+
+def timed_process_cpu(cmd: Sequence[str], cwd: Path, timeout: float,
+                      env: dict[str, str] | None = None) -> tuple[float, float, int, str, float]:
+    """As :func:`timed_process`, and the CPU seconds (user + system) of ``cmd`` and every process it waited
+    for (gcc included): on a loaded machine the CPU time is the figure that compares."""
     t0 = time.perf_counter()
+    children0 = os.times()
     with tempfile.TemporaryFile() as out:
-        proc = subprocess.Popen(list(cmd), cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
+        proc = subprocess.Popen(list(cmd), cwd=cwd, stdout=out, stderr=subprocess.STDOUT, env=env)
         deadline = t0 + timeout
         while True:
             pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
@@ -57,7 +66,25 @@ def timed_process(cmd: Sequence[str], cwd: Path, timeout: float) -> tuple[float,
         seconds = time.perf_counter() - t0
         out.seek(0)
         text = out.read().decode("utf-8", "replace")[-4000:]
-    return seconds, float(usage.ru_maxrss) * 1024.0, proc.returncode, text
+    children = os.times()
+    cpu = (children.children_user - children0.children_user) + (children.children_system - children0.children_system)
+    return seconds, float(usage.ru_maxrss) * 1024.0, proc.returncode, text, cpu
+
+
+def build_figures(n: int, source: Path, out: Path, timeout: float) -> dict[str, Any]:
+    """Build ``source`` (WaterHammerN) with ``scripts/build_fmus.py --file`` in a process of its own, the FMU
+    cache switched off so that every call builds: wall and CPU seconds, peak memory, and the FMU's path."""
+    env = dict(os.environ, KAPLANHYDRO_FMU_CACHE="off")
+    seconds, peak, status, text, cpu = timed_process_cpu(
+        [sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--file", str(source),
+         "--out", str(out), model_name(n)], REPO_ROOT, timeout, env)
+    row: dict[str, Any] = {"build_s": seconds, "build_cpu_s": cpu, "build_peak_bytes": peak}
+    fmu = out / f"{model_name(n)}.fmu"
+    if status != 0 or not fmu.is_file():
+        row["unavailable"] = f"the build failed (exit {status}): {text[-600:]}"
+    else:
+        row["fmu"] = fmu
+    return row
 
 
 def bench_scale(ns: Sequence[int] = DEFAULT_NS, omc: Path | None = None, build_timeout: float = 3600.0,
@@ -75,13 +102,10 @@ def bench_scale(ns: Sequence[int] = DEFAULT_NS, omc: Path | None = None, build_t
             source = work / f"{model_name(n)}.mo"
             source.write_text(model_source(n))
             log(f"N = {n}: build")
-            seconds, peak, status, text = timed_process(
-                [sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--file", str(source),
-                 "--out", str(work / "fmus"), model_name(n)], REPO_ROOT, build_timeout)
-            row: dict[str, Any] = {"n": n, "states": 2 * n + 2, "build_s": seconds, "build_peak_bytes": peak}
-            fmu = work / "fmus" / f"{model_name(n)}.fmu"
-            if status != 0 or not fmu.is_file():
-                row["unavailable"] = f"the build failed (exit {status}): {text[-600:]}"
+            row: dict[str, Any] = {"n": n, "states": 2 * n + 2, **build_figures(n, source, work / "fmus", build_timeout)}
+            fmu = row.pop("fmu", None)
+            row["load_average"] = os.getloadavg()[0]
+            if fmu is None:
                 rows.append(row)
                 continue
             log(f"N = {n}: compiled loop and Co-Simulation runs")
@@ -134,7 +158,7 @@ def growth_slopes(rows: Sequence[dict[str, Any]], low: int = 80, high: int = 640
         return {}
     a, b = min(ok, key=lambda r: r["n"]), max(ok, key=lambda r: r["n"])
     out = {"from_n": a["n"], "to_n": b["n"]}
-    for key in ("build_s", "build_peak_bytes", "compiled_me_s", "cs_s", "omc_build_s", "omc_run_s"):
+    for key in ("build_s", "build_cpu_s", "build_peak_bytes", "compiled_me_s", "cs_s", "omc_build_s", "omc_run_s"):
         if key in a and key in b and a[key] > 0 and b[key] > 0:
             out[key] = math.log(b[key] / a[key]) / math.log(b["n"] / a["n"])
     return out
@@ -149,17 +173,26 @@ def plot_scale(result: dict[str, Any], out: Path) -> Path:
 
     rows = [r for r in result["rows"] if "unavailable" not in r]
     n = [r["n"] for r in rows]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
-    for key, label in (("build_s", "project build"), ("omc_build_s", "omc build"),
+    slopes = result.get("slopes") or growth_slopes(rows)
+
+    def labelled(key: str, label: str) -> str:
+        if key in slopes:
+            return f"{label} (slope {slopes[key]:.2f}, N = {slopes['from_n']}-{slopes['to_n']})"
+        return label
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.5))
+    for key, label in (("build_s", "project build, wall"), ("build_cpu_s", "project build, CPU"),
+                       ("omc_build_s", "omc build"),
                        ("compiled_me_s", "run: compiled loop (ME)"), ("cs_s", "run: Co-Simulation"),
                        ("omc_run_s", "run: omc executable")):
         points = [(r["n"], r[key]) for r in rows if key in r]
         if points:
-            left.loglog(*zip(*points), marker="o", label=label)
+            left.loglog(*zip(*points), marker="o", label=labelled(key, label))
     left.set_xlabel("cells N of the elastic pipe (2N + 2 states)")
     left.set_ylabel("time [s]")
-    left.legend()
-    right.loglog(n, [r["build_peak_bytes"] / 1e9 for r in rows], marker="o", label="project build")
+    left.legend(fontsize="small")
+    right.loglog(n, [r["build_peak_bytes"] / 1e9 for r in rows], marker="o",
+                 label=labelled("build_peak_bytes", "project build"))
     right.set_xlabel("cells N of the elastic pipe (2N + 2 states)")
     right.set_ylabel("peak build memory [GB]")
     right.legend()
