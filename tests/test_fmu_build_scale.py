@@ -164,3 +164,23 @@ def _sources_of(source: str, model: str, out: Path):
     causal = causalize(reduced, _unknown_guess(reduced))
     x0, _, _ = _default_point(causal)
     return codegen.write_sources(causal, make_layout(causal, model, x0), model, "{0}", out)
+
+
+def test_start_guesses_in_one_substitution_are_those_of_one_per_unknown(tmp_path: Path) -> None:
+    # Old and new side by side: the start value of each unknown, with the parameters' defaults and
+    # anything else counted as 0, computed one unknown at a time as before.
+    from kaplantools.fmu.build import _unknown_guess
+
+    dae = load_dae(_water_hammer_source(tmp_path, N_SMALL).resolve(), model_name(N_SMALL), roots=library_roots())
+    reduced = reduce_index(build_system(dae))
+    system = reduced.system
+    syms, vals = list(system.p_sym.values()), [p.default for p in system.parameters]
+    expected = {}
+    for n in reduced.unknowns:
+        if n[1] == 0:
+            e = ca.substitute([system.start[n[0]]], syms, vals)[0]
+            rest = ca.symvar(e)
+            e = ca.substitute([e], rest, [0.0] * len(rest))[0] if rest else e
+            expected[n] = float(ca.evalf(e))
+    assert _unknown_guess(reduced) == expected
+    assert any(v != 0 for v in expected.values())

@@ -201,16 +201,21 @@ def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[
 
 
 def _unknown_guess(reduced: ReducedSystem) -> dict[Node, float]:
-    """Start values of the unknowns, used as Newton start points for non-linear blocks."""
+    """Start values of the unknowns, used as Newton start points for non-linear blocks.
+
+    A start value that names something other than a parameter counts it as 0. One substitution of
+    all start values at once: one per unknown cost (unknowns x parameters), the square of the model.
+    """
     system = reduced.system
     syms = list(system.p_sym.values())
     vals = [p.default for p in system.parameters]
-    out = {}
-    for n in reduced.unknowns:
-        if n[1] == 0:
-            e = ca.substitute([system.start[n[0]]], syms, vals)[0] if syms else system.start[n[0]]
-            rest = ca.symvar(e)
-            if rest:
-                e = ca.substitute([e], rest, [0.0] * len(rest))[0]
-            out[n] = float(ca.evalf(e))
-    return out
+    nodes = [n for n in reduced.unknowns if n[1] == 0]
+    if not nodes:
+        return {}
+    starts = ca.vertcat(*[ca.SX(system.start[n[0]]) for n in nodes])
+    if syms:
+        starts = ca.substitute([starts], syms, vals)[0]
+    rest = ca.symvar(starts)
+    if rest:
+        starts = ca.substitute([starts], rest, [0.0] * len(rest))[0]
+    return dict(zip(nodes, (float(v) for v in np.array(ca.evalf(starts)).ravel())))
