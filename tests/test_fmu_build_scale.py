@@ -184,3 +184,16 @@ def test_start_guesses_in_one_substitution_are_those_of_one_per_unknown(tmp_path
             expected[n] = float(ca.evalf(e))
     assert _unknown_guess(reduced) == expected
     assert any(v != 0 for v in expected.values())
+
+
+def test_the_incidence_by_name_table_is_that_of_a_scan_of_every_node() -> None:
+    # Old and new side by side on an index-3 model (two masses coupled rigidly: Pantelides differentiates the
+    # constraint twice and adds derivative nodes): each equation's unknowns, found by scanning every node.
+    from test_fmu_index_reduction import TWO_MASSES
+
+    reduced = reduce_index(build_system(load_dae_source(TWO_MASSES, "TwoMasses")))
+    nodes = reduced.system.node_sym
+    assert len(reduced.equations) > len(reduced.system.equations)  # equations were differentiated
+    for eq, incidence in zip(reduced.equations, reduced.incidence):
+        names = {s.name() for s in ca.symvar(eq)}
+        assert incidence == {n for n, s in nodes.items() if s.name() in names}

@@ -45,6 +45,7 @@ class _Pantelides:
         self.system = system
         self.equations: list[ca.SX] = list(system.equations)
         self.nodes: list[Node] = sorted(system.node_sym)
+        self._by_name: dict[str, list[Node]] = {}
         self.incidence: list[set[Node]] = [self._incidence(e) for e in self.equations]
         self.derivative: dict[Node, Node] = {}  # A in Pantelides' notation
         for (i, k) in self.nodes:
@@ -55,8 +56,12 @@ class _Pantelides:
         self.assign: dict[Node, int] = {}
 
     def _incidence(self, eq: ca.SX) -> set[Node]:
-        names = {s.name() for s in ca.symvar(eq)}
-        return {n for n, s in self.system.node_sym.items() if s.name() in names}
+        # By name through a table: a scan of every node per equation made the incidence quadratic in the model.
+        if sum(map(len, self._by_name.values())) != len(self.system.node_sym):
+            self._by_name = {}
+            for n, s in self.system.node_sym.items():
+                self._by_name.setdefault(s.name(), []).append(n)
+        return {n for s in ca.symvar(eq) for n in self._by_name.get(s.name(), ())}
 
     def highest(self, node: Node) -> bool:
         return node not in self.derivative
