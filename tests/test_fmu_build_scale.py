@@ -197,3 +197,21 @@ def test_the_incidence_by_name_table_is_that_of_a_scan_of_every_node() -> None:
     for eq, incidence in zip(reduced.equations, reduced.incidence):
         names = {s.name() for s in ca.symvar(eq)}
         assert incidence == {n for n, s in nodes.items() if s.name() in names}
+
+
+def test_array_symbols_are_looked_up_once_not_once_per_loop_iteration(tmp_path: Path,
+                                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    # The penstock's loops over N cells read arrays of N elements: looked up afresh in every iteration that is
+    # N^2 look-ups; once per array node it grows with N. Doubling N must not much more than double them.
+    calls = []
+    original = ExpressionTranslator._coordinate
+    monkeypatch.setattr(ExpressionTranslator, "_coordinate",
+                        lambda self, role, index: calls.append(index) or original(self, role, index))
+    counts = []
+    with time_limit(120):
+        for n in (8, 16):
+            calls.clear()
+            dae = load_dae(_water_hammer_source(tmp_path, n).resolve(), model_name(n), roots=library_roots())
+            build_system(dae)
+            counts.append(len(calls))
+    assert counts[1] <= 2.3 * counts[0], counts

@@ -172,7 +172,9 @@ def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path
 def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[float]]:
     """Initial states, inputs and parameters at the defaults (start values, bindings)."""
     system = causal.reduced.system
-    layout0 = make_layout(causal, system.dae.model)
+    # Only the inputs' start values are read here: placeholder states spare evaluating every state's start
+    # value one substitution of all parameters at a time (states x parameters).
+    layout0 = make_layout(causal, system.dae.model, [0.0] * len(causal.reduced.states))
     # The u vector: FMU inputs, then the discrete variables (start values).
     u0 = [float(v.start or 0.0) for v in layout0.variables if v.causality == "input"] + discrete_start_values(system)
     p0 = [p.default for p in system.parameters]

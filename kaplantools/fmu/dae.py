@@ -393,6 +393,10 @@ class ExpressionTranslator:
         # Parameter symbols met so far, by name: the variable behind each (see structural_value).
         self._parameter_of: dict[str, int] = {}
         self._structural: dict[int, float | None] = {}
+        # The symbols of array variables by (role, variable): the same in every loop iteration, where the memo
+        # starts afresh, and in every node that reads them (rumoca writes a node per iteration of an assert's
+        # loop): looked up anew, an array of N elements read in a loop over N cells cost N^2 look-ups.
+        self._arrays: dict[tuple[str, Any], np.ndarray] = {}
 
     def expr(self, node: int) -> Symbolic:
         """The value of ``node``: a CasADi scalar or float, or an object array of them (:mod:`.arrays`)."""
@@ -510,7 +514,11 @@ class ExpressionTranslator:
                 return self.functions.argument(index["function"], index["ordinal"])
             coordinate = self.dae.coordinates[index] if self.dae.coordinates else index
             if isinstance(coordinate, np.ndarray):
-                return np.frompyfunc(lambda i: self._coordinate(role, i), 1, 1)(coordinate) if coordinate.size else coordinate
+                key = (role, index)
+                if key not in self._arrays:
+                    self._arrays[key] = (np.frompyfunc(lambda i: self._coordinate(role, i), 1, 1)(coordinate)
+                                         if coordinate.size else coordinate)
+                return self._arrays[key]
             return self._coordinate(role, coordinate)
         if kind == "binary":
             op = body["operator"]
