@@ -126,7 +126,8 @@ def _build(dae: FlatDae, out_dir: Path, identifier: str, experiment: dict[str, f
         sources = write_sources(causal, layout, identifier, guid, work / "sources", tolerance=tolerance)
         binary = work / "binaries" / "linux64" / f"{identifier}.so"
         binary.parent.mkdir(parents=True)
-        _compile(compiler, sources.c_files, work / "sources", binary, identifier)
+        _compile(compiler, sources.c_files, work / "sources", binary, identifier,
+                 [sources.optimization_of(c) for c in sources.c_files])
         md = model_description_xml(layout, identifier, guid, experiment=experiment,
                                    description=f"{dae.model} (index-reduced, {len(reduced.states)} states)",
                                    dependencies=dependencies(causal, layout))
@@ -144,12 +145,14 @@ def _build(dae: FlatDae, out_dir: Path, identifier: str, experiment: dict[str, f
     return fmu
 
 
-def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path, identifier: str) -> None:
-    """Compile the C files in parallel (the generated derivatives take the longest), then link."""
+def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path, identifier: str,
+             levels: Sequence[str] | None = None) -> None:
+    """Compile the C files in parallel, each at its -O level (``levels``; default -O2), then link."""
     objects = [binary.parent / f"{c.stem}.o" for c in c_files]
-    procs = [subprocess.Popen([compiler, "-c", "-fPIC", "-O2", "-o", str(o), str(c), f"-I{include}"],
+    levels = list(levels) if levels is not None else ["-O2"] * len(c_files)
+    procs = [subprocess.Popen([compiler, "-c", "-fPIC", level, "-o", str(o), str(c), f"-I{include}"],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-             for c, o in zip(c_files, objects)]
+             for c, o, level in zip(c_files, objects, levels)]
     errors = []
     for proc in procs:
         _, err = proc.communicate()
@@ -169,7 +172,9 @@ def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path
 def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[float]]:
     """Initial states, inputs and parameters at the defaults (start values, bindings)."""
     system = causal.reduced.system
-    layout0 = make_layout(causal, system.dae.model)
+    # Only the inputs' start values are read here: placeholder states spare evaluating every state's start
+    # value one substitution of all parameters at a time (states x parameters).
+    layout0 = make_layout(causal, system.dae.model, [0.0] * len(causal.reduced.states))
     # The u vector: FMU inputs, then the discrete variables (start values).
     u0 = [float(v.start or 0.0) for v in layout0.variables if v.causality == "input"] + discrete_start_values(system)
     p0 = [p.default for p in system.parameters]
@@ -198,16 +203,21 @@ def _default_point(causal: CausalModel) -> tuple[list[float], list[float], list[
 
 
 def _unknown_guess(reduced: ReducedSystem) -> dict[Node, float]:
-    """Start values of the unknowns, used as Newton start points for non-linear blocks."""
+    """Start values of the unknowns, used as Newton start points for non-linear blocks.
+
+    A start value that names something other than a parameter counts it as 0. One substitution of
+    all start values at once: one per unknown cost (unknowns x parameters), the square of the model.
+    """
     system = reduced.system
     syms = list(system.p_sym.values())
     vals = [p.default for p in system.parameters]
-    out = {}
-    for n in reduced.unknowns:
-        if n[1] == 0:
-            e = ca.substitute([system.start[n[0]]], syms, vals)[0] if syms else system.start[n[0]]
-            rest = ca.symvar(e)
-            if rest:
-                e = ca.substitute([e], rest, [0.0] * len(rest))[0]
-            out[n] = float(ca.evalf(e))
-    return out
+    nodes = [n for n in reduced.unknowns if n[1] == 0]
+    if not nodes:
+        return {}
+    starts = ca.vertcat(*[ca.SX(system.start[n[0]]) for n in nodes])
+    if syms:
+        starts = ca.substitute([starts], syms, vals)[0]
+    rest = ca.symvar(starts)
+    if rest:
+        starts = ca.substitute([starts], rest, [0.0] * len(rest))[0]
+    return dict(zip(nodes, (float(v) for v in np.array(ca.evalf(starts)).ravel())))
