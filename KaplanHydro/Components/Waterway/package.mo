@@ -24,6 +24,7 @@ N finite volumes.</li>
 <li><code>DraftTube</code>: exit loss, runner setting, plant Thoma number and cavitation margin.</li>
 <li><code>OpenChannel</code>: river reach by the Saint-Venant equations in N finite volumes.</li>
 <li><code>MuskingumCunge</code>: hydrological routing of a reach (discharge only).</li>
+<li><code>PlantDischarge</code>: a whole plant as a prescribed discharge from pond to tailwater, with spill and power (cascade studies).</li>
 </ul>
 <h4>Levels as elevations</h4>
 <p>The thesis classes (<code>Dam</code>, <code>Tailwater</code>, the penstocks) measure levels relative to their

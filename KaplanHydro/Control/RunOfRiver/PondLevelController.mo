@@ -9,6 +9,9 @@ block PondLevelController "Pond level PI with inflow feedforward, flood-rule set
     annotation (Dialog(group="Set-point"));
   parameter KaplanHydro.Units.Area A_pond = 0 "Pond surface area for the feedforward of the set-point's movement (0: none)"
     annotation (Dialog(group="Set-point"));
+  parameter Boolean use_z_target_in = false
+    "= true: the set-point target from the input z_target_in (e.g. HingePointSetpoint) instead of the flood rule"
+    annotation (Evaluate=true, Dialog(group="Set-point"), choices(checkBox=true));
   parameter Real K(unit="m2/s") = 500 "Proportional gain: outflow per metre of level error [m3/s per m]"
     annotation (Dialog(group="PI"));
   parameter KaplanHydro.Units.Time Ti = 1800 "Integral time" annotation (Dialog(group="PI"));
@@ -27,11 +30,17 @@ block PondLevelController "Pond level PI with inflow feedforward, flood-rule set
     annotation (Placement(transformation(extent={{100,-10},{120,10}})));
   KaplanHydro.Interfaces.RealOutput z_set(unit="m", start=z_normal, fixed=true) "Current level set-point [m]"
     annotation (Placement(transformation(extent={{100,50},{120,70}})));
+  KaplanHydro.Interfaces.RealInput z_target_in(unit="m") if use_z_target_in
+    "Set-point target [m], used with use_z_target_in = true"
+    annotation (Placement(transformation(origin={0,-120}, extent={{-20,-20},{20,20}}, rotation=90)));
 
   Real I(unit="m3/s", start=0, fixed=true) "Integral part";
   KaplanHydro.Units.Elevation z_target "Set-point the flood rule asks for";
   KaplanHydro.Units.VolumeFlowRate Q_cmd "Feedforward + PI before the limits";
   KaplanHydro.Units.VolumeFlowRate Q_limited "Q_cmd limited to [0, Q_max]";
+
+protected
+  KaplanHydro.Interfaces.RealInput z_target_internal(unit="m") "Set-point target from the input or the flood rule";
 
 equation
   assert(K > 0 and Ti > 0 and Tt > 0, "PondLevelController " + getInstanceName() + ": K = " + String(K)
@@ -43,7 +52,11 @@ equation
   assert(dz_flood >= 0, "PondLevelController " + getInstanceName() + ": drawdown dz_flood = " + String(dz_flood)
     + " m must not be negative");
 
-  z_target = if Q_in > Q_flood then z_normal - dz_flood else z_normal;
+  connect(z_target_in, z_target_internal);
+  if not use_z_target_in then
+    z_target_internal = if Q_in > Q_flood then z_normal - dz_flood else z_normal;
+  end if;
+  z_target = z_target_internal;
   der(z_set) = r_setpoint*(z_target - z_set)/sqrt((z_target - z_set)^2 + (r_setpoint*T_ramp)^2);
   // Feedforward of the inflow and of the volume the moving set-point releases (A_pond*dz_set/dt).
   Q_cmd = Q_in - A_pond*der(z_set) + K*(z - z_set) + I;
@@ -71,7 +84,10 @@ among the residual outlet, the units and the spillway.</p>
 <ul>
 <li><b>Flood rule</b>: above the inflow Q_flood the set-point target is z_normal &minus; dz_flood, else z_normal; the
 set-point moves towards it at r_setpoint (smooth saturation, time constant T_ramp for small moves). The &plusmn; band
-of the plant is about this current set-point.</li>
+of the plant is about this current set-point. With <code>use_z_target_in = true</code> the target comes from the
+input <code>z_target_in</code> instead (for instance the flow-dependent line of
+<a href=\"modelica://KaplanHydro.Control.RunOfRiver.HingePointSetpoint\">HingePointSetpoint</a>) and is rate-limited
+in the same way.</li>
 <li><b>Ramp limit</b>: the outflow command Q<sub>out</sub> follows Q<sub>cmd</sub> limited to [0, Q_max] with its rate
 saturated smoothly at r_ramp (downstream ramping rule): dQ<sub>out</sub>/dt = r&middot;e/&radic;(e<sup>2</sup> +
 (rT)<sup>2</sup>), |dQ<sub>out</sub>/dt| &lt; r_ramp always.</li>

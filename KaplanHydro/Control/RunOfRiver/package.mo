@@ -12,6 +12,9 @@ holding the level) to a whole plant.</li>
 current net head, with hysteresis and a minimum time between changes.</li>
 <li><code>SpillAllocator</code>: splits the outflow into the residual flow, the units' share and the spill.</li>
 <li><code>GateFlowController</code>: moves a spillway gate until it passes its share of the spill.</li>
+<li><code>ReleaseFeedforward</code>: the upstream plant's release delayed by the reach's travel time L/c_k, for the
+feedforward of a chain of plants.</li>
+<li><code>HingePointSetpoint</code>: the flow-dependent set-point line of the hinge-point rule.</li>
 </ul>
 </html>"));
 end RunOfRiver;
