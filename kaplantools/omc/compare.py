@@ -37,6 +37,9 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
                                                    "penstock.p[10]", "governor.gate", "bladeServo.x"],
     # The river reach: the flood along it and the pond it fills.
     "KaplanHydro.Examples.FloodWaveReach": ["Q_10km", "Q_30km", "z_10km", "pond.z", "weir.Q"],
+    # The cascade: the upper release, the reach's outflow, the feedforward and the lower pond's response.
+    "KaplanHydro.Examples.CascadeOfTwoPlants": ["upperPlant.Q", "reach.Q[9]", "feedforward.Q_ff", "lowerPlant.Q",
+                                                "lowerPond.z", "upperPond.z"],
     # The FCR test benches: the measured electrical power and the states between test signal and power.
     "KaplanHydro.Examples.FCR.FCRNTest": ["generator.P_el", "generator.w", "penstock.Q", "governor.gate", "governor.I",
                                           "bladeServo.x"],
