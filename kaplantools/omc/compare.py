@@ -40,6 +40,9 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
     # The cascade: the upper release, the reach's outflow, the feedforward and the lower pond's response.
     "KaplanHydro.Examples.CascadeOfTwoPlants": ["upperPlant.Q", "reach.Q[9]", "feedforward.Q_ff", "lowerPlant.Q",
                                                 "lowerPond.z", "upperPond.z"],
+    # The three-plant chain for the year study (at rest at its defaults; the energy and spill integrals).
+    "KaplanHydro.Examples.ThreePlantCascade": ["plant1.P", "plant3.Q", "pond2.z", "E[3]", "V_spill[1]"],
+    "KaplanHydro.Examples.ThreePlantCascadeYear": ["plant1.P", "plant3.Q", "pond2.z", "E[3]", "V_spill[1]"],
     # The FCR test benches: the measured electrical power and the states between test signal and power.
     "KaplanHydro.Examples.FCR.FCRNTest": ["generator.P_el", "generator.w", "penstock.Q", "governor.gate", "governor.I",
                                           "bladeServo.x"],
@@ -51,7 +54,8 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
 #: Likewise DamLevelControlIO, run at its input's start value (Q_in = 110.665683 m3/s, Q_op of
 #: DamLevelControl to nine digits), is compared with DamLevelControl.
 NATIVE_TWIN: dict[str, str] = {"KaplanHydro.Examples.OpenLoopPlantIO": "KaplanHydro.Examples.OpenLoopPlant",
-                               "KaplanHydro.Examples.DamLevelControlIO": "KaplanHydro.Examples.DamLevelControl"}
+                               "KaplanHydro.Examples.DamLevelControlIO": "KaplanHydro.Examples.DamLevelControl",
+                               "KaplanHydro.Examples.ThreePlantCascadeYear": "KaplanHydro.Examples.ThreePlantCascade"}
 
 
 def example_key_variables(model: str, recorded: Iterable[str] | None = None) -> list[str]:
