@@ -174,14 +174,19 @@ def test_bad_input_names_the_component_and_the_value(decl: str, eq: str, message
 
 
 @pytest.fixture(scope="module")
-def cascade() -> dict[bool, Trajectories]:
+def compiled_cascade() -> rumoca.Model:
+    with time_limit(120):
+        return compile_model(CASCADE)
+
+
+@pytest.fixture(scope="module")
+def cascade(compiled_cascade: rumoca.Model) -> dict[bool, Trajectories]:
     """CascadeOfTwoPlants over its experiment (12 h, 300 s), once with and once without feedforward (one build)."""
     outputs = ["dz_lower", "V_in", "V_out", "V_stored", "upperPlant.Q", "lowerPlant.Q", "feedforward.Q_ff",
                "reach.Q[9]"]
     with time_limit(120):
-        compiled = compile_model(CASCADE)
-        return {ff: simulate_compiled(compiled, CASCADE, 43200.0, 300.0, {"use_feedforward": float(ff)}, outputs)
-                for ff in (True, False)}
+        return {ff: simulate_compiled(compiled_cascade, CASCADE, 43200.0, 300.0, {"use_feedforward": float(ff)},
+                                      outputs) for ff in (True, False)}
 
 
 def test_feedforward_halves_the_lower_ponds_largest_deviation(cascade: dict[bool, Trajectories]) -> None:
@@ -200,3 +205,29 @@ def test_cascade_mass_balance(cascade: dict[bool, Trajectories]) -> None:
     for run in cascade.values():
         imbalance = (run["V_stored"] - run["V_stored"][0]) - (run["V_in"] - run["V_out"])
         assert np.max(np.abs(imbalance)) <= 1e-8 * run["V_in"][-1]
+
+
+def test_river_chapter_reports_the_cascade_with_and_without_feedforward(compiled_cascade: rumoca.Model,
+                                                                        tmp_path) -> None:
+    """The report's cascade section (kaplantools.study.river): both deviations, the delay used and the figure;
+    the numbers are those of the cascade runs (the criterion itself is tested above)."""
+    from kaplantools.study.river import RiverStudy, cascade_markdown, run_cascade_response, write_river_figures
+
+    def simulate(model, stop, interval, start_values, outputs):  # the native simulator on the compiled example
+        assert model == CASCADE
+        return simulate_compiled(compiled_cascade, model, stop, interval, dict(start_values), outputs)
+
+    with time_limit(120):
+        response = run_cascade_response(simulate)
+    expected_delay = kinematic_travel_time(15000, 80, 5e-4, 0.035, 300)  # CascadeOfTwoPlants' reach
+    assert response.delay == pytest.approx(expected_delay, rel=1e-9)
+    assert response.reduction >= 0.5
+    text = "\n".join(cascade_markdown(response))
+    assert f"| level feedback only | {100 * response.largest_without:.2f} |" in text
+    assert f"| with feedforward | {100 * response.largest_with:.2f} |" in text
+    assert f"L/c_k = {expected_delay:.0f} s" in text
+    flood = Trajectories(np.array([0.0, 1.0]), {n: np.zeros(2) for n in
+                                                ("Q_in", "Q_10km", "Q_20km", "Q_30km", "z_10km", "z_20km", "pond.z")})
+    figures = write_river_figures(RiverStudy(flood, (), response), tmp_path)
+    assert [f.name for f in figures] == ["river_flood_wave.png", "river_cascade_feedforward.png"]
+    assert figures[1].stat().st_size > 10_000

@@ -64,6 +64,7 @@ model CascadeOfTwoPlants
   KaplanHydro.Units.Volume V_out(start=0, fixed=true) "Volume the lower plant has released";
   KaplanHydro.Units.Volume V_stored "Water in the upper pond, the reach and the lower pond";
   KaplanHydro.Units.Height dz_lower "Deviation of the lower pond from its normal level";
+  KaplanHydro.Units.Time T_feedforward "Mean delay of the feedforward, L/c_k (feedforward.T_travel, recorded)";
 
 equation
   // A step smoothed over T_rise (tanh), flat at the start so that the cascade starts at rest without events.
@@ -76,6 +77,7 @@ equation
   der(V_out) = lowerPlant.Q;
   V_stored = upperPond.V + reach.V + lowerPond.V;
   dz_lower = lowerPond.z - z_lower;
+  T_feedforward = feedforward.T_travel;
   connect(upperPond.level, upperControl.z)
     annotation (Line(points={{-69,6},{-66,6},{-66,24},{-96,24},{-96,44},{-92,44}}, color={0,0,127}));
   connect(upperControl.Q_out, upperPlant.Q_set)
@@ -122,7 +124,7 @@ that the reach starts in uniform flow at Q_base (OpenChannel's steady start belo
 <h4>What to look at</h4>
 <p><code>dz_lower</code>, the lower pond's deviation from its normal level, with and without feedforward;
 <code>upperPlant.Q</code>, <code>reach.Q[N + 1]</code> (into the lower pond), <code>feedforward.Q_ff</code> and
-<code>lowerPlant.Q</code>; <code>feedforward.T_travel</code> is the delay used. Mass balance:
+<code>lowerPlant.Q</code>; <code>T_feedforward</code> is the delay used. Mass balance:
 <code>V_stored</code> changes by <code>V_in</code> &minus; <code>V_out</code>.</p>
 </html>"));
 end CascadeOfTwoPlants;
