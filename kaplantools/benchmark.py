@@ -18,6 +18,10 @@ Every figure is the median of ``repeats`` wall-clock measurements
 9. the 1000-case sweep on a dask LocalCluster of 2 workers (runs/s), and the peak memory
    (RSS) of client and workers for sweeps of 10^3, 10^4, 10^5 cheap cases
    (:mod:`kaplantools.sweep.dask_benchmark`).
+10. river (asked for by name): a 50-cell reach and the two-plant cascade over two days at 60 s output in
+   the compiled loop next to omc's executable (:mod:`kaplantools.river.benchmark`), and the year study
+   of the three-plant cascade for the given scenario counts on the given workers
+   (:mod:`kaplantools.river.cascade_year`).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -80,15 +84,17 @@ NOTES = {
            "their build time is build_all's), all sine, step and ramp tests on the usable cores, evaluation included",
     "dask_memory": "each case count in a fresh process and cluster; 100 s horizon, 2 output points; "
                    "peak RSS (ru_maxrss) of the client and of the largest worker",
+    "river": "benches built from one file on both routes (build times once); runs alternate omc, compiled; "
+             "year study: whole sweep on the workers (pool start-up included), one run per scenario count",
 }
 
 #: Sections of run_benchmarks, in the order they run.
 SECTIONS: tuple[str, ...] = ("build_all", "open_loop", "dam_level_control", "sweep", "pool_startup",
                              "sweep_large", "scaling", "loops", "waterway", "cosim_integrators", "dask", "omc_ratio",
-                             "scale", "fcr")
+                             "scale", "fcr", "river")
 #: What a run without --section measures: the sections that need omc or build models of up to 1282 states
-#: (minutes to hours) are asked for by name.
-DEFAULT_SECTIONS: tuple[str, ...] = tuple(s for s in SECTIONS if s not in ("omc_ratio", "scale"))
+#: (minutes to hours) are asked for by name; so is river (reach builds of minutes, year studies of many minutes).
+DEFAULT_SECTIONS: tuple[str, ...] = tuple(s for s in SECTIONS if s not in ("omc_ratio", "scale", "river"))
 
 
 @dataclass(frozen=True)
@@ -107,6 +113,8 @@ class BenchmarkConfig:
     """The sections to run (all but omc_ratio and scale by default)."""
     #: Cells N of the WaterHammer models of the scale section.
     scale_ns: tuple[int, ...] = (20, 40, 80, 160, 320, 640)
+    #: Scenario counts of the river section's year study (run on 2 workers); () skips it.
+    river_scenarios: tuple[int, ...] = (100,)
 
 
 def median_time(fn: Callable[[], object], repeats: int) -> dict[str, Any]:
@@ -346,8 +354,40 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
     if "fcr" in wanted:
         log("FCR prequalification, one and all operating conditions")
         results["fcr"] = bench_fcr(config.fmu_dir, config.workers)
+    if "river" in wanted:
+        results["river"] = _bench_river(config, log)
     results["targets_met"] = targets_met(results)
     return results
+
+
+def _bench_river(config: BenchmarkConfig, log: Callable[[str], None]) -> dict[str, Any]:
+    from kaplantools.river.benchmark import bench_river
+    from kaplantools.river.cascade_year import MODEL as YEAR_MODEL, CascadeYearSetup, run_cascade_year
+
+    try:
+        from kaplantools.omc.runner import find_omc
+
+        omc = find_omc()
+    except FileNotFoundError:
+        omc = None  # the compiled loop's figures alone
+    out = bench_river(config.fmu_dir, config.repeats, omc, log)
+    year = []
+    if config.river_scenarios:
+        from kaplantools.fmu.build import build_fmu
+
+        if not _fmu_path(config.fmu_dir, YEAR_MODEL).is_file():
+            build_fmu(YEAR_MODEL, config.fmu_dir)
+    for count in config.river_scenarios:
+        log(f"year study of the three-plant cascade, {count} scenarios on 2 workers")
+        load = os.getloadavg()[0]
+        with tempfile.TemporaryDirectory(prefix="river_year_") as tmp:
+            t0 = time.perf_counter()
+            run_cascade_year(CascadeYearSetup(scenarios=count), Path(tmp) / "rows.csv", config.fmu_dir, workers=2)
+            seconds = time.perf_counter() - t0
+        year.append({"scenarios": count, "workers": 2, "seconds": seconds, "load_before": load,
+                     "load_after": os.getloadavg()[0]})
+    out["year_study"] = year
+    return out
 
 
 def _bench_omc_ratio(config: BenchmarkConfig, log: Callable[[str], None]) -> dict[str, Any]:
@@ -518,6 +558,13 @@ def format_table(results: Mapping[str, Any]) -> str:
         omc = (f"; omc build {row['omc_build_s']:.1f} s, run {row['omc_run_s']:.3f} s" if "omc_build_s" in row else "")
         rows.append((label, f"build {row['build_s']:.1f} s, peak {row['build_peak_bytes'] / 1e9:.2f} GB; run "
                             f"compiled loop (ME) {row['compiled_me_s']:.3f} s, CS {row['cs_s']:.3f} s{omc}"))
+    if "river" in results:
+        from kaplantools.river.benchmark import format_river_rows
+
+        rows += format_river_rows(results["river"])
+        for y in results["river"].get("year_study", []):
+            rows.append((f"year study, three-plant cascade, {y['scenarios']} scenarios on {y['workers']} workers",
+                         f"{y['seconds']:.1f} s (load {y['load_before']:.1f} / {y['load_after']:.1f})"))
     if "omc_ratio" in results:
         from kaplantools.omc_ratio import format_ratio
 

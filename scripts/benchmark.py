@@ -34,14 +34,19 @@ def main(argv: list[str] | None = None) -> int:
                    help="log-log plot of --section scale (default: results/scale.png)")
     p.add_argument("--dask-memory-cases", type=int, nargs="*", default=[1000, 10000, 100000], metavar="N",
                    help="case counts of the dask peak-memory measurement (none: skip it)")
+    p.add_argument("--river-scenarios", type=int, nargs="*", default=[100], metavar="N",
+                   help="scenario counts of the year study in --section river (none: skip it)")
     args = p.parse_args(argv)
+    if any(n < 1 for n in args.river_scenarios):
+        p.error(f"--river-scenarios: a scenario count must be at least 1, got {args.river_scenarios}")
     if any(n < 1 for n in args.scale_n):
         p.error(f"--scale-n: the number of cells N must be at least 1, got {args.scale_n}")
     config = BenchmarkConfig(fmu_dir=args.fmu_dir, repeats=args.repeats, sweep_cases=args.sweep_cases,
                              large_sweep_cases=args.large_sweep_cases, build=not args.no_build,
                              workers=args.workers, sections=tuple(args.section or DEFAULT_SECTIONS),
                              scale_ns=tuple(args.scale_n),
-                             dask_memory_cases=tuple(args.dask_memory_cases))
+                             dask_memory_cases=tuple(args.dask_memory_cases),
+                             river_scenarios=tuple(args.river_scenarios))
     results = run_benchmarks(config, log=lambda msg: print(f"benchmark: {msg} ...", file=sys.stderr, flush=True))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")

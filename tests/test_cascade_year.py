@@ -55,3 +55,17 @@ def test_study_refuses_bad_setups_before_any_run() -> None:
         CascadeYearSetup(scenarios=0).spec()
     with pytest.raises(ValueError, match="days must be positive, got -1"):
         CascadeYearSetup(days=-1).spec()
+
+
+def test_benchmark_refuses_a_bad_scenario_count_before_any_work(capsys: pytest.CaptureFixture[str]) -> None:
+    import importlib.util
+
+    from kaplantools.paths import REPO_ROOT
+
+    spec = importlib.util.spec_from_file_location("benchmark_script", REPO_ROOT / "scripts" / "benchmark.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    with pytest.raises(SystemExit) as exit_info:
+        module.main(["--section", "river", "--river-scenarios", "0"])
+    assert exit_info.value.code == 2
+    assert "--river-scenarios: a scenario count must be at least 1, got [0]" in capsys.readouterr().err

@@ -1,0 +1,105 @@
+"""The river section of scripts/benchmark.py: reaches and the two-plant cascade in the compiled loop, next to omc.
+
+Two benches over two days at a 60 s output interval (the issue's setting), each written into a Modelica
+file of its own outside the library (a class extending a library example with that experiment) and built
+on both routes from the same file:
+
+- ``RiverReach50``: FloodWaveReach with its reach cut into 50 cells (the 30 km reach, 600 m cells);
+- ``RiverCascade``: CascadeOfTwoPlants with feedforward (8 cells on 15 km).
+
+A run is the compiled sweep loop (Model Exchange, CVODE) on the project's FMU, against omc's
+``buildModel`` executable (dassl, result file) of the same class, taken in turn so that a drift of the
+shared machine's speed acts on both alike; each figure is the median of ``repeats`` runs. Build times
+are recorded once.
+"""
+from __future__ import annotations
+
+import os
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+STOP_TIME = 2 * 86400.0
+INTERVAL = 60.0
+#: Targets of the issue, wall-clock seconds of one run in the compiled loop.
+TARGETS = {"RiverReach50": 1.0, "RiverCascade": 3.0}
+#: Stations of the 50-cell reach (faces and cells nearest to 10 and 20 km at 600 m cells).
+SOURCE = """
+package RiverBench
+  model RiverReach50 "FloodWaveReach on 50 cells over two days"
+    extends KaplanHydro.Examples.FloodWaveReach(N=50, face_10km=18, face_20km=34, cell_10km=17, cell_20km=34);
+    annotation (experiment(StopTime={stop}, Interval={interval}, Tolerance=1e-06));
+  end RiverReach50;
+  model RiverCascade "CascadeOfTwoPlants over two days"
+    extends KaplanHydro.Examples.CascadeOfTwoPlants;
+    annotation (experiment(StopTime={stop}, Interval={interval}, Tolerance=1e-06));
+  end RiverCascade;
+end RiverBench;
+"""
+OUTPUTS = {"RiverReach50": ["Q_30km", "pond.z", "weir.Q"],
+           "RiverCascade": ["dz_lower", "lowerPlant.Q", "upperPlant.Q"]}
+
+
+def bench_river(fmu_dir: Path, repeats: int, omc: Path | None,
+                log: Callable[[str], None] = lambda _msg: None) -> dict[str, Any]:
+    """Per bench: build seconds of both routes, the compiled loop's and omc's run seconds (median), the ratio."""
+    from kaplantools.fmu.user_model import build_user_fmu
+    from kaplantools.sweep.compiled import CompiledRunner
+
+    if repeats < 1:
+        raise ValueError(f"river benchmark: repeats must be at least 1, got {repeats}")
+    out: dict[str, Any] = {"stop_time_s": STOP_TIME, "interval_s": INTERVAL, "repeats": repeats,
+                           "driver": "compiled loop (ME, CVODE)", "targets_s": TARGETS,
+                           "load_before": os.getloadavg()[0], "models": {}}
+    with tempfile.TemporaryDirectory(prefix="river_bench_") as tmp:
+        source = Path(tmp) / "RiverBench.mo"
+        source.write_text(SOURCE.format(stop=STOP_TIME, interval=INTERVAL), encoding="utf-8")
+        executables = {}
+        if omc is not None:
+            from kaplantools.omc.executable import build_executables
+
+            log("omc buildModel of the river benches")
+            executables = build_executables([f"RiverBench.{m}" for m in OUTPUTS], Path(tmp) / "omc", omc=omc,
+                                            files=[source])
+        for model, outputs in OUTPUTS.items():
+            log(f"{model}: FMU build")
+            t0 = time.perf_counter()
+            fmu = build_user_fmu(source, f"RiverBench.{model}", Path(fmu_dir) / "river_bench")
+            build_s = time.perf_counter() - t0
+            runner = CompiledRunner(fmu, Path(tmp) / "compiled" / model, STOP_TIME, INTERVAL, outputs, 1e-6)
+            compiled, omc_s = [], []
+            log(f"{model}: {repeats} runs each")
+            for _ in range(repeats):
+                if executables:
+                    omc_s.append(executables[f"RiverBench.{model}"].run())
+                t0 = time.perf_counter()
+                runner.run_chunk([{}])
+                compiled.append(time.perf_counter() - t0)
+            runner.close()
+            row: dict[str, Any] = {"fmu_build_s": build_s, "compiled_s": statistics.median(compiled),
+                                   "compiled_all_s": compiled, "target_s": TARGETS[model]}
+            row["target_met"] = row["compiled_s"] <= TARGETS[model]
+            if executables:
+                row.update({"omc_s": statistics.median(omc_s), "omc_all_s": omc_s,
+                            "omc_build_s": executables[f"RiverBench.{model}"].build_seconds,
+                            "ratio": row["compiled_s"] / statistics.median(omc_s)})
+            out["models"][model] = row
+    out["load_after"] = os.getloadavg()[0]
+    return out
+
+
+def format_river_rows(section: dict[str, Any]) -> list[tuple[str, str]]:
+    rows = []
+    for model, r in section.get("models", {}).items():
+        omc = (f"; omc executable {r['omc_s']:.3f} s (ratio {r['ratio']:.2f}), omc build {r['omc_build_s']:.0f} s"
+               if "omc_s" in r else "; omc not available")
+        rows.append((f"{model}, 2 days / 60 s: compiled loop",
+                     f"{r['compiled_s']:.3f} s (target {r['target_s']:g} s: {'met' if r['target_met'] else 'MISSED'})"
+                     f"{omc}; FMU build {r['fmu_build_s']:.0f} s"))
+    if "models" in section:
+        rows.append(("river benches: load average before / after",
+                     f"{section['load_before']:.1f} / {section['load_after']:.1f}"))
+    return rows
