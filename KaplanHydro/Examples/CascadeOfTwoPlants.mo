@@ -79,7 +79,7 @@ equation
   dz_lower = lowerPond.z - z_lower;
   T_feedforward = feedforward.T_travel;
   connect(upperPond.level, upperControl.z)
-    annotation (Line(points={{-69,6},{-66,6},{-66,24},{-96,24},{-96,44},{-92,44}}, color={0,0,127}));
+    annotation (Line(points={{-69,6},{-63,6},{-63,24},{-96,24},{-96,44},{-92,44}}, color={0,0,127}));
   connect(upperControl.Q_out, upperPlant.Q_set)
     annotation (Line(points={{-69,40},{-50,40},{-50,12}}, color={0,0,127}));
   connect(upperPond.ports[1], upperPlant.port_a)
@@ -89,7 +89,7 @@ equation
   connect(reach.port_b, lowerPond.ports[1])
     annotation (Line(points={{-10,0},{-4,0},{-4,-6},{20,-6}}, color={0,127,255}));
   connect(lowerPond.level, lowerControl.z)
-    annotation (Line(points={{21,6},{24,6},{24,20},{14,20},{14,44},{18,44}}, color={0,0,127}));
+    annotation (Line(points={{21,6},{27,6},{27,20},{14,20},{14,44},{18,44}}, color={0,0,127}));
   connect(lowerControl.Q_out, lowerPlant.Q_set)
     annotation (Line(points={{41,40},{50,40},{50,12}}, color={0,0,127}));
   connect(lowerPond.ports[2], lowerPlant.port_a)

@@ -19,46 +19,46 @@ model ThreePlantCascade
   inner KaplanHydro.Environment environment
     annotation (Placement(transformation(extent={{-90,70},{-70,90}})));
   KaplanHydro.Interfaces.RealInput Q_in(unit="m3/s", start=300) if use_Q_in "River inflow into the first pond [m3/s]"
-    annotation (Placement(transformation(extent={{-140,20},{-100,60}})));
+    annotation (Placement(transformation(extent={{-140,-60},{-100,-20}})));
 
   KaplanHydro.Components.Waterway.Reservoir pond1(nPorts=1, z_port={101}, use_Q_in=true,
     geometry=KaplanHydro.Types.ReservoirGeometry.Trapezoidal, z_bottom=100, A_bottom=3e6, z_start=110,
     z_overflow=116, z_empty=101) "Pond of plant 1, 3 km2, normal level 110 m"
-    annotation (Placement(transformation(extent={{-90,-10},{-70,10}})));
+    annotation (Placement(transformation(extent={{-98,-8},{-82,8}})));
   KaplanHydro.Control.RunOfRiver.PondLevelController control1(z_normal=110, Q_start=Q_mean)
-    annotation (Placement(transformation(extent={{-90,30},{-70,50}})));
+    annotation (Placement(transformation(extent={{-98,30},{-82,46}})));
   KaplanHydro.Components.Waterway.PlantDischarge plant1(z_port_a=101, z_port_b=97, Q_turbine_max=Q_capacity, eta=eta)
-    annotation (Placement(transformation(extent={{-70,-40},{-50,-20}})));
+    annotation (Placement(transformation(extent={{-74,-8},{-58,8}})));
   KaplanHydro.Components.Waterway.TailwaterRating tail1(nPorts=1, z_port={97}, z0=98, c=0.1, b=0.6)
-    "River below plant 1 (rating curve)" annotation (Placement(transformation(extent={{-40,-40},{-20,-20}})));
+    "River below plant 1 (rating curve)" annotation (Placement(transformation(extent={{-74,-40},{-58,-24}})));
   KaplanHydro.Components.Waterway.MuskingumCunge reach1(N=5, L=20000, B=80, S0=5e-4, n_manning=0.035,
     Q_ref=Q_mean, Q_start=Q_mean) "20 km from plant 1 to pond 2"
-    annotation (Placement(transformation(extent={{-60,-10},{-40,10}})));
+    annotation (Placement(transformation(extent={{-50,-8},{-34,8}})));
 
   KaplanHydro.Components.Waterway.Reservoir pond2(nPorts=1, z_port={89}, use_Q_in=true,
     geometry=KaplanHydro.Types.ReservoirGeometry.Trapezoidal, z_bottom=88, A_bottom=2e6, z_start=98,
     z_overflow=104, z_empty=89) "Pond of plant 2, 2 km2, normal level 98 m"
-    annotation (Placement(transformation(extent={{-30,-10},{-10,10}})));
+    annotation (Placement(transformation(extent={{-26,-8},{-10,8}})));
   KaplanHydro.Control.RunOfRiver.PondLevelController control2(z_normal=98, Q_start=Q_mean)
-    annotation (Placement(transformation(extent={{-30,30},{-10,50}})));
+    annotation (Placement(transformation(extent={{-26,30},{-10,46}})));
   KaplanHydro.Components.Waterway.PlantDischarge plant2(z_port_a=89, z_port_b=85, Q_turbine_max=Q_capacity, eta=eta)
-    annotation (Placement(transformation(extent={{-10,-40},{10,-20}})));
+    annotation (Placement(transformation(extent={{-2,-8},{14,8}})));
   KaplanHydro.Components.Waterway.TailwaterRating tail2(nPorts=1, z_port={85}, z0=86, c=0.1, b=0.6)
-    "River below plant 2 (rating curve)" annotation (Placement(transformation(extent={{20,-40},{40,-20}})));
+    "River below plant 2 (rating curve)" annotation (Placement(transformation(extent={{-2,-40},{14,-24}})));
   KaplanHydro.Components.Waterway.MuskingumCunge reach2(N=5, L=30000, B=80, S0=5e-4, n_manning=0.035,
     Q_ref=Q_mean, Q_start=Q_mean) "30 km from plant 2 to pond 3"
-    annotation (Placement(transformation(extent={{0,-10},{20,10}})));
+    annotation (Placement(transformation(extent={{22,-8},{38,8}})));
 
   KaplanHydro.Components.Waterway.Reservoir pond3(nPorts=1, z_port={77}, use_Q_in=true,
     geometry=KaplanHydro.Types.ReservoirGeometry.Trapezoidal, z_bottom=76, A_bottom=2.5e6, z_start=86,
     z_overflow=92, z_empty=77) "Pond of plant 3, 2.5 km2, normal level 86 m"
-    annotation (Placement(transformation(extent={{30,-10},{50,10}})));
+    annotation (Placement(transformation(extent={{46,-8},{62,8}})));
   KaplanHydro.Control.RunOfRiver.PondLevelController control3(z_normal=86, Q_start=Q_mean)
-    annotation (Placement(transformation(extent={{30,30},{50,50}})));
+    annotation (Placement(transformation(extent={{46,30},{62,46}})));
   KaplanHydro.Components.Waterway.PlantDischarge plant3(z_port_a=77, z_port_b=73, Q_turbine_max=Q_capacity, eta=eta)
-    annotation (Placement(transformation(extent={{50,-40},{70,-20}})));
+    annotation (Placement(transformation(extent={{70,-8},{86,8}})));
   KaplanHydro.Components.Waterway.TailwaterRating tail3(nPorts=1, z_port={73}, z0=74, c=0.1, b=0.6)
-    "River below plant 3 (rating curve)" annotation (Placement(transformation(extent={{80,-40},{100,-20}})));
+    "River below plant 3 (rating curve)" annotation (Placement(transformation(extent={{70,-40},{86,-24}})));
 
   KaplanHydro.Units.VolumeFlowRate Q_river "River inflow into pond 1";
   KaplanHydro.Units.Power P_total "Power of the three plants";
@@ -97,29 +97,29 @@ equation
   der(V_out) = plant3.Q;
   V_stored = pond1.V + pond2.V + pond3.V + reach1.V + reach2.V;
   connect(pond1.level, control1.z)
-    annotation (Line(points={{-69,6},{-66,6},{-66,20},{-96,20},{-96,44},{-92,44}}, color={0,0,127}));
+    annotation (Line(points={{-81.2,4.8},{-77,4.8},{-77,20},{-104,20},{-104,41.2},{-99.6,41.2}}, color={0,0,127}));
   connect(control1.Q_out, plant1.Q_set)
-    annotation (Line(points={{-69,40},{-60,40},{-60,-14}}, color={0,0,127}));
+    annotation (Line(points={{-81.2,38},{-66,38},{-66,9.6}}, color={0,0,127}));
   connect(pond1.ports[1], plant1.port_a)
-    annotation (Line(points={{-70,-4},{-74,-4},{-74,-30},{-70,-30}}, color={0,127,255}));
+    annotation (Line(points={{-82,-3.2},{-78,-3.2},{-78,0},{-74,0}}, color={0,127,255}));
   connect(plant1.port_b, tail1.ports[1])
-    annotation (Line(points={{-50,-30},{-40,-30}}, color={0,127,255}));
+    annotation (Line(points={{-58,0},{-53,0},{-53,-16},{-79,-16},{-79,-35.2},{-74,-35.2}}, color={0,127,255}));
   connect(pond2.level, control2.z)
-    annotation (Line(points={{-9,6},{-6,6},{-6,20},{-36,20},{-36,44},{-32,44}}, color={0,0,127}));
+    annotation (Line(points={{-9.2,4.8},{-5,4.8},{-5,20},{-32,20},{-32,41.2},{-27.6,41.2}}, color={0,0,127}));
   connect(control2.Q_out, plant2.Q_set)
-    annotation (Line(points={{-9,40},{0,40},{0,-14}}, color={0,0,127}));
+    annotation (Line(points={{-9.2,38},{6,38},{6,9.6}}, color={0,0,127}));
   connect(pond2.ports[1], plant2.port_a)
-    annotation (Line(points={{-10,-4},{-14,-4},{-14,-30},{-10,-30}}, color={0,127,255}));
+    annotation (Line(points={{-10,-3.2},{-6,-3.2},{-6,0},{-2,0}}, color={0,127,255}));
   connect(plant2.port_b, tail2.ports[1])
-    annotation (Line(points={{10,-30},{20,-30}}, color={0,127,255}));
+    annotation (Line(points={{14,0},{19,0},{19,-16},{-7,-16},{-7,-35.2},{-2,-35.2}}, color={0,127,255}));
   connect(pond3.level, control3.z)
-    annotation (Line(points={{51,6},{54,6},{54,20},{24,20},{24,44},{28,44}}, color={0,0,127}));
+    annotation (Line(points={{62.8,4.8},{67,4.8},{67,20},{40,20},{40,41.2},{44.4,41.2}}, color={0,0,127}));
   connect(control3.Q_out, plant3.Q_set)
-    annotation (Line(points={{51,40},{60,40},{60,-14}}, color={0,0,127}));
+    annotation (Line(points={{62.8,38},{78,38},{78,9.6}}, color={0,0,127}));
   connect(pond3.ports[1], plant3.port_a)
-    annotation (Line(points={{50,-4},{46,-4},{46,-30},{50,-30}}, color={0,127,255}));
+    annotation (Line(points={{62,-3.2},{66,-3.2},{66,0},{70,0}}, color={0,127,255}));
   connect(plant3.port_b, tail3.ports[1])
-    annotation (Line(points={{70,-30},{80,-30}}, color={0,127,255}));
+    annotation (Line(points={{86,0},{91,0},{91,-16},{65,-16},{65,-35.2},{70,-35.2}}, color={0,127,255}));
 
   annotation (
     experiment(StopTime=864000, Interval=3600, Tolerance=1e-06),

@@ -53,7 +53,7 @@ equation
           fillPattern=FillPattern.Solid),
         Polygon(points={{-60,30},{60,0},{-60,-30},{-60,30}}, lineColor={0,127,255}, fillColor={0,127,255},
           fillPattern=FillPattern.Solid),
-        Text(extent={{-150,110},{150,70}}, textString="%name", textColor={0,0,255})}),
+        Text(extent={{-150,-70},{150,-110}}, textString="%name", textColor={0,0,255})}),
     Documentation(info="<html>
 <p>A run-of-river plant reduced to its discharge, for cascade and long-term studies where the units'
 dynamics do not matter: the discharge Q = Q_set (the plant's outflow command, from a
