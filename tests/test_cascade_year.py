@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from kaplantools.fmu.build import build_fmu
-from kaplantools.river.cascade_year import (MODEL, CascadeYearSetup, read_cascade_results, run_cascade_year,
-                                            write_cascade_report)
+from kaplantools.river.cascade_year import (MODEL, CascadeYearSetup, plot_cascade_year, read_cascade_results,
+                                            run_cascade_year, write_cascade_report)
 from kaplantools.sweep.inflow import Hydrograph
 from time_limit import time_limit
 
@@ -46,8 +46,11 @@ def test_energy_and_spill_per_plant_are_the_integrals_of_power_and_gate_flow(stu
     # Energy at the head and capacity: at most eta*rho*g*Q_capacity*H_max over the run (H < 12 m, static heads).
     bound = 0.88 * 1000 * 9.8 * 400 * 12 * SETUP.days * 86400 / 3.6e9
     assert np.all(results.energy_MWh > 0) and np.all(results.energy_MWh < bound)
-    report = write_cascade_report(results, SETUP, csv_path, [], out / "report.md")
-    assert "| 1 |" in report.read_text(encoding="utf-8")
+    figures = plot_cascade_year(results, SETUP, out)
+    assert figures[0].stat().st_size > 10_000
+    report = write_cascade_report(results, SETUP, csv_path, figures, out / "report.md")
+    text = report.read_text(encoding="utf-8")
+    assert "| 1 |" in text and "(cascade_year_energy_spill.png)" in text
 
 
 def test_study_refuses_bad_setups_before_any_run() -> None:

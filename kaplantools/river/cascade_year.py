@@ -107,10 +107,14 @@ def plot_cascade_year(results: CascadeYearResults, setup: CascadeYearSetup, out_
     out_dir.mkdir(parents=True, exist_ok=True)
     fig, (ax_e, ax_s) = plt.subplots(1, 2, figsize=(9.0, 4.0))
     labels = [f"plant {i}" for i in PLANTS]
-    ax_e.boxplot([results.energy_MWh[:, k] / 1000.0 for k in range(len(PLANTS))], labels=labels)
+    # Tick labels set apart: boxplot's own keyword for them was renamed between matplotlib releases.
+    ax_e.boxplot([results.energy_MWh[:, k] / 1000.0 for k in range(len(PLANTS))])
     ax_e.set_ylabel("energy over the run [GWh]")
-    ax_s.boxplot([results.spill_m3[:, k] / 1e6 for k in range(len(PLANTS))], labels=labels)
+    ax_s.boxplot([results.spill_m3[:, k] / 1e6 for k in range(len(PLANTS))])
     ax_s.set_ylabel("spilled volume over the run [hm³]")
+    for ax in (ax_e, ax_s):
+        ax.set_xticks(range(1, len(PLANTS) + 1), labels)
+        ax.set_xlabel("plant (upstream to downstream)")
     fig.suptitle(f"ThreePlantCascadeYear: {results.seeds.size} inflow scenarios of {setup.days:g} days")
     fig.tight_layout()
     path = out_dir / "cascade_year_energy_spill.png"
