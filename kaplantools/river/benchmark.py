@@ -18,7 +18,7 @@ import os
 import statistics
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -44,13 +44,18 @@ OUTPUTS = {"RiverReach50": ["Q_30km", "pond.z", "weir.Q"],
 
 
 def bench_river(fmu_dir: Path, repeats: int, omc: Path | None,
-                log: Callable[[str], None] = lambda _msg: None) -> dict[str, Any]:
-    """Per bench: build seconds of both routes, the compiled loop's and omc's run seconds (median), the ratio."""
+                log: Callable[[str], None] = lambda _msg: None,
+                models: Sequence[str] = tuple(OUTPUTS)) -> dict[str, Any]:
+    """Per bench (``models``, a subset of OUTPUTS' keys): build seconds of both routes, the compiled loop's and
+    omc's run seconds (median), the ratio."""
     from kaplantools.fmu.user_model import build_user_fmu
     from kaplantools.sweep.compiled import CompiledRunner
 
     if repeats < 1:
         raise ValueError(f"river benchmark: repeats must be at least 1, got {repeats}")
+    unknown = [m for m in models if m not in OUTPUTS]
+    if unknown or not models:
+        raise ValueError(f"river benchmark: unknown or no bench(es) {list(models)}; known are {list(OUTPUTS)}")
     out: dict[str, Any] = {"stop_time_s": STOP_TIME, "interval_s": INTERVAL, "repeats": repeats,
                            "driver": "compiled loop (ME, CVODE)", "targets_s": TARGETS,
                            "load_before": os.getloadavg()[0], "models": {}}
@@ -62,9 +67,10 @@ def bench_river(fmu_dir: Path, repeats: int, omc: Path | None,
             from kaplantools.omc.executable import build_executables
 
             log("omc buildModel of the river benches")
-            executables = build_executables([f"RiverBench.{m}" for m in OUTPUTS], Path(tmp) / "omc", omc=omc,
+            executables = build_executables([f"RiverBench.{m}" for m in models], Path(tmp) / "omc", omc=omc,
                                             files=[source])
-        for model, outputs in OUTPUTS.items():
+        for model in models:
+            outputs = OUTPUTS[model]
             log(f"{model}: FMU build")
             t0 = time.perf_counter()
             fmu = build_user_fmu(source, f"RiverBench.{model}", Path(fmu_dir) / "river_bench")
