@@ -69,10 +69,12 @@ model ThreePlantCascade
   KaplanHydro.Units.Volume V_stored "Water in the ponds and the reaches";
 
 protected
-  KaplanHydro.Interfaces.RealInput Q_river_internal(unit="m3/s") "River inflow from the input or the hydrograph";
+  KaplanHydro.Interfaces.RealInput Q_river_internal(unit="m3/s") "River inflow from the input or the hydrograph"
+    annotation (Placement(transformation(extent={{-136,-100},{-104,-68}})));
 
 equation
-  connect(Q_in, Q_river_internal);
+  connect(Q_in, Q_river_internal)
+    annotation (Line(points={{-120,-40},{-120,-84}}, color={0,0,127}));
   if not use_Q_in then
     // The gamma-shaped hydrograph of FloodWaveReach: flat at t = 0, so that the chain starts at rest.
     Q_river_internal = Q_mean + dQ_flood*(time/t_peak*exp(1 - time/t_peak))^4;
