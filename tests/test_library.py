@@ -57,9 +57,11 @@ def test_every_closed_example_simulates_to_its_stop_time(name: str) -> None:
 def test_examples_with_top_level_inputs_declare_exactly_the_plant_set_points() -> None:
     # rumoca 0.10.2 cannot drive top-level inputs natively: these examples are simulated
     # through their FMUs (tests/test_fmu_*.py), here only their interface is checked.
-    # OpenLoopPlantIO.mo: gate angle, blade angle, inflow; DamLevelControlIO.mo: the inflow only.
+    # OpenLoopPlantIO.mo: gate angle, blade angle, inflow; DamLevelControlIO.mo and ThreePlantCascadeYear.mo
+    # (ThreePlantCascade with use_Q_in = true): the inflow only.
     expected = {"KaplanHydro.Examples.OpenLoopPlantIO": ["Q_in", "delta", "theta"],
-                "KaplanHydro.Examples.DamLevelControlIO": ["Q_in"]}
+                "KaplanHydro.Examples.DamLevelControlIO": ["Q_in"],
+                "KaplanHydro.Examples.ThreePlantCascadeYear": ["Q_in"]}
     assert sorted(DRIVEN_EXAMPLES) == sorted(expected)
     for name, inputs in expected.items():
         assert sorted(compile_model(name).inputs.names) == inputs, name
