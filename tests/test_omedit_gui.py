@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from kaplantools.library import example_models, short_name
-from kaplantools.omedit.app import CANVAS, DIAGRAM_VIEW, ICON_VIEW, PLOT, OMEdit, find_omedit
+from kaplantools.omedit.app import CANVAS, DIAGRAM_VIEW, ICON_VIEW, MODELING_TAB, PLOT, OMEdit, find_omedit
 from kaplantools.omedit.log import Message, messages
 from kaplantools.paths import LIBRARY_PACKAGE
 from tool_gate import REQUIRE_OMEDIT_ENV, tool_or_skip
@@ -198,7 +198,10 @@ def test_a_plant_built_by_drag_and_drop_saves_checks_builds_and_matches_open_loo
     from kaplantools.paths import REPO_ROOT
 
     model = "DraggedPlant"
+    omedit.click(MODELING_TAB)  # the test before may have left OMEdit in the Plotting perspective
+    time.sleep(1.0)
     omedit.new_model(model)
+    omedit.screenshot(tmp_path / "new_model.png")  # kept in the test's folder for a failure's diagnosis
     cx, cy, scale = omedit.sheet()
 
     def screen(x: float, y: float) -> tuple[int, int]:

@@ -273,7 +273,12 @@ class OMEdit:
         def added(c: Call) -> bool:
             return c.command.startswith("addComponent(") and f",{class_name},{model}," in c.command
 
-        return next(c for c in self.wait_call(mark, added, timeout, f"drop {class_name}") if added(c))
+        try:
+            calls = self.wait_call(mark, added, timeout, f"drop {class_name}")
+        except OMEditError:
+            self.screenshot(self.workdir / f"failed_drop_{class_name}.png")  # what the screen showed instead
+            raise
+        return next(c for c in calls if added(c))
 
     def switch_to(self, name: str, timeout: float = 90.0) -> None:
         """Bring the already open ``name`` to the front (a double-click in the tree, no compiler call)."""
