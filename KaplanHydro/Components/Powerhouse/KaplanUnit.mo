@@ -49,7 +49,7 @@ model KaplanUnit "Quasi-static Kaplan unit of a run-of-river plant: intake, on-c
 
   KaplanHydro.Components.Waterway.Intake intake(zeta=zeta_intake, A=A_intake, z_a=z_intake, z_b=z_ref)
     annotation (Placement(transformation(extent={{-80,-10},{-60,10}})));
-  KaplanHydro.Components.Turbines.HillChartKaplanTurbine turbine(D=unit.D, chart=chart, Q(start=0.1))
+  KaplanHydro.Components.Turbines.HillChartKaplanTurbine turbine(D=unit.D, chart=chart, Q(start=0.1), H_net(start=10), Q11(start=0.01))
     annotation (Placement(transformation(extent={{-20,-10},{0,10}})));
   KaplanHydro.Components.Waterway.DraftTube draftTube(z_ref=z_ref, z_out=z_out, A_out=A_out, D=unit.D,
     sigma_chart=sigma_chart, Q_running=Q_min_fraction*unit.Q_r/2)
@@ -188,5 +188,12 @@ every back end of the library takes it) and the Real output <code>state_out</cod
 stopped unit; a unit that is to run from the start is initialised with <code>state_start = 2</code> (generating) and
 a gate opening <code>y_start</code>, from which the flow loop moves to the set-point. Events happen only at the
 state changes and at the breaker's opening.</p>
+<h4>Start values (decision)</h4>
+<p>A stopped unit starts with its gate closed: the turbine passes only its leakage Q<sub>11,min</sub>D<sup>2</sup>&radic;H
+(about 0.1 m<sup>3</sup>/s). The turbine's head equation H = Q|Q|/(Q<sub>11</sub>D<sup>2</sup>)<sup>2</sup> is 0/0 at
+Q = 0, Q<sub>11</sub> = 0, H = 0, so an initialisation that starts from zero values (the default start values)
+meets a NaN and does not converge when several units share the tailwater. The turbine is therefore given start
+values of the leakage point's magnitude (Q = 0.1 m<sup>3</sup>/s, Q<sub>11</sub> = 0.01, H_net = 10 m): guesses only
+(not fixed), from which the initialisation converges to the consistent start.</p>
 </html>"));
 end KaplanUnit;

@@ -9,6 +9,8 @@ block Dispatcher "Units in service and their flows for the best total efficiency
   parameter KaplanHydro.Units.Time T_min = 1800 "Minimum time between two changes of the number of units"
     annotation (Dialog(group="Dispatch"));
   parameter Real d_eta(unit="1") = 0.005 "Efficiency gain that justifies a change (hysteresis)" annotation (Dialog(group="Dispatch"));
+  parameter Integer n_split = 40 "Candidate flows of the odd unit per unit count (see BestSplit)"
+    annotation (Evaluate=true, Dialog(tab="Advanced"));
   parameter Integer k_start = 0 "Units in service at the start" annotation (Dialog(tab="Initialization"));
 
   KaplanHydro.Interfaces.RealInput Q_units(unit="m3/s") "Flow the units are to pass [m3/s]"
@@ -27,7 +29,6 @@ block Dispatcher "Units in service and their flows for the best total efficiency
   discrete Integer k(start=k_start, fixed=true) "Units in service (commanded)";
   discrete Real f(start=if k_start > 0 then 1/k_start else 1, fixed=true) "Share of the flow of the last unit in service";
   discrete KaplanHydro.Units.Time t_change(start=-1e9, fixed=true) "Time of the last change of k";
-  Integer rank[n_units] "Position of each unit among the available ones";
 
 equation
   assert(T_sample > 0 and T_min >= 0 and d_eta >= 0, "Dispatcher " + getInstanceName() + ": T_sample = "
@@ -37,19 +38,13 @@ equation
 
   when sample(T_sample, T_sample) then
     k = if time - pre(t_change) >= T_min then KaplanHydro.Control.RunOfRiver.NextUnitCount(Q_units, H_net, available,
-      pre(k), Q_min, Q_max, d_eta, D, efficiency.Q11, efficiency.head, efficiency.eta) else pre(k);
+      pre(k), Q_min, Q_max, d_eta, D, efficiency.Q11, efficiency.head, efficiency.eta, n_split) else pre(k);
     f = if k >= 1 then KaplanHydro.Control.RunOfRiver.BestSplit(Q_units, H_net, k, Q_min, Q_max, D, efficiency.Q11,
-      efficiency.head, efficiency.eta, 40, true) else 1;
+      efficiency.head, efficiency.eta, n_split, true) else 1;
     t_change = if k <> pre(k) then time else pre(t_change);
   end when;
-  rank[1] = if available[1] > 0.5 then 1 else 0;
-  for i in 2:n_units loop
-    rank[i] = rank[i - 1] + (if available[i] > 0.5 then 1 else 0);
-  end for;
-  for i in 1:n_units loop
-    run[i] = if available[i] > 0.5 and rank[i] <= k then 1 else 0;
-    Q_set[i] = if k < 1 then 0 elseif rank[i] == k or k == 1 then f*Q_units else (1 - f)/(k - 1)*Q_units;
-  end for;
+  run = KaplanHydro.Control.RunOfRiver.UnitCommands(available, k, f, Q_units, false);
+  Q_set = KaplanHydro.Control.RunOfRiver.UnitCommands(available, k, f, Q_units, true);
 
   annotation (
     Icon(coordinateSystem(preserveAspectRatio=true, extent={{-100,-100},{100,100}}),
@@ -70,5 +65,17 @@ unit starts or stops twice within T_min.</p>
 and the next one is started in its place without a decision. The last unit in service gets f&middot;Q_units, the others
 (1 &minus; f)/(k &minus; 1)&middot;Q_units each (f from the decision, equal split f = 1/k in most cases); the units themselves
 hold their set-points within their limits. Between decisions the count is kept and the split follows the flow.</p>
+<p>Decision: the commands of the units are computed by the function
+<a href=\"modelica://KaplanHydro.Control.RunOfRiver.UnitCommands\">UnitCommands</a> from the decision (k, f)
+and <code>available</code>, not by equations over an Integer array of the units' positions. Such an array assigned
+in equations is a discrete array variable, which the project's FMU route does not take element by element, and a
+Real array in its place turns the comparisons with the sampled k into a family of zero-crossing functions that
+rumoca's native simulator refuses (\"clocked structured root families are not continuously monitored\"). Inside a
+function the comparisons are plain evaluations; <code>available</code> changes only at the units' own events, so
+no crossing is lost. The decisions (<code>k</code>, <code>f</code>, <code>t_change</code>) are scalars, and every
+back end of the library takes the block.</p>
+<p><code>n_split</code> is the number of candidate splits per count (BestSplit): the FMU route inlines the
+efficiency search symbolically, so its build time grows with n_split (about 2 min at n_split = 4 on this 2-core
+machine under a load of 25); 40 is the default that the dispatch test checks against an exhaustive search.</p>
 </html>"));
 end Dispatcher;
