@@ -37,6 +37,9 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
                                                    "penstock.p[10]", "governor.gate", "bladeServo.x"],
     # The river reach: the flood along it and the pond it fills.
     "KaplanHydro.Examples.FloodWaveReach": ["Q_10km", "Q_30km", "z_10km", "pond.z", "weir.Q"],
+    # One unit on a fixed tailwater and one on a rating curve, swept across the flow range.
+    "KaplanHydro.Examples.TailwaterEffect": ["Q_fixed", "Q_rated", "H_fixed", "H_rated", "P_fixed", "P_rated",
+                                             "unitFixed.y", "unitRated.y"],
     # The FCR test benches: the measured electrical power and the states between test signal and power.
     "KaplanHydro.Examples.FCR.FCRNTest": ["generator.P_el", "generator.w", "penstock.Q", "governor.gate", "governor.I",
                                           "bladeServo.x"],

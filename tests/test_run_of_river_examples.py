@@ -1,0 +1,96 @@
+"""Examples.TailwaterEffect on the FMU route: one built FMU (through the shared FMU cache), parameters set on it.
+
+The expected operating point is computed here, independently of the Modelica code, from the hill chart and cam of
+kaplantools.turbine (the source of the Modelica records) with scipy's bilinear interpolation and a root search
+for the gate opening: net head = pond level - tailwater level(Q) - intake loss - draft-tube exit loss, then the
+efficiency and the power at synchronous speed.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.interpolate import RegularGridInterpolator
+from scipy.optimize import brentq
+
+from kaplantools.fmu.build import build_fmu
+from kaplantools.fmu.simulate import simulate_fmu
+from kaplantools.turbine.cam import derive_cam
+from kaplantools.turbine.hillchart import default_hill_chart
+from kaplantools.turbine.reference import reference_unit
+
+from time_limit import time_limit
+
+MODEL = "KaplanHydro.Examples.TailwaterEffect"
+RHO, G = 1000.0, 9.81  # TailwaterEffect's environment
+ZETA, A_INTAKE, A_OUT = 0.3, 60.0, 70.0  # KaplanUnit's defaults
+Z0, C, B, Q_REF = 78.0, 0.25, 0.5, 166.37  # TailwaterEffect's rating curve and reference flow
+Z_FIXED = Z0 + C * Q_REF ** B
+OUTPUTS = ["Q_fixed", "Q_rated", "H_fixed", "H_rated", "P_fixed", "P_rated", "eta_fixed", "eta_rated",
+           "sigma_fixed", "sigma_rated", "pond.z", "riverRated.z", "riverFixed.z"]
+
+
+@pytest.fixture(scope="module")
+def fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    with time_limit(900):
+        return build_fmu(MODEL, tmp_path_factory.mktemp("tailwater_effect"))
+
+
+def operating_point(q: float, z_pond: float, z_tailwater: float) -> dict[str, float]:
+    """Net head, efficiency and power of the on-cam reference unit passing q at synchronous speed."""
+    ref, chart = reference_unit(), default_hill_chart()
+    cam = derive_cam(chart, ref.n_r, ref.D, ref.H_r)
+    h = z_pond - z_tailwater - ZETA * (q / A_INTAKE) ** 2 / (2 * G) - (q / A_OUT) ** 2 / (2 * G)
+    q11_of = RegularGridInterpolator((chart.y, chart.b), chart.q11)
+    eta_of = RegularGridInterpolator((chart.y, chart.b), chart.eta_ref)
+    kt_of = RegularGridInterpolator((chart.n11, chart.b), chart.kT)
+    blade_of = RegularGridInterpolator((cam.gate, cam.head), cam.blade)
+
+    def flow(y: float) -> float:
+        blade = float(blade_of([[y, h]])[0])
+        return float(q11_of([[y, blade]])[0]) * ref.D ** 2 * math.sqrt(h)
+
+    y = brentq(lambda s: flow(s) - q, 0.05, 1.0, xtol=1e-14)
+    blade = float(blade_of([[y, h]])[0])
+    n11 = ref.n_r * ref.D / math.sqrt(h)
+    eta = float(eta_of([[y, blade]])[0]) * float(kt_of([[n11, blade]])[0]) * n11 / chart.n11_ref
+    return {"H": h, "eta": eta, "P": eta * RHO * G * h * q}
+
+
+@pytest.mark.parametrize("q", [80.0, 150.0])
+def test_one_unit_at_a_given_discharge_matches_the_hill_chart(fmu: Path, q: float) -> None:
+    """Both units held at Q_set = q (Q_start = Q_end = q) reach q; their net head, efficiency and power equal the
+    independent computation within 1e-6 relative, with the fixed tailwater and with the rating curve
+    (z = 78 + 0.25*sqrt(q))."""
+    with time_limit(120):
+        run = simulate_fmu(fmu, 1200.0, output_interval=30.0, outputs=OUTPUTS, rtol=1e-10,
+                           start_values={"Q_start": q, "Q_end": q})
+    z_pond = float(run["pond.z"][-1])
+    for tag, z_tw in (("fixed", Z_FIXED), ("rated", Z0 + C * q ** B)):
+        expected = operating_point(q, z_pond, z_tw)
+        assert run[f"Q_{tag}"][-1] == pytest.approx(q, rel=1e-8)
+        assert run[f"H_{tag}"][-1] == pytest.approx(expected["H"], rel=1e-6), tag
+        assert run[f"eta_{tag}"][-1] == pytest.approx(expected["eta"], rel=1e-6), tag
+        assert run[f"P_{tag}"][-1] == pytest.approx(expected["P"], rel=1e-6), tag
+    assert run["riverRated.z"][-1] == pytest.approx(Z0 + C * run["Q_rated"][-1] ** B, rel=1e-12)
+
+
+def test_sweep_shows_the_tailwater_taking_head_at_high_flow(fmu: Path) -> None:
+    """The default sweep: below the reference flow the rated river lies below the fixed level (more head), above it
+    higher (less head); at every output point the difference of the net heads is the difference of the tailwater
+    levels less the difference of the intake and exit losses (closed form, the units' flows differ slightly on
+    the ramp)."""
+    with time_limit(120):
+        run = simulate_fmu(fmu, 3600.0, output_interval=30.0, outputs=OUTPUTS)
+    q_f, q_r = np.asarray(run["Q_fixed"]), np.asarray(run["Q_rated"])
+    # Both units reach their limit near 170 m3/s (gate fully open), the rated one slightly lower (less head).
+    same = np.abs(q_f - q_r) < 2e-3 * q_f
+    low, high = same & (q_r < 0.9 * Q_REF), same & (q_r > 1.01 * Q_REF)
+    assert low.sum() > 10 and high.sum() > 5
+    dh = np.asarray(run["H_rated"]) - np.asarray(run["H_fixed"])
+    assert np.all(dh[low] > 0) and np.all(dh[high] < 0)
+    loss = (ZETA / A_INTAKE ** 2 + 1 / A_OUT ** 2) / (2 * G)
+    expected = (Z_FIXED - np.asarray(run["riverRated.z"])) - loss * (q_r ** 2 - q_f ** 2)
+    np.testing.assert_allclose(dh, expected, atol=1e-9 * 20.0)
