@@ -47,7 +47,7 @@ model KaplanUnit "Quasi-static Kaplan unit of a run-of-river plant: intake, on-c
   KaplanHydro.Interfaces.RealOutput state_out(unit="1") "Unit state as a Real (codes as state)"
     annotation (Placement(transformation(extent={{100,50},{120,70}})));
 
-  KaplanHydro.Components.Waterway.Intake intake(zeta=zeta_intake, A=A_intake, z_a=z_intake, z_b=z_ref)
+  KaplanHydro.Components.Waterway.Intake intake(zeta=zeta_intake, A=A_intake, z_a=z_intake, z_b=z_ref, v(start=0.1/A_intake))
     annotation (Placement(transformation(extent={{-80,-10},{-60,10}})));
   KaplanHydro.Components.Turbines.HillChartKaplanTurbine turbine(D=unit.D, chart=chart, Q(start=0.1), H_net(start=10), Q11(start=0.01))
     annotation (Placement(transformation(extent={{-20,-10},{0,10}})));
@@ -192,8 +192,9 @@ state changes and at the breaker's opening.</p>
 <p>A stopped unit starts with its gate closed: the turbine passes only its leakage Q<sub>11,min</sub>D<sup>2</sup>&radic;H
 (about 0.1 m<sup>3</sup>/s). The turbine's head equation H = Q|Q|/(Q<sub>11</sub>D<sup>2</sup>)<sup>2</sup> is 0/0 at
 Q = 0, Q<sub>11</sub> = 0, H = 0, so an initialisation that starts from zero values (the default start values)
-meets a NaN and does not converge when several units share the tailwater. The turbine is therefore given start
-values of the leakage point's magnitude (Q = 0.1 m<sup>3</sup>/s, Q<sub>11</sub> = 0.01, H_net = 10 m): guesses only
-(not fixed), from which the initialisation converges to the consistent start.</p>
+meets a NaN and does not converge when several units share the tailwater. The turbine and the intake are therefore given
+start values of the leakage point's magnitude (Q = 0.1 m<sup>3</sup>/s, intake velocity 0.1 m<sup>3</sup>/s / A_intake,
+Q<sub>11</sub> = 0.01, H_net = 10 m): guesses only (not fixed), from which the initialisation and the FMU route's
+solve of the units' flow loop (torn at the intake velocity) converge to the consistent start.</p>
 </html>"));
 end KaplanUnit;
