@@ -24,7 +24,7 @@ from kaplantools.turbine.reference import reference_unit
 from time_limit import time_limit
 
 MODEL = "KaplanHydro.Examples.TailwaterEffect"
-RHO, G = 1000.0, 9.81  # TailwaterEffect's environment
+RHO, G = 1000.0, 9.8  # KaplanHydro.Environment defaults (thesis table 3.1), which TailwaterEffect uses
 ZETA, A_INTAKE, A_OUT = 0.3, 60.0, 70.0  # KaplanUnit's defaults
 Z0, C, B, Q_REF = 78.0, 0.25, 0.5, 166.37  # TailwaterEffect's rating curve and reference flow
 Z_FIXED = Z0 + C * Q_REF ** B

@@ -21,7 +21,7 @@ model TailwaterEffect
   parameter KaplanHydro.Units.Time t_sweep = 300 "Start of the sweep" annotation (Dialog(group="Sweep"));
   parameter KaplanHydro.Units.Time T_sweep = 3000 "Duration of the sweep" annotation (Dialog(group="Sweep"));
 
-  inner KaplanHydro.Environment environment(g=9.81)
+  inner KaplanHydro.Environment environment
     annotation (Placement(transformation(extent={{-90,70},{-70,90}})));
   KaplanHydro.Components.Waterway.Reservoir pond(nPorts=2, z_port={90, 90},
     geometry=KaplanHydro.Types.ReservoirGeometry.Trapezoidal, z_bottom=80, A_bottom=1e12, z_start=z_pond,
