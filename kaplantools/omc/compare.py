@@ -43,6 +43,9 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
     # The three-plant chain for the year study (at rest at its defaults; the energy and spill integrals).
     "KaplanHydro.Examples.ThreePlantCascade": ["plant1.P", "plant3.Q", "pond2.z", "E[3]", "V_spill[1]"],
     "KaplanHydro.Examples.ThreePlantCascadeYear": ["plant1.P", "plant3.Q", "pond2.z", "E[3]", "V_spill[1]"],
+    # One unit on a fixed tailwater and one on a rating curve, swept across the flow range.
+    "KaplanHydro.Examples.TailwaterEffect": ["Q_fixed", "Q_rated", "H_fixed", "H_rated", "P_fixed", "P_rated",
+                                             "unitFixed.y", "unitRated.y"],
     # The FCR test benches: the measured electrical power and the states between test signal and power.
     "KaplanHydro.Examples.FCR.FCRNTest": ["generator.P_el", "generator.w", "penstock.Q", "governor.gate", "governor.I",
                                           "bladeServo.x"],
