@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from kaplantools.simulation.trajectories import Trajectories
+from kaplantools.sweep.band import LinearSolver, choose_linear_solver
 from kaplantools.sweep.fmu_driver import output_grid
 from kaplantools.sweep.runners import STATISTICS, CaseFailure
 
@@ -123,6 +124,7 @@ class _Chunk(ctypes.Structure):
         ("status", POINTER(c_int)), ("summaries", POINTER(c_double)), ("samples", POINTER(c_double)),
         ("messages", POINTER(c_char)), ("message_size", c_int), ("bad_point", POINTER(c_int)),
         ("bad_value", POINTER(c_double)), ("stats", POINTER(c_long)),
+        ("band_lower", c_int), ("band_upper", c_int), ("order", POINTER(c_int)),
     ]
 
 
@@ -170,7 +172,8 @@ class CompiledRunner:
     """
 
     def __init__(self, fmu_path: Path, workdir: Path, stop_time: float, output_interval: float,
-                 outputs: Sequence[str], relative_tolerance: float | None, time_limit: float | None = None) -> None:
+                 outputs: Sequence[str], relative_tolerance: float | None, time_limit: float | None = None,
+                 linear_solver: LinearSolver | None = None) -> None:
         from fmpy import extract, read_model_description, platform
 
         if not fmu_path.is_file():
@@ -203,6 +206,9 @@ class CompiledRunner:
         self._nx = md.numberOfContinuousStates
         self._nz = md.numberOfEventIndicators
         self._time_limit = float(time_limit or 0.0)
+        self.linear_solver = linear_solver or choose_linear_solver(unzipdir, md)
+        """CVODE's linear solver (dense, or band in a bandwidth-reducing order of the states)."""
+        self._order = np.array(self.linear_solver.order or [0], dtype=np.intc)
         self._lib = _load(build_library())
         error = ctypes.create_string_buffer(1024)
         self._driver = self._lib.ks_open(str(binary).encode(), identifier.encode(), md.guid.encode(),
@@ -266,6 +272,9 @@ class CompiledRunner:
             samples=_ptr(samples, c_double) if samples is not None else None,
             messages=ctypes.cast(messages, POINTER(c_char)), message_size=_MESSAGE_SIZE,
             bad_point=_ptr(bad_point, c_int), bad_value=_ptr(bad_value, c_double), stats=_ptr(stats, c_long),
+            band_lower=self.linear_solver.lower if self.linear_solver.kind == "band" else -1,
+            band_upper=self.linear_solver.upper,
+            order=_ptr(self._order, c_int) if self.linear_solver.permuted else None,
         )
         # Rejected cases are run with nothing set and their outcome replaced: the chunk stays one call.
         if self._lib.ks_run_chunk(self._driver, self._nx, self._nz, ctypes.byref(chunk)) != 0:

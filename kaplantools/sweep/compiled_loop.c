@@ -7,8 +7,9 @@
 /* The compiled sweep loop: many Model Exchange runs of one FMU, integrated with CVODE, in C.
  *
  * It makes the FMI calls of the lean Python loop (kaplantools/sweep/fmu_driver.py) in the same
- * order, with the same CVODE set-up (that of fmpy.sundials.CVodeSolver: BDF, dense Newton,
- * abstol = rtol * nominal, at most T/50 per step, 500 steps per output point) and against the
+ * order, with the same CVODE set-up (that of fmpy.sundials.CVodeSolver: BDF, Newton,
+ * abstol = rtol * nominal, at most T/50 per step, 500 steps per output point; the linear solver
+ * dense, or band with the states reordered, as kaplantools/sweep/band.py chooses) and against the
  * same SUNDIALS libraries (those shipped with fmpy), so the trajectories are the same to the bit.
  * The per-output summaries are computed here as well: the composite Simpson rule of
  * kaplantools.sweep.runners.simpson, its sum taken in numpy's pairwise order so that the
@@ -50,6 +51,8 @@ sunrealtype *N_VGetArrayPointer(N_Vector v);
 SUNMatrix SUNDenseMatrix(sunindextype m, sunindextype n, SUNContext ctx);
 void SUNMatDestroy(SUNMatrix a);
 SUNLinearSolver SUNLinSol_Dense(N_Vector y, SUNMatrix a, SUNContext ctx);
+SUNMatrix SUNBandMatrix(sunindextype n, sunindextype mu, sunindextype ml, SUNContext ctx);
+SUNLinearSolver SUNLinSol_Band(N_Vector y, SUNMatrix a, SUNContext ctx);
 int SUNLinSolFree(SUNLinearSolver s);
 void *CVodeCreate(int lmm, SUNContext ctx);
 int CVodeInit(void *mem, CVRhsFn f, sunrealtype t0, N_Vector y0);
@@ -140,6 +143,10 @@ typedef struct {
     fmi2Component comp; /* one instance for all runs, reset in between, replaced after a failure */
     int nx, nz;
     int discrete; /* no states: CVODE integrates a dummy state, as fmpy does */
+    /* The band solver's order of the states: CVODE's state k is the FMU's state order[k]; NULL: the
+     * FMU's own order. xp and dxp hold the states and derivatives in the FMU's order. */
+    const int *order;
+    double *xp, *dxp;
     /* messages the FMU logged during the current case */
     int n_logs;
     int log_status[KS_MAX_LOGS];
@@ -176,6 +183,9 @@ typedef struct {
     int *bad_point;          /* [n_cases][2] output and grid index of the first non-finite value */
     double *bad_value;       /* [n_cases] that value */
     long *stats;             /* [n_cases][KS_N_STATS] */
+    /* linear solver (kaplantools/sweep/band.py): band_lower < 0 dense, else band with these widths */
+    int band_lower, band_upper;
+    const int *order;        /* [nx] CVODE's state k is the FMU's state order[k], or NULL */
 } Chunk;
 
 static void logger(void *env, const char *name, fmi2Status status, const char *category, const char *message, ...) {
@@ -277,6 +287,41 @@ void ks_close(Driver *d) {
 
 /* ------------------------------------------------------------------ CVODE callbacks */
 
+/* CVODE's states in the band solver's order to the FMU's, and the FMU's to CVODE's. */
+static void to_fmu_order(const Driver *d, const double *y, double *x) {
+    for (int k = 0; k < d->nx; k++) x[d->order[k]] = y[k];
+}
+
+static void to_solver_order(const Driver *d, const double *x, double *y) {
+    for (int k = 0; k < d->nx; k++) y[k] = x[d->order[k]];
+}
+
+static int rhs_permuted(Driver *d, double t, const double *y, double *dx) {
+    to_fmu_order(d, y, d->xp);
+    if (d->f.set_time(d->comp, t) > fmi2Warning || d->f.set_continuous_states(d->comp, d->xp, d->nx) > fmi2Warning ||
+        d->f.get_derivatives(d->comp, d->dxp, d->nx) > fmi2Warning) {
+        d->callback_failed = 1;
+        return -1;
+    }
+    to_solver_order(d, d->dxp, dx);
+    return 0;
+}
+
+/* fmi2SetContinuousStates of CVODE's states, in the FMU's order. */
+static fmi2Status set_states(Driver *d, const double *y) {
+    if (!d->order) return d->f.set_continuous_states(d->comp, y, d->nx);
+    to_fmu_order(d, y, d->xp);
+    return d->f.set_continuous_states(d->comp, d->xp, d->nx);
+}
+
+/* fmi2GetContinuousStates (get = 0) or fmi2GetNominalsOfContinuousStates (get = 1) into CVODE's order. */
+static fmi2Status get_states(Driver *d, double *y, int nominals) {
+    double *into = d->order ? d->xp : y;
+    fmi2Status s = nominals ? d->f.get_nominals(d->comp, into, d->nx) : d->f.get_continuous_states(d->comp, into, d->nx);
+    if (d->order) to_solver_order(d, d->xp, y);
+    return s;
+}
+
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
     Driver *d = (Driver *)data;
     double *dx = N_VGetArrayPointer(ydot);
@@ -284,6 +329,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
         dx[0] = 0.0;
         return 0;
     }
+    if (d->order) return rhs_permuted(d, t, N_VGetArrayPointer(y), dx);
     if (d->f.set_time(d->comp, t) > fmi2Warning || d->f.set_continuous_states(d->comp, N_VGetArrayPointer(y), d->nx) > fmi2Warning ||
         d->f.get_derivatives(d->comp, dx, d->nx) > fmi2Warning) {
         d->callback_failed = 1;
@@ -295,7 +341,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
 static int roots(sunrealtype t, N_Vector y, sunrealtype *z, void *data) {
     Driver *d = (Driver *)data;
     if (d->f.set_time(d->comp, t) > fmi2Warning) return -1;
-    if (!d->discrete && d->f.set_continuous_states(d->comp, N_VGetArrayPointer(y), d->nx) > fmi2Warning) return -1;
+    if (!d->discrete && set_states(d, N_VGetArrayPointer(y)) > fmi2Warning) return -1;
     return d->f.get_event_indicators(d->comp, z, d->nz) > fmi2Warning ? -1 : 0;
 }
 
@@ -491,7 +537,7 @@ static int run_case(Driver *d, const Chunk *ch, int i, double *values, double *w
     if (d->discrete) {
         x[0] = 1.0;
         abstol[0] = 1.0;
-    } else if (d->f.get_continuous_states(d->comp, x, nx) > fmi2Warning || d->f.get_nominals(d->comp, abstol, nx) > fmi2Warning) {
+    } else if (get_states(d, x, 0) > fmi2Warning || get_states(d, abstol, 1) > fmi2Warning) {
         FAIL("reading the states failed");
     }
     for (int k = 0; k < nx; k++) abstol[k] *= ch->rtol;
@@ -499,8 +545,14 @@ static int run_case(Driver *d, const Chunk *ch, int i, double *values, double *w
     if (!s.mem || CVodeInit(s.mem, rhs, 0.0, s.x) || CVodeSVtolerances(s.mem, ch->rtol, s.abstol) ||
         CVodeRootInit(s.mem, d->nz, roots) || CVodeSetUserData(s.mem, d))
         FAIL("setting up CVODE failed");
-    s.a = SUNDenseMatrix(nx, nx, ctx);
-    s.ls = s.a ? SUNLinSol_Dense(s.x, s.a, ctx) : NULL;
+    if (!d->discrete && ch->band_lower >= 0) {
+        /* CVODE's band difference quotients (no Jacobian function): ml + mu + 1 right-hand sides. */
+        s.a = SUNBandMatrix(nx, ch->band_upper, ch->band_lower, ctx);
+        s.ls = s.a ? SUNLinSol_Band(s.x, s.a, ctx) : NULL;
+    } else {
+        s.a = SUNDenseMatrix(nx, nx, ctx);
+        s.ls = s.a ? SUNLinSol_Dense(s.x, s.a, ctx) : NULL;
+    }
     if (!s.ls || CVodeSetLinearSolver(s.mem, s.ls, s.a) || CVodeSetMaxStep(s.mem, ch->stop_time / 50.0) ||
         CVodeSetMaxNumSteps(s.mem, 500) || CVodeSetNoInactiveRootWarn(s.mem))
         FAIL("setting up CVODE failed");
@@ -521,8 +573,7 @@ static int run_case(Driver *d, const Chunk *ch, int i, double *values, double *w
                 FAIL("CVode failed with flag %d", flag);
             }
             t = t_ret;
-            if (!d->discrete && d->f.set_continuous_states(d->comp, x, d->nx) > fmi2Warning)
-                FAIL("fmi2SetContinuousStates failed");
+            if (!d->discrete && set_states(d, x) > fmi2Warning) FAIL("fmi2SetContinuousStates failed");
             if (d->f.set_time(d->comp, t) > fmi2Warning) FAIL("fmi2SetTime failed");
             int enter = 0, terminate = 0;
             fmi2Status cs = d->f.completed_integrator_step(d->comp, 1, &enter, &terminate);
@@ -537,7 +588,7 @@ static int run_case(Driver *d, const Chunk *ch, int i, double *values, double *w
                 if (ev > 0) FAIL("the model requested termination at t = %.6g s", t);
                 if (d->f.enter_continuous_time_mode(d->comp) > fmi2Warning) FAIL("fmi2EnterContinuousTimeMode failed");
                 /* Restart from the FMU's states (the nominals are fixed, so the tolerances stay). */
-                if (!d->discrete && d->f.get_continuous_states(d->comp, x, nx) > fmi2Warning) FAIL("reading the states failed");
+                if (!d->discrete && get_states(d, x, 0) > fmi2Warning) FAIL("reading the states failed");
                 add_counts(s.mem, stats);
                 CVodeReInit(s.mem, t, s.x);
             }
@@ -597,9 +648,19 @@ int ks_run_chunk(Driver *d, int nx, int nz, Chunk *ch) {
     d->nx = nx;
     d->nz = nz;
     d->discrete = nx == 0;
+    d->order = nx > 0 && ch->band_lower >= 0 ? ch->order : NULL;
+    d->xp = d->order ? (double *)malloc(2 * (size_t)nx * sizeof(double)) : NULL;
+    d->dxp = d->xp ? d->xp + nx : NULL;
+    if (d->order && !d->xp) {
+        SUNContext_Free(&ctx);
+        return -1;
+    }
     size_t own = ch->samples ? 0 : (size_t)ch->n_grid * ch->n_out;
     double *scratch = (double *)malloc((own + (size_t)ch->n_grid / 2 + 1) * sizeof(double));
     if (!scratch) {
+        free(d->xp);
+        d->xp = d->dxp = NULL;
+        d->order = NULL;
         SUNContext_Free(&ctx);
         return -1;
     }
@@ -609,6 +670,9 @@ int ks_run_chunk(Driver *d, int nx, int nz, Chunk *ch) {
         ch->status[i] = run_case(d, ch, i, values, work, ctx);
     }
     free(scratch);
+    free(d->xp);
+    d->xp = d->dxp = NULL;
+    d->order = NULL;
     SUNContext_Free(&ctx);
     return 0;
 }

@@ -154,6 +154,13 @@ class FmuRunner:
         self._messages: list[tuple[int, str]] = []
         self._instance = None
         self._compiled = None
+        self.linear_solver = None
+        """The lean loop's linear solver (kaplantools.sweep.band); None: fmpy's own dense one."""
+        if driver == "lean":
+            from kaplantools.sweep.band import choose_linear_solver
+
+            # Before this runner's first instance: fmpy's logger proxy follows the latest one.
+            self.linear_solver = choose_linear_solver(Path(self._unzipdir), self._model_description)
         if driver == "compiled":
             from kaplantools.sweep.compiled import CompiledRunner
 
@@ -197,7 +204,8 @@ class FmuRunner:
             if self._driver == "lean":
                 time, values = simulate_me(self._ready_instance(), self._model_description, parameters,
                                            self._stop_time, self._output_interval, self._rtol,
-                                           [self._refs[n] for n in self._outputs])
+                                           [self._refs[n] for n in self._outputs],
+                                           linear_solver=self.linear_solver)
                 return Trajectories(time, {n: values[:, i] for i, n in enumerate(self._outputs)})
             result = simulate_fmu(
                 self._unzipdir,
