@@ -49,7 +49,7 @@ from kaplantools.outputs import OutputLocationError
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
 from kaplantools.sweep.engine import SweepSetupError, default_workers
 from kaplantools.sweep.output import ProgressBar
-from kaplantools.sweep.runners import DRIVERS
+from kaplantools.sweep.runners import DRIVERS, resolve_driver
 from kaplantools.sweep.spec import (
     DEFAULT_OUTPUTS,
     load_spec,
@@ -82,9 +82,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="inflow series (columns time, Q_in) fed to the model's input Q_in in every case")
     p.add_argument("--workers", type=int, default=default_workers(), help="worker processes (default: all cores)")
     p.add_argument("--backend", choices=("fmu", "native"), default="fmu")
-    p.add_argument("--driver", choices=DRIVERS, default="lean",
-                   help="FMU simulation loop: the package's lean Python loop, fmpy.simulate_fmu, or the compiled "
-                        "loop (a chunk of cases per call in C, about 6x faster); all give the same rows")
+    p.add_argument("--driver", choices=DRIVERS, default="auto",
+                   help="FMU simulation loop: auto (default: the compiled loop, a chunk of cases per call in C, "
+                        "where it can run, else the lean loop), the package's lean Python loop, fmpy.simulate_fmu, "
+                        "or the compiled loop; all give the same rows. The loop used is printed")
     p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR)
     p.add_argument("--out", type=output_file(".csv"), help="CSV file (default results/sweep_<Model>.csv)")
     p.add_argument("--dask", metavar="ADDRESS",
@@ -174,9 +175,10 @@ def main(argv: list[str] | None = None) -> int:
         received.append(signum)
         stop.set()
 
+    driver = _driver(spec, args)
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        outcome = run_sweep_to_csv(spec, out, backend=args.backend, fmu_dir=args.fmu_dir, driver=args.driver,
+        outcome = run_sweep_to_csv(spec, out, backend=args.backend, fmu_dir=args.fmu_dir, driver=driver,
                                    workers=args.workers, dask=args.dask, chunk_size=args.chunk_size,
                                    time_limit=args.time_limit, resume=args.resume, stop=stop, grace=args.grace,
                                    progress=None if args.quiet else ProgressBar())
@@ -209,6 +211,20 @@ def main(argv: list[str] | None = None) -> int:
     if outcome.rows and outcome.failed == outcome.rows:
         return 1
     return 1 if args.strict and outcome.failed else 0
+
+
+def _driver(spec, args: argparse.Namespace) -> str:  # noqa: ANN001 - a SweepSpec
+    """The FMU loop of the sweep, named on stderr; --driver as given where no FMU loop runs or no FMU is there
+    yet (the sweep then stops with its own error)."""
+    fmu = args.fmu_dir / f"{short_name(spec.qualified_model)}.fmu"
+    if args.backend != "fmu" or not fmu.is_file():
+        return args.driver
+    if spec.inflow is not None or spec.indicators is not None:
+        print("sweep: driver lean (inflow series and indicators run in the lean loop)", file=sys.stderr)
+        return args.driver
+    driver, why = resolve_driver(args.driver, fmu)
+    print(f"sweep: driver {driver} ({why})", file=sys.stderr)
+    return driver
 
 
 def _interrupted_early(signum: int) -> int:

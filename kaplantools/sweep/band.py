@@ -113,19 +113,35 @@ def reverse_cuthill_mckee(rows: Sequence[set[int]]) -> list[int]:
     return order[::-1]
 
 
-def choose(rows: Sequence[set[int]]) -> LinearSolver:
-    """Band where it is narrower than half the states (in the FMU's order or RCM's, whichever is
-    narrower), else dense."""
+def band_for(rows: Sequence[set[int]]) -> LinearSolver:
+    """The band of the pattern in the FMU's order or in RCM's, whichever is narrower, however wide."""
     n = len(rows)
-    if n < 2:
-        return dense(n, "fewer than 2 states")
     candidates = [list(range(n)), reverse_cuthill_mckee(rows)]
     best = min(candidates, key=lambda order: sum(bandwidths(rows, order)))
     lower, upper = bandwidths(rows, best)
-    width = lower + upper + 1
+    return LinearSolver("band", tuple(best), lower, upper, f"band of width {lower + upper + 1} of {n} states")
+
+
+def choose(rows: Sequence[set[int]]) -> LinearSolver:
+    """Band where it is narrower than half the states, else dense."""
+    n = len(rows)
+    if n < 2:
+        return dense(n, "fewer than 2 states")
+    band = band_for(rows)
+    width = band.lower + band.upper + 1
     if 2 * width > n:
         return dense(n, f"band of width {width} not narrower than half of {n} states")
-    return LinearSolver("band", tuple(best), lower, upper, f"band of width {width} of {n} states")
+    return band
+
+
+def coupling_pattern(unzipdir: Path, model_description) -> list[set[int]] | None:  # noqa: ANN001
+    """The pattern of the module docstring; None where neither the structure nor the probe gives one."""
+    structural = structural_pattern(model_description)
+    try:
+        numeric = _probe(unzipdir, model_description)
+    except Exception:  # noqa: BLE001 - an FMU that cannot start at its defaults (fmpy raises Exception)
+        return structural
+    return numeric if structural is None else [s & m for s, m in zip(structural, numeric)]
 
 
 def numeric_pattern(fmu, nx: int) -> list[set[int]]:  # noqa: ANN001 - an fmpy FMU2Model in continuous-time mode
@@ -180,12 +196,7 @@ def choose_linear_solver(unzipdir: Path, model_description) -> LinearSolver:  # 
     if nx < 4:
         # Dense LU of a few states costs less than the probe; the band could not be narrower.
         return dense(nx, f"{nx} states")
-    structural = structural_pattern(model_description)
-    try:
-        numeric = _probe(unzipdir, model_description)
-    except Exception as error:  # noqa: BLE001 - an FMU that cannot start at its defaults: the structure alone
-        if structural is None:
-            return dense(nx, f"no dependencies in the model description and the probe failed: {error}")
-        return choose(structural)
-    rows = numeric if structural is None else [s & m for s, m in zip(structural, numeric)]
+    rows = coupling_pattern(unzipdir, model_description)
+    if rows is None:
+        return dense(nx, "no dependencies in the model description and the FMU did not start at its defaults")
     return choose(rows)

@@ -24,6 +24,7 @@ from kaplantools.sweep.runners import (
     FmuRunnerFactory,
     NativeRunnerFactory,
     RunnerFactory,
+    resolve_driver,
     summarise,
 )
 from kaplantools.sweep.spec import Case, SweepSpec
@@ -172,8 +173,9 @@ def _run_parallel(factory: RunnerFactory, cases: Sequence[Case], outputs: Sequen
 
 
 def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR,
-                driver: str = "lean") -> RunnerFactory:
-    """The runner factory of a spec: ``"fmu"`` (``<fmu_dir>/<Model>.fmu``, run by ``driver``) or ``"native"``."""
+                driver: str = "auto") -> RunnerFactory:
+    """The runner factory of a spec: ``"fmu"`` (``<fmu_dir>/<Model>.fmu``, run by ``driver``; "auto": the
+    compiled loop where it can run, else the lean loop, see :func:`.runners.resolve_driver`) or ``"native"``."""
     if backend == "fmu":
         path = fmu_dir / f"{short_name(spec.qualified_model)}.fmu"
         if not path.is_file():
@@ -185,7 +187,7 @@ def factory_for(spec: SweepSpec, backend: str = "fmu", fmu_dir: Path = DEFAULT_F
             return InflowRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs,
                                        spec.relative_tolerance, spec.inflow, spec.indicators)
         return FmuRunnerFactory(path, spec.stop_time, spec.output_interval, spec.outputs, spec.relative_tolerance,
-                                driver)
+                                resolve_driver(driver, path)[0])
     if backend == "native":
         if spec.inflow is not None or spec.indicators is not None:
             raise ValueError("inflow scenarios and indicators run on the FMU back end only")
@@ -241,7 +243,7 @@ def _why_not_settable(variable) -> str:
 
 
 def run_sweep(spec: SweepSpec, workers: int = 1, backend: str = "fmu", fmu_dir: Path = DEFAULT_FMU_DIR,
-              progress: ProgressCallback | None = None, driver: str = "lean") -> list[CaseRow]:
+              progress: ProgressCallback | None = None, driver: str = "auto") -> list[CaseRow]:
     """All cases of ``spec`` as rows, in case order."""
     factory = factory_for(spec, backend, fmu_dir, driver)
     return run_cases(factory, spec.cases, spec.outputs, spec.stop_time, workers, progress)

@@ -18,8 +18,9 @@ import numpy as np
 from kaplantools.simulation.trajectories import Trajectories
 
 #: FMU simulation loops: this package's lean Python loop (see .fmu_driver), fmpy.simulate_fmu, or the
-#: compiled loop (see .compiled), which runs a whole chunk of cases in C.
-DRIVERS: tuple[str, ...] = ("lean", "fmpy", "compiled")
+#: compiled loop (see .compiled), which runs a whole chunk of cases in C; "auto" (the default) is the
+#: compiled loop where it can run and the lean loop where it cannot (:func:`resolve_driver`).
+DRIVERS: tuple[str, ...] = ("auto", "lean", "fmpy", "compiled")
 
 #: Statistics kept per output, in CSV column order.
 STATISTICS: tuple[str, ...] = ("initial", "final", "min", "max", "integral")
@@ -27,6 +28,47 @@ STATISTICS: tuple[str, ...] = ("initial", "final", "min", "max", "integral")
 # fmi2Status values of logged messages that explain a failure.
 _FMI2_WARNING = 1
 _FMI2_ERROR = 3
+
+
+def compiled_loop_unavailable(fmu_path: Path) -> str | None:
+    """Why the compiled loop cannot run ``fmu_path`` (no C compiler, no SUNDIALS libraries, no Model
+    Exchange or no binary for this platform), or None where it can."""
+    from fmpy import platform, read_model_description
+
+    from kaplantools.sweep.compiled import CompiledLoopError, build_library
+
+    try:
+        build_library()
+    except (CompiledLoopError, OSError) as error:
+        return str(error).splitlines()[0]
+    try:
+        md = read_model_description(str(fmu_path))
+    except Exception as error:  # noqa: BLE001 - fmpy raises plain Exception for a damaged FMU
+        return f"cannot read the model description of {fmu_path.name}: {error}"
+    if md.modelExchange is None:
+        return f"{fmu_path.name} is not a Model Exchange FMU"
+    import zipfile
+
+    binary = f"binaries/{platform}/{md.modelExchange.modelIdentifier}.so"
+    try:
+        with zipfile.ZipFile(fmu_path) as archive:
+            if binary not in archive.namelist():
+                return f"{fmu_path.name} has no binary for {platform} ({binary})"
+    except (OSError, zipfile.BadZipFile) as error:
+        return f"cannot open {fmu_path.name}: {error}"
+    return None
+
+
+def resolve_driver(requested: str, fmu_path: Path) -> tuple[str, str]:
+    """(driver, why): ``requested`` itself, or for "auto" the compiled loop where it can run and else the lean loop."""
+    if requested not in DRIVERS:
+        raise ValueError(f"unknown driver {requested!r}; use one of {DRIVERS}")
+    if requested != "auto":
+        return requested, "as requested"
+    reason = compiled_loop_unavailable(fmu_path)
+    if reason is None:
+        return "compiled", "the default"
+    return "lean", f"the compiled loop cannot run: {reason}"
 
 
 class CaseFailure(Exception):
@@ -134,6 +176,8 @@ class FmuRunner:
 
         if driver not in DRIVERS:
             raise ValueError(f"unknown driver {driver!r}; use one of {DRIVERS}")
+        if driver == "auto":
+            driver = resolve_driver(driver, fmu_path)[0] if fmu_path.is_file() else "lean"
         self._driver = driver
 
         if not fmu_path.is_file():
@@ -259,14 +303,15 @@ class FmuRunnerFactory:
     driver: str = "lean"
 
     def create(self, workdir: Path) -> CaseRunner:
-        if self.driver == "compiled":
+        driver = resolve_driver(self.driver, self.fmu_path)[0] if self.fmu_path.is_file() else self.driver
+        if driver == "compiled":
             # Its own runner type: the engine hands it whole chunks (summarise_cases), not single cases.
             from kaplantools.sweep.compiled import CompiledRunner
 
             return CompiledRunner(self.fmu_path, workdir, self.stop_time, self.output_interval, self.outputs,
                                   self.relative_tolerance)
         return FmuRunner(self.fmu_path, workdir, self.stop_time, self.output_interval,
-                         self.outputs, self.relative_tolerance, self.driver)
+                         self.outputs, self.relative_tolerance, "lean" if driver == "auto" else driver)
 
 
 # --- native back end -----------------------------------------------------------------------
