@@ -91,27 +91,36 @@ def bench_scale(ns: Sequence[int] = DEFAULT_NS, omc: Path | None = None, build_t
             row["compiled_me_s"] = time.perf_counter() - t0
             row["compiled_steps"], row["compiled_rhs"], row["compiled_rhs_jacobian"] = (
                 int(v) for v in outcome.counts[0][:3])
+            row["compiled_linear_solver"] = runner.linear_solver.describe()
             runner.close()
-            row["cs_s"] = _cs_seconds(fmu)
+            row["cs_s"], row["cs_log"] = _cs_seconds(fmu)
             if omc is not None:
                 row.update(_omc_figures(n, source, work / "omc", omc, build_timeout, log))
             rows.append(row)
-    return {"fmi_types": {"compiled_me_s": "Model Exchange, compiled loop (CVODE)",
+    return {"fmi_types": {"compiled_me_s": "Model Exchange, compiled loop (CVODE, its linear solver in "
+                                           "compiled_linear_solver)",
                           "cs_s": "Co-Simulation, fmpy.simulate_fmu (the FMU's integrator)"},
             "stop_time": STOP_TIME, "interval": INTERVAL, "tolerance": TOLERANCE, "rows": rows,
             "slopes": growth_slopes(rows)}
 
 
-def _cs_seconds(fmu: Path) -> float:
+def _cs_seconds(fmu: Path) -> tuple[float, list[str]]:
+    """Wall time of the Co-Simulation run and the FMU's statistics messages (its linear algebra, its counts)."""
     import fmpy
 
     from kaplantools.fmu.unzipped import unzipped_fmu
 
     folder = unzipped_fmu(fmu)
+    messages: list[str] = []
+
+    def keep(_env, _instance, _status, category, message) -> None:  # noqa: ANN001
+        if category == b"logStatistics":
+            messages.append(message.decode("utf-8", "replace"))
+
     t0 = time.perf_counter()
     fmpy.simulate_fmu(str(folder), stop_time=STOP_TIME, output_interval=INTERVAL, relative_tolerance=TOLERANCE,
-                      fmi_type="CoSimulation", output=["valve.Q"])
-    return time.perf_counter() - t0
+                      fmi_type="CoSimulation", output=["valve.Q"], debug_logging=True, logger=keep)
+    return time.perf_counter() - t0, messages
 
 
 def _omc_figures(n: int, source: Path, work: Path, omc: Path, timeout: float,

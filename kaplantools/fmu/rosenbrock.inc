@@ -279,6 +279,21 @@ static void ros_solve(const double *lu, const int *piv, int n, double *b) {
  * new state x1, the weighted error norm (as the explicit method's) and
  * rho = min(|J|_1, |J|_inf), an upper bound of the spectral radius of J used to
  * decide when the explicit method would be stable again.  0 on success. */
+/* Names the linear algebra chosen (category logStatistics), each time it is chosen. */
+static void ros_log_form(Instance *c, const RosenbrockWork *w, int n) {
+    if (!c->logging) return;
+    char msg[160];
+    int permuted = 0;
+    for (int k = 0; k < n; k++) permuted |= w->order[k] != k;
+    if (w->band > 0)
+        snprintf(msg, sizeof msg, "RODAS3 linear algebra: band (lower %d, upper %d, %s) of %d states", w->ml, w->mu,
+                 permuted ? "reverse Cuthill-McKee order" : "the FMU's order", n);
+    else
+        snprintf(msg, sizeof msg, "RODAS3 linear algebra: dense (band of width %d not narrower than half of %d states)",
+                 w->ml + w->mu + 1, n);
+    log_message(c, fmi2OK, "logStatistics", msg);
+}
+
 static int ros_band_step(Instance *c, RosenbrockWork *w, double t0, double t1, const double *x, double h, double *x1,
                          double *err, double *rho);
 static int ros_dense_step(Instance *c, RosenbrockWork *w, double t0, double t1, const double *x, double h, double *x1,
@@ -288,13 +303,20 @@ static int ros_step(Instance *c, double t0, double t1, const double *x, double h
                     double *rho) {
     RosenbrockWork *w = (RosenbrockWork *)c->ros_work;
     const int n = N_STATES;
+#ifdef ROS_DENSE_ONLY
+    /* Compiled with -DROS_DENSE_ONLY: the dense form always (the reference of tests/test_fmu_cosim_band.py). */
+    w->band = -1;
+#endif
     if (n >= 4 && w->band >= 0 && (w->band == 0 || ++w->since_check >= ROS_BAND_RECHECK)) {
         /* The exact Jacobian decides the form, and checks now and then that the band still holds it. */
         const double *in[4] = {&t0, x, &c->v[OFF_INPUT], params_for_derivatives(c, t0, x)};
         double *out[2] = {w->J, w->dfdt};
         c->n_jac++;
         if (call_fn(c, FN_JAC, in, 4, out, 2)) return 1;
-        if (w->band == 0 || ros_outside_band(w, n)) ros_choose_form(w, n);
+        if (w->band == 0 || ros_outside_band(w, n)) {
+            ros_choose_form(w, n);
+            ros_log_form(c, w, n);
+        }
         w->since_check = 0;
         if (w->band < 0) return ros_dense_step(c, w, t0, t1, x, h, x1, err, rho, 1);
     }
