@@ -223,9 +223,31 @@ def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_
             # themselves resolve nothing below about eps |f| / step (times 100 for safety).
             floor = 1e-6 * np.max(np.abs(exact))
             resolution = 100 * np.finfo(float).eps * np.maximum(np.abs(f_up), np.abs(f_down)) / step
-            bad = {i: f"{model} d {unknown.name} / d {known.name}: {exact[i]!r} vs central {central[i]!r}"
-                   for i, unknown in enumerate(unknowns)
-                   if abs(exact[i] - central[i]) > max(1e-6 * abs(exact[i]), floor, resolution[i])}
+            def disagree(central: np.ndarray, resolution: np.ndarray) -> set[int]:
+                return {i for i in range(len(unknowns))
+                        if abs(exact[i] - central[i]) > max(1e-6 * abs(exact[i]), floor, resolution[i])}
+
+            off = disagree(central, resolution)
+            # A smooth saturation narrower than the step (PondLevelController's set-point and outflow
+            # ramps: e/sqrt(e^2 + (r T)^2) with r T of about a millimetre) leaves central differences
+            # a truncation error of order (step / width)^2: a correct product is approached as the
+            # step shrinks, a wrong one is not. Two tenfold smaller steps, each judged at its own
+            # resolution; a kink keeps its disagreement at every step (the average of both sides).
+            for fraction in (0.1, 0.01):
+                if not off:
+                    break
+                small = step * fraction
+                up, down = point.copy(), point.copy()
+                up[j] += small
+                down[j] -= small
+                f_up, f_down = evaluate(up), evaluate(down)
+                evaluate(point)
+                resolution = 100 * np.finfo(float).eps * np.maximum(np.abs(f_up), np.abs(f_down)) / small
+                refined = (f_up - f_down) / (2 * small)
+                off &= disagree(refined, resolution)
+                central = np.where([i in off for i in range(len(unknowns))], central, refined)
+            bad = {i: f"{model} d {unknowns[i].name} / d {known.name}: {exact[i]!r} vs central {central[i]!r}"
+                   for i in sorted(off)}
             return exact, bad
 
         for j, known in enumerate(knowns):

@@ -152,10 +152,11 @@ def water_hammer_80(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_water_hammer_80_is_banded_and_agrees_with_dense(water_hammer_80, tmp_path):
     folder = unzipped_fmu(water_hammer_80)
     md = read_model_description(str(folder))
-    # The structure alone lists the last cell's derivatives (around the valve's nonlinear law) as
-    # depending on every state; the probe at the initial point removes that over-estimate.
+    # The declared dependencies are those of the equations: a cell couples to its neighbours and the
+    # last one to the valve, a few states per row (a subscript by the structural parameter n is
+    # evaluated at translation, tests/test_fmu_build_scale.py), so the band is there from the structure.
     structural = structural_pattern(md)
-    assert structural is not None and max(len(r) for r in structural) > 100
+    assert structural is not None and max(len(r) for r in structural) <= 6
     solver = choose_linear_solver(folder, md)
     assert solver.kind == "band" and solver.lower + solver.upper <= 4, solver.describe()
     outputs = ["valve.Q", "penstock.p_elastic[80]", "penstock.p_elastic[1]", "penstock.Q_segment[40]"]
