@@ -118,62 +118,6 @@ def test_omedit_starts_with_the_library_and_no_message_about_it(omedit: OMEdit) 
                c.reply.strip() == "true" for c in omedit.log.since(0))
 
 
-@pytest.mark.parametrize("name", EXAMPLES, ids=short_name)
-def test_example_opens_in_both_views_and_checks_from_the_gui(omedit: OMEdit, shots: Path, tmp_path: Path,
-                                                             browser_entries: dict[str, list[str]],
-                                                             example_rows: Callable[[str], tuple[int, int]],
-                                                             name: str) -> None:
-    mark = omedit.log.mark()
-    omedit.open_class(name, at=example_rows(name))
-    diagram = omedit.screenshot(shots / f"omedit_{short_name(name)}.png", CANVAS)
-    omedit.click(ICON_VIEW)
-    time.sleep(1.0)
-    icon = omedit.screenshot(tmp_path / f"icon_{short_name(name)}.png", CANVAS)
-    omedit.click(DIAGRAM_VIEW)
-    check = omedit.check_model(name)
-    found = messages(omedit.log.since(mark))
-    browser_entries[name] = [str(m) for m in found] + ["Check Model: " + " ".join(check.reply.strip('"').split())]
-    assert "completed successfully" in check.reply, check.reply
-    assert not _library_problems(found), "\n".join(map(str, found))
-    # Both views drew something, and different things (the icon is not the diagram).
-    d, i = _drawn_fraction(diagram), _drawn_fraction(icon)
-    assert d > 0.001 and i > 0.001, (d, i)  # an empty sheet with its grid gives 0
-    import matplotlib.image as mpimg
-
-    assert np.abs(np.atleast_3d(mpimg.imread(diagram))[..., :3].mean(axis=2)
-                  - np.atleast_3d(mpimg.imread(icon))[..., :3].mean(axis=2)).mean() > 0.005
-
-
-def test_an_example_simulates_and_plots_from_the_gui(omedit: OMEdit, shots: Path) -> None:
-    """Simulation -> Simulate on GateStepResponse (opened above), then dam.level ticked in the Variables browser.
-
-    What must come out follows from the model, not from a stored run: the level starts at the
-    operating point h_op = 6 m (the dam's start value), and the gate step at t_step raises it
-    (a larger angle throttles the outflow, see the model's documentation), to a new steady level
-    (flat at the end).
-    """
-    from kaplantools.omedit.results import read_variable
-
-    name = "KaplanHydro.Examples.GateStepResponse"
-    omedit.switch_to(name)
-    result = omedit.simulate(name)
-    omedit.plot("dam.level")
-    shot = omedit.screenshot(shots / "omedit_plot.png", PLOT)
-    time_s, level = read_variable(result, "dam.level")
-    _, h_op = read_variable(result, "h_op")
-    assert level[0] == pytest.approx(h_op[0], abs=1e-6) and h_op[0] == 6.0
-    assert level[-1] > level[0] + 0.01
-    late = time_s > 0.9 * time_s[-1]
-    assert np.ptp(level[late]) < 1e-3 * np.ptp(level)
-    # The curve is drawn: the plot's first curve colour (red) covers part of the plot area.
-    import matplotlib.image as mpimg
-
-    rgb = np.atleast_3d(mpimg.imread(shot))[..., :3]
-    red = ((rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.3) & (rgb[..., 2] < 0.3) if rgb.shape[2] == 3
-           else np.zeros(rgb.shape[:2], dtype=bool))
-    assert red.mean() > 0.001
-
-
 # The plant of Examples.OpenLoopPlant, built by hand: (class, where it is dropped [diagram units]).
 _COMPONENTS = "KaplanHydro.Components."
 HAND_BUILT_PARTS = {
@@ -309,3 +253,60 @@ def test_a_plant_built_by_drag_and_drop_saves_checks_builds_and_matches_open_loo
         r, o = np.asarray(ref[signal]), np.asarray(ours[own_signal])
         assert np.ptp(r) > 0, f"{signal} is constant: no range to compare against"
         assert np.max(np.abs(o - r)) <= 1e-6 * np.ptp(r), (signal, np.max(np.abs(o - r)) / np.ptp(r))
+
+
+@pytest.mark.parametrize("name", EXAMPLES, ids=short_name)
+def test_example_opens_in_both_views_and_checks_from_the_gui(omedit: OMEdit, shots: Path, tmp_path: Path,
+                                                             browser_entries: dict[str, list[str]],
+                                                             example_rows: Callable[[str], tuple[int, int]],
+                                                             name: str) -> None:
+    mark = omedit.log.mark()
+    omedit.open_class(name, at=example_rows(name))
+    diagram = omedit.screenshot(shots / f"omedit_{short_name(name)}.png", CANVAS)
+    omedit.click(ICON_VIEW)
+    time.sleep(1.0)
+    icon = omedit.screenshot(tmp_path / f"icon_{short_name(name)}.png", CANVAS)
+    omedit.click(DIAGRAM_VIEW)
+    check = omedit.check_model(name)
+    found = messages(omedit.log.since(mark))
+    browser_entries[name] = [str(m) for m in found] + ["Check Model: " + " ".join(check.reply.strip('"').split())]
+    assert "completed successfully" in check.reply, check.reply
+    assert not _library_problems(found), "\n".join(map(str, found))
+    # Both views drew something, and different things (the icon is not the diagram).
+    d, i = _drawn_fraction(diagram), _drawn_fraction(icon)
+    assert d > 0.001 and i > 0.001, (d, i)  # an empty sheet with its grid gives 0
+    import matplotlib.image as mpimg
+
+    assert np.abs(np.atleast_3d(mpimg.imread(diagram))[..., :3].mean(axis=2)
+                  - np.atleast_3d(mpimg.imread(icon))[..., :3].mean(axis=2)).mean() > 0.005
+
+
+def test_an_example_simulates_and_plots_from_the_gui(omedit: OMEdit, shots: Path) -> None:
+    """Simulation -> Simulate on GateStepResponse (opened above), then dam.level ticked in the Variables browser.
+
+    What must come out follows from the model, not from a stored run: the level starts at the
+    operating point h_op = 6 m (the dam's start value), and the gate step at t_step raises it
+    (a larger angle throttles the outflow, see the model's documentation), to a new steady level
+    (flat at the end).
+    """
+    from kaplantools.omedit.results import read_variable
+
+    name = "KaplanHydro.Examples.GateStepResponse"
+    omedit.switch_to(name)
+    result = omedit.simulate(name)
+    omedit.plot("dam.level")
+    shot = omedit.screenshot(shots / "omedit_plot.png", PLOT)
+    time_s, level = read_variable(result, "dam.level")
+    _, h_op = read_variable(result, "h_op")
+    assert level[0] == pytest.approx(h_op[0], abs=1e-6) and h_op[0] == 6.0
+    assert level[-1] > level[0] + 0.01
+    late = time_s > 0.9 * time_s[-1]
+    assert np.ptp(level[late]) < 1e-3 * np.ptp(level)
+    # The curve is drawn: the plot's first curve colour (red) covers part of the plot area.
+    import matplotlib.image as mpimg
+
+    rgb = np.atleast_3d(mpimg.imread(shot))[..., :3]
+    red = ((rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.3) & (rgb[..., 2] < 0.3) if rgb.shape[2] == 3
+           else np.zeros(rgb.shape[:2], dtype=bool))
+    assert red.mean() > 0.001
+

@@ -269,17 +269,35 @@ class OMEdit:
         shot = self.screenshot(self.workdir / "sheet.png", CANVAS_FULL)
         pixels = np.atleast_3d(imread(shot))[..., :3]  # ImageMagick writes an all-grey screen as grey PNG
         white = np.all(pixels > 0.999, axis=2)
-        rows, cols = np.where(white)
-        if rows.size == 0:
+        # Rows of the sheet are white over its width only; a docked Messages browser below the view
+        # (after a simulation) is white across the whole canvas: the sheet is the longest run of rows
+        # whose white span is narrower than that.
+        narrow = []
+        for r in range(white.shape[0]):
+            found = np.flatnonzero(white[r])
+            narrow.append(found.size > 0 and found[-1] - found[0] < 0.9 * white.shape[1])
+        runs, start = [], None
+        for r, ok in enumerate([*narrow, False]):
+            if ok and start is None:
+                start = r
+            elif not ok and start is not None:
+                runs.append((start, r - 1))
+                start = None
+        if not runs:
             raise OMEditError("no white diagram sheet on the screen")
-        x0, x1, y0, y1 = cols.min(), cols.max(), rows.min(), rows.max()
+        y0, y1 = max(runs, key=lambda run: run[1] - run[0])
+        cols = np.flatnonzero(white[y0:y1 + 1].any(axis=0))
+        x0, x1 = cols.min(), cols.max()
         return (CANVAS_FULL[0] + (x0 + x1) / 2, CANVAS_FULL[1] + (y0 + y1) / 2, (x1 - x0) / 200.0)
 
     def new_model(self, name: str, timeout: float = 60.0) -> None:
-        self.click(WELCOME_TAB)
+        """File -> New Modelica Class (Ctrl+N), from the Modeling perspective: the welcome page's button
+        moves when the Messages browser is docked below it (after a simulation)."""
+        self.click(MODELING_TAB)
         time.sleep(1.0)
-        self.click(NEW_CLASS_BUTTON)
-        time.sleep(1.5)
+        self.key("ctrl+n")
+        self.wait_window("Modelica Class", min(30.0, timeout))
+        time.sleep(1.0)
         self.click(NEW_CLASS_NAME)
         self.type_text(name)
         self.click(NEW_CLASS_OK)
