@@ -291,13 +291,12 @@ class OMEdit:
         return (CANVAS_FULL[0] + (x0 + x1) / 2, CANVAS_FULL[1] + (y0 + y1) / 2, (x1 - x0) / 200.0)
 
     def new_model(self, name: str, timeout: float = 60.0) -> None:
-        """File -> New Modelica Class (Ctrl+N), from the Modeling perspective: the welcome page's button
-        moves when the Messages browser is docked below it (after a simulation)."""
-        self.click(MODELING_TAB)
+        """The welcome page's "Creates a new Modelica Class", its name, OK (with the Messages browser
+        folded away: docked below the page, it moves the button)."""
+        self.click(WELCOME_TAB)
         time.sleep(1.0)
-        self.key("ctrl+n")
-        self.wait_window("Modelica Class", min(30.0, timeout))
-        time.sleep(1.0)
+        self.click(NEW_CLASS_BUTTON)
+        time.sleep(1.5)
         self.click(NEW_CLASS_NAME)
         self.type_text(name)
         self.click(NEW_CLASS_OK)
