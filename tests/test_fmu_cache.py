@@ -136,6 +136,40 @@ def test_every_module_a_build_loads_is_in_the_key(tmp_path: Path) -> None:
     assert loaded <= set(code_files()), sorted(map(str, loaded - set(code_files())))
 
 
+def test_a_process_whose_imported_code_changed_on_disk_builds_without_the_cache(tmp_path: Path) -> None:
+    """The key hashes the code on disk; a process that imported the route before an edit runs the old code.
+
+    A copy of kaplantools imports the route, one of its imported modules is edited, and the build must then
+    neither read nor store an entry (the cache folder stays empty, the build log says ``uncached``)."""
+    copy = tmp_path / "code"
+    shutil.copytree(REPO_ROOT / "kaplantools", copy / "kaplantools", ignore=shutil.ignore_patterns("__pycache__"))
+    (copy / "KaplanHydro").symlink_to(REPO_ROOT / "KaplanHydro")  # the licence notices every FMU carries
+    log = tmp_path / "builds.log"
+    script = textwrap.dedent(f"""
+        import warnings
+        from pathlib import Path
+        from kaplantools.fmu.build import build_fmu_from_dae
+        from kaplantools.fmu.cache import FmuCache, code_changed_since_import
+        from kaplantools.fmu.dae import load_dae_source
+        assert code_changed_since_import() == []
+        edited = Path({str(copy / "kaplantools" / "fmu" / "codegen.py")!r})
+        edited.write_text(edited.read_text() + "\\n# edited after the import\\n")
+        print("changed:", [p.name for p in code_changed_since_import()])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            build_fmu_from_dae(load_dae_source({DECAY.format(k=1.0)!r}, "Decay"), Path({str(tmp_path / "out")!r}),
+                               cache=FmuCache(Path({str(tmp_path / "cache")!r})))
+        print("warned:", any("changed on disk since this process imported it" in str(w.message) for w in caught))
+    """)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=tmp_path, timeout=300,
+                          env={**os.environ, "PYTHONPATH": str(copy), LOG_ENV: str(log)})
+    assert proc.returncode == 0, proc.stderr
+    assert "changed: ['codegen.py']" in proc.stdout and "warned: True" in proc.stdout, proc.stdout
+    assert _outcomes(log) == ["uncached"]
+    assert not list((tmp_path / "cache").glob("*.fmu"))
+    assert (tmp_path / "out" / "Decay.fmu").is_file()
+
+
 def test_concurrent_builds_of_one_model_build_it_once_and_both_get_it(tmp_path: Path) -> None:
     model = tmp_path / "Decay.mo"
     model.write_text(DECAY.format(k=3.0))

@@ -26,7 +26,7 @@ from ..paths import DEFAULT_FMU_DIR, LIBRARY_PACKAGE
 import numpy as np
 
 from .blt import CausalModel, causalize, check_evaluation, check_solution
-from .cache import FmuCache, UnhashableModelError, build_key, default_cache, log_build
+from .cache import FmuCache, UnhashableModelError, build_key, code_changed_since_import, default_cache, log_build
 from .codegen import write_sources
 from .dae import FlatDae, load_dae
 from .discrete import discrete_start_values
@@ -91,6 +91,12 @@ def build_fmu_from_dae(dae: FlatDae, out_dir: Path, identifier: str | None = Non
         raise FmuBuildError("no C compiler (cc) on PATH")
     store = default_cache() if cache is True else (cache or None)
     label = f"{identifier}\t{dae.model}"
+    stale = code_changed_since_import() if store is not None else []
+    if stale:
+        warnings.warn(f"{dae.model}: built without the FMU cache: the FMU route's code changed on disk since this "
+                      f"process imported it ({', '.join(p.name for p in stale)}); the key would describe code "
+                      "that did not build the FMU", stacklevel=2)
+        store = None
     if store is not None:
         try:
             key = build_key(dae, identifier, experiment, compiler)

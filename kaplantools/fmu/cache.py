@@ -61,6 +61,22 @@ COMPILER_ENVIRONMENT = ("CPATH", "C_INCLUDE_PATH", "LIBRARY_PATH", "COMPILER_PAT
 PACKAGE_DIR = Path(__file__).resolve().parent
 
 
+def _source_stats(top: Path) -> dict[Path, tuple[int, int]]:
+    """Modification time and size of every Python file of the ``top`` package (kaplantools)."""
+    stats = {}
+    for path in top.rglob("*.py"):
+        if "__pycache__" not in path.parts:
+            stat = path.stat()
+            stats[path.resolve()] = (stat.st_mtime_ns, stat.st_size)
+    return stats
+
+
+#: The kaplantools sources as this process found them when it imported the FMU route.  The key hashes the
+#: files on disk; a long-lived process whose imported code is older than those files would otherwise store
+#: an FMU its old code built under the key of the new code (see :func:`code_changed_since_import`).
+_SOURCES_AT_IMPORT = _source_stats(PACKAGE_DIR.parent)
+
+
 class UnhashableModelError(TypeError):
     """The flattened model holds a value the key cannot describe exactly (the build then bypasses the cache)."""
 
@@ -297,6 +313,27 @@ def code_fingerprint(code_dir: Path = PACKAGE_DIR) -> str:
         digest.update(str(path.relative_to(code_dir.parent.parent)).encode() + b"\0")
         digest.update(hashlib.sha256(path.read_bytes()).digest())
     return digest.hexdigest()
+
+
+def code_changed_since_import(code_dir: Path = PACKAGE_DIR,
+                              at_import: Mapping[Path, tuple[int, int]] | None = None) -> list[Path]:
+    """The Python files of the key (:func:`code_files`) that this process has imported and that changed on
+    disk since the FMU route was imported, or that appeared after it.
+
+    A build whose list is not empty is done without the cache: the key describes the files on disk, the
+    build runs the code in memory.  A module imported after the change runs the new code and is listed all
+    the same; that costs one cache hit and can never store a stale entry."""
+    at_import = _SOURCES_AT_IMPORT if at_import is None else at_import
+    loaded = {Path(f).resolve() for m in list(sys.modules.values())
+              if (f := getattr(m, "__file__", None)) and f.endswith(".py")}
+    changed = []
+    for path in code_files(code_dir):
+        if path.suffix != ".py" or path not in loaded:
+            continue  # the C templates and the modules not yet imported are read from disk by the build
+        stat = path.stat()
+        if at_import.get(path) != (stat.st_mtime_ns, stat.st_size):
+            changed.append(path)
+    return changed
 
 
 def tool_versions() -> dict[str, str]:
