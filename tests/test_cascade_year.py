@@ -3,16 +3,25 @@
 Expected values: the energy and spill columns are Simpson integrals of the recorded power and spillway
 flow; they are checked against the model's own integrals E[i] and V_spill[i], which the solver takes
 with the states (an independent integration of the same quantities), and the spill against the volume
-balance of the units' capacity: a plant spills only while its discharge exceeds Q_capacity.
+balance of the units' capacity: a plant spills only while its discharge exceeds Q_capacity. An
+interrupted and resumed study is compared with the bytes of an uninterrupted run of the same study
+(run separately, not the code under test echoing itself).
 """
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from kaplantools.fmu.build import build_fmu
+from kaplantools.outputs import OutputBusy
+from kaplantools.paths import REPO_ROOT
 from kaplantools.river.cascade_year import (MODEL, CascadeYearSetup, plot_cascade_year, read_cascade_results,
                                             run_cascade_year, write_cascade_report)
 from kaplantools.sweep.inflow import Hydrograph
@@ -23,13 +32,34 @@ from time_limit import time_limit
 SETUP = CascadeYearSetup(scenarios=3, days=10.0, hydrograph=Hydrograph(mean=480.0, sigma=0.3))
 
 
+# Many short scenarios for the interrupted studies: enough that a stop after the first row leaves work undone.
+RESUME_SETUP = CascadeYearSetup(scenarios=12, days=20.0)
+
+
 @pytest.fixture(scope="module")
-def study(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
-    out = tmp_path_factory.mktemp("cascade_year")
+def fmu_folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("cascade_year_fmu")
     build_fmu(MODEL, out, tool="rumoca")  # through the shared FMU cache
+    return out
+
+
+@pytest.fixture(scope="module")
+def study(fmu_folder: Path, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    out = tmp_path_factory.mktemp("cascade_year")
     with time_limit(180):
-        csv_path = run_cascade_year(SETUP, out / "rows.csv", out, workers=1)
-    return out, csv_path
+        outcome = run_cascade_year(SETUP, out / "rows.csv", fmu_folder, workers=1)
+    assert outcome.complete
+    return out, outcome.path
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(fmu_folder: Path, tmp_path_factory: pytest.TempPathFactory) -> bytes:
+    """The table of RESUME_SETUP run from start to end in one go."""
+    out = tmp_path_factory.mktemp("cascade_year_reference") / "rows.csv"
+    with time_limit(180):
+        outcome = run_cascade_year(RESUME_SETUP, out, fmu_folder, workers=2)
+    assert outcome.complete and outcome.failed == 0
+    return out.read_bytes()
 
 
 def test_energy_and_spill_per_plant_are_the_integrals_of_power_and_gate_flow(study: tuple[Path, Path]) -> None:
@@ -72,3 +102,66 @@ def test_benchmark_refuses_a_bad_scenario_count_before_any_work(capsys: pytest.C
         module.main(["--section", "river", "--river-scenarios", "0"])
     assert exit_info.value.code == 2
     assert "--river-scenarios: a scenario count must be at least 1, got [0]" in capsys.readouterr().err
+
+
+def test_a_second_writer_is_refused_and_an_interrupted_study_resumes_to_the_uninterrupted_table(
+        fmu_folder: Path, uninterrupted: bytes, tmp_path: Path) -> None:
+    out = tmp_path / "rows.csv"
+    stop = threading.Event()
+    second: list[BaseException] = []
+
+    def on_progress(done: int, total: int, failed: int) -> None:
+        if not stop.is_set():
+            # While the first study holds its output: the same study into the same table.
+            try:
+                run_cascade_year(RESUME_SETUP, out, fmu_folder, workers=1)
+            except BaseException as error:  # noqa: BLE001 - whatever it raised is checked below
+                second.append(error)
+            stop.set()
+
+    with time_limit(180):
+        first = run_cascade_year(RESUME_SETUP, out, fmu_folder, workers=2, progress=on_progress, stop=stop,
+                                 grace=60.0)
+        assert len(second) == 1 and isinstance(second[0], OutputBusy), second
+        assert "another process" in str(second[0]) and str(out) in str(second[0])
+        assert not first.complete and 0 < first.rows < RESUME_SETUP.scenarios, first
+        assert not out.exists()
+        partial = out.with_name("rows.csv.partial").read_bytes()
+        # The rows written so far are the first rows of the uninterrupted table.
+        assert partial.count(b"\n") >= 2 and uninterrupted.startswith(partial)
+        resumed = run_cascade_year(RESUME_SETUP, out, fmu_folder, workers=2, resume=True)
+    assert resumed.complete and resumed.resumed == first.rows
+    assert out.read_bytes() == uninterrupted
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rows.csv"]
+
+
+def _script(*args: str) -> list[str]:
+    return [sys.executable, str(REPO_ROOT / "scripts" / "cascade_year_study.py"), *args]
+
+
+def test_the_script_stopped_by_ctrl_c_keeps_its_rows_and_resume_completes_the_study(
+        fmu_folder: Path, uninterrupted: bytes, tmp_path: Path) -> None:
+    """SIGINT, a run without --resume (refused: it would discard the kept rows), then --resume."""
+    out = tmp_path / "study"
+    options = ["--scenarios", str(RESUME_SETUP.scenarios), "--days", f"{RESUME_SETUP.days:g}", "--workers", "1",
+               "--fmu-dir", str(fmu_folder), "--quiet", "--out", str(out)]
+    partial = out / "cascade_year_scenarios.csv.partial"
+    with time_limit(240):
+        proc = subprocess.Popen(_script(*options), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        while not (partial.is_file() and partial.read_bytes().count(b"\n") >= 2):
+            assert proc.poll() is None, proc.communicate()
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGINT)
+        _stdout, stderr = proc.communicate(timeout=120)
+        assert proc.returncode == 130, stderr
+        assert "interrupted by SIGINT" in stderr and "--resume" in stderr, stderr
+        assert not (out / "cascade_year_scenarios.csv").exists()
+        assert uninterrupted.startswith(partial.read_bytes())
+        again = subprocess.run(_script(*options), capture_output=True, text=True, timeout=120)
+        assert again.returncode == 2 and "--resume" in again.stderr, again.stderr
+        resumed = subprocess.run(_script(*options, "--resume"), capture_output=True, text=True, timeout=120)
+    assert resumed.returncode == 0, resumed.stderr
+    assert (out / "cascade_year_scenarios.csv").read_bytes() == uninterrupted
+    assert f"{RESUME_SETUP.scenarios} scenarios ok, 0 failed" in resumed.stdout
+    assert "left by an interrupted run" in (out / "cascade_year_study.md").read_text(encoding="utf-8")
+    assert not partial.exists()

@@ -226,3 +226,24 @@ def test_spilled_volume_is_the_integral_of_the_named_spill_flow(fmu_dir):
     assert spec.indicator_columns == ["energy_MWh", "spilled_m3"]
     [row] = run_sweep(spec, fmu_dir=fmu_dir)
     assert row.results["spilled_m3"] == pytest.approx(120.0 * stop, rel=1e-12)
+
+
+def test_an_interrupted_inflow_study_resumed_gives_the_table_of_an_uninterrupted_one(fmu_dir, tmp_path):
+    """The reference is a separate uninterrupted run of the same study; the resumed table must equal its bytes."""
+    import threading
+
+    from kaplantools.sweep.inflow_study import StudySetup, run_study
+
+    setup = StudySetup(scenarios=10, days=20.0)
+    full = run_study(setup, tmp_path / "full" / "rows.csv", fmu_dir, workers=2)
+    assert full.complete and full.failed == 0
+    out = tmp_path / "stopped" / "rows.csv"
+    stop = threading.Event()
+    first = run_study(setup, out, fmu_dir, workers=2, progress=lambda *_counts: stop.set(), stop=stop, grace=60.0)
+    assert not first.complete and 0 < first.rows < setup.scenarios, first
+    assert full.path.read_bytes().startswith(out.with_name("rows.csv.partial").read_bytes())
+    with pytest.raises(ValueError, match="--resume"):
+        run_study(setup, out, fmu_dir, workers=1)  # a fresh run would overwrite the kept rows: refused
+    resumed = run_study(setup, out, fmu_dir, workers=2, resume=True)
+    assert resumed.complete and resumed.resumed == first.rows
+    assert out.read_bytes() == full.path.read_bytes()

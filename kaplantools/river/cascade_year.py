@@ -15,14 +15,14 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from threading import Event
 
 import numpy as np
 
 from kaplantools.outputs import atomic_path, atomic_write_text
-from kaplantools.sweep.engine import run_sweep
 from kaplantools.sweep.inflow import JOULES_PER_MWH, SECONDS_PER_DAY, Hydrograph, InflowSpec
-from kaplantools.sweep.output import write_csv
 from kaplantools.sweep.spec import SweepSpec
+from kaplantools.sweep.stream import StreamOutcome, run_sweep_to_csv
 
 MODEL = "KaplanHydro.Examples.ThreePlantCascadeYear"
 PLANTS = (1, 2, 3)
@@ -57,11 +57,19 @@ class CascadeYearSetup:
 
 
 def run_cascade_year(setup: CascadeYearSetup, out_csv: Path, fmu_dir: Path, workers: int = 1,
-                     progress=None) -> Path:
-    """The scenarios' CSV at ``out_csv`` (``<fmu_dir>/ThreePlantCascadeYear.fmu``, ``workers`` processes)."""
-    spec = setup.spec()
-    rows = run_sweep(spec, workers=workers, fmu_dir=fmu_dir, progress=progress)
-    return write_csv(rows, spec.parameter_names, spec.outputs, out_csv, spec.indicator_columns)
+                     progress=None, *, resume: bool = False, stop: Event | None = None,
+                     grace: float = 10.0) -> StreamOutcome:
+    """The scenarios' table at ``out_csv`` (``<fmu_dir>/ThreePlantCascadeYear.fmu``, ``workers`` processes).
+
+    Streamed, locked and resumable as :func:`kaplantools.sweep.stream.run_sweep_to_csv` describes:
+    ``stop`` ends the study early with its finished rows in ``<out_csv>.partial``, and ``resume``
+    continues such a study to the table of an uninterrupted run.
+    """
+    # The lean loop: a sweep with an inflow series runs in it whatever the driver (the compiled loop has no
+    # inputs). One case per chunk: a scenario runs about a second, so a chunk of several would leave one
+    # worker idle at the end and keep a finished row waiting in its child.
+    return run_sweep_to_csv(setup.spec(), out_csv, fmu_dir=fmu_dir, driver="lean", workers=workers,
+                            chunk_size=1, resume=resume, stop=stop, grace=grace, progress=progress)
 
 
 @dataclass(frozen=True)
@@ -132,7 +140,9 @@ def _quantiles(values: np.ndarray, scale: float) -> str:
 
 def write_cascade_report(results: CascadeYearResults, setup: CascadeYearSetup, csv_path: Path,
                          figures: Sequence[Path], path: Path, seconds: float | None = None,
-                         workers: int | None = None) -> Path:
+                         workers: int | None = None, resumed: int = 0) -> Path:
+    """The study's markdown report; ``seconds`` the wall clock of the run that completed the table, which
+    took ``resumed`` rows over from an interrupted run."""
     h = setup.hydrograph
     lines = [
         "# Year study of a three-plant cascade",
@@ -145,7 +155,9 @@ def write_cascade_report(results: CascadeYearResults, setup: CascadeYearSetup, c
         f"the {setup.output_interval:g} s output grid.",
         "",
         f"{results.seeds.size} runs succeeded, {results.failed} failed."
-        + (f" Wall clock {seconds:.1f} s on {workers} worker(s)." if seconds is not None else ""),
+        + (f" Wall clock {seconds:.1f} s on {workers} worker(s)" + (
+            f" for the {setup.scenarios - resumed} scenarios left by an interrupted run." if resumed else ".")
+           if seconds is not None else ""),
         "",
         "| plant | energy 5 % [MWh] | median | 95 % | spill 5 % [hm³] | median | 95 % |",
         "| --- | --- | --- | --- | --- | --- | --- |",

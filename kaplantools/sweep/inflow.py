@@ -20,12 +20,13 @@ Indicators added to each row (:class:`Indicators`):
 """
 from __future__ import annotations
 
+import argparse
 import csv
 import math
 from bisect import bisect_right
 from collections.abc import Mapping, Sequence
 from ctypes import c_double, c_uint
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -144,6 +145,36 @@ class Hydrograph:
             return Hydrograph(**{**{f.name: getattr(self, f.name) for f in fields(self)}, **changes})
         except ValueError as error:
             raise CaseFailure(str(error)) from error
+
+
+def add_scenario_options(parser: argparse.ArgumentParser, hydrograph: Hydrograph, workers: int) -> None:
+    """The options of a study of seeded hydrograph scenarios: their number and length, the hydrograph's
+    mean, swing and spread (defaults from ``hydrograph``) and the local worker processes (default ``workers``).
+
+    :func:`hydrograph_from_options` makes the scenarios' hydrograph of the parsed options.
+    """
+    parser.add_argument("--scenarios", type=int, default=1000, help="number of scenarios (seeds 0..N-1)")
+    parser.add_argument("--days", type=float, default=365.0, help="length of each scenario [days]")
+    parser.add_argument("--mean", type=float, default=hydrograph.mean, help="mean inflow [m3/s]")
+    parser.add_argument("--amplitude", type=float, default=hydrograph.amplitude, help="relative seasonal swing")
+    parser.add_argument("--sigma", type=float, default=hydrograph.sigma,
+                        help="std of the log of the random factor")
+    parser.add_argument("--workers", type=_worker_count, default=workers, help="local worker processes")
+
+
+def _worker_count(text: str) -> int:
+    count = int(text)
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {count}")
+    return count
+
+
+_worker_count.__name__ = "worker count"
+
+
+def hydrograph_from_options(args: argparse.Namespace, hydrograph: Hydrograph) -> Hydrograph:
+    """``hydrograph`` with the mean, swing and spread of the options; ValueError naming a bad one."""
+    return replace(hydrograph, mean=args.mean, amplitude=args.amplitude, sigma=args.sigma)
 
 
 def seasonal_hydrograph(stop_time: float, h: Hydrograph = Hydrograph()) -> InflowSeries:

@@ -12,14 +12,14 @@ import csv
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from threading import Event
 
 import numpy as np
 
-from kaplantools.sweep.engine import run_sweep
 from kaplantools.sweep.inflow import SECONDS_PER_DAY, Hydrograph, Indicators, InflowSpec
 from kaplantools.outputs import atomic_path, atomic_write_text
-from kaplantools.sweep.output import write_csv
 from kaplantools.sweep.spec import SweepSpec
+from kaplantools.sweep.stream import StreamOutcome, run_sweep_to_csv
 
 MODEL = "KaplanHydro.Examples.DamLevelControlIO"
 LEVEL = "dam.h"
@@ -48,16 +48,20 @@ class StudySetup:
 
 
 def run_study(setup: StudySetup, out_csv: Path, fmu_dir: Path, workers: int = 1, dask: str | None = None,
-              progress=None) -> Path:
-    """The scenarios' CSV at ``out_csv``, on ``workers`` local processes or on a dask cluster."""
-    spec = setup.spec()
-    if dask is not None:
-        from kaplantools.sweep.dask_engine import run_sweep_dask
+              progress=None, *, resume: bool = False, stop: Event | None = None,
+              grace: float = 10.0) -> StreamOutcome:
+    """The scenarios' table at ``out_csv``, on ``workers`` local processes or on a dask cluster.
 
-        run_sweep_dask(spec, dask, out_csv, fmu_dir=fmu_dir, chunk_size=4, progress=progress)
-        return out_csv
-    rows = run_sweep(spec, workers=workers, fmu_dir=fmu_dir, progress=progress)
-    return write_csv(rows, spec.parameter_names, spec.outputs, out_csv, spec.indicator_columns)
+    Streamed, locked and resumable as :func:`kaplantools.sweep.stream.run_sweep_to_csv` describes:
+    ``stop`` ends the study early with its finished rows in ``<out_csv>.partial``, and ``resume``
+    continues such a study to the table of an uninterrupted run.
+    """
+    # The lean loop: a sweep with an inflow series runs in it whatever the driver (the compiled loop has no
+    # inputs). A year's scenario runs about a second: one case per local chunk keeps both workers busy to
+    # the end; four per dask task, as before, spare the scheduler a task per second.
+    return run_sweep_to_csv(setup.spec(), out_csv, fmu_dir=fmu_dir, driver="lean", workers=workers, dask=dask,
+                            chunk_size=4 if dask is not None else 1, resume=resume, stop=stop, grace=grace,
+                            progress=progress)
 
 
 @dataclass(frozen=True)
