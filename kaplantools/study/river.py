@@ -18,6 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
+from kaplantools.outputs import atomic_path  # noqa: E402
 from kaplantools.simulation.trajectories import Simulator, Trajectories  # noqa: E402
 
 FLOOD_WAVE_REACH = "KaplanHydro.Examples.FloodWaveReach"
@@ -119,15 +120,21 @@ def write_river_figures(study: RiverStudy, out_dir: Path) -> list[Path]:
     ax_q.set_title("FloodWaveReach: a flood along a 30 km reach into a weir pond")
     ax_q.legend()
     ax_z.set_ylabel("water level [m a.s.l.]")
-    ax_z.set_xlabel("time [h]")
     ax_z.legend()
-    for ax in (ax_q, ax_z):
+    path = _save_over_time(fig, (ax_q, ax_z), out_dir / "river_flood_wave.png")
+    return [path] + ([_cascade_figure(study.cascade, out_dir)] if study.cascade is not None else [])
+
+
+def _save_over_time(fig: plt.Figure, axes: tuple[plt.Axes, ...], path: Path) -> Path:
+    """The figure of panels against time in hours (the last one labelled), gridded, written atomically to ``path``."""
+    axes[-1].set_xlabel("time [h]")
+    for ax in axes:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
-    path = out_dir / "river_flood_wave.png"
-    fig.savefig(path, dpi=120)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
     plt.close(fig)
-    return [path] + ([_cascade_figure(study.cascade, out_dir)] if study.cascade is not None else [])
+    return path
 
 
 def _cascade_figure(cascade: CascadeResponse, out_dir: Path) -> Path:
@@ -146,15 +153,8 @@ def _cascade_figure(cascade: CascadeResponse, out_dir: Path) -> Path:
     ax_z.plot(hours, 100 * w["dz_lower"], label="with feedforward")
     ax_z.plot(cascade.without_ff.time / 3600.0, 100 * cascade.without_ff["dz_lower"], label="level feedback only")
     ax_z.set_ylabel("lower pond - normal level [cm]")
-    ax_z.set_xlabel("time [h]")
     ax_z.legend()
-    for ax in (ax_q, ax_z):
-        ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    path = out_dir / "river_cascade_feedforward.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save_over_time(fig, (ax_q, ax_z), out_dir / "river_cascade_feedforward.png")
 
 
 def river_numbers(study: RiverStudy) -> dict[str, Any]:
