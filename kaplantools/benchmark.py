@@ -115,6 +115,8 @@ class BenchmarkConfig:
     scale_ns: tuple[int, ...] = (20, 40, 80, 160, 320, 640)
     #: Scenario counts of the river section's year study (run on 2 workers); () skips it.
     river_scenarios: tuple[int, ...] = (100,)
+    #: Benches of the river section (kaplantools.river.benchmark.OUTPUTS' keys); () runs the year study alone.
+    river_benches: tuple[str, ...] = ("RiverReach50", "RiverCascade")
 
 
 def median_time(fn: Callable[[], object], repeats: int) -> dict[str, Any]:
@@ -361,32 +363,24 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
 
 
 def _bench_river(config: BenchmarkConfig, log: Callable[[str], None]) -> dict[str, Any]:
-    from kaplantools.river.benchmark import bench_river
-    from kaplantools.river.cascade_year import MODEL as YEAR_MODEL, CascadeYearSetup, run_cascade_year
+    from kaplantools.river.benchmark import bench_cascade_year, bench_river
+    from kaplantools.river.cascade_year import MODEL as YEAR_MODEL
 
-    try:
-        from kaplantools.omc.runner import find_omc
+    out: dict[str, Any] = {}
+    if config.river_benches:
+        try:
+            from kaplantools.omc.runner import find_omc
 
-        omc = find_omc()
-    except FileNotFoundError:
-        omc = None  # the compiled loop's figures alone
-    out = bench_river(config.fmu_dir, config.repeats, omc, log)
-    year = []
+            omc = find_omc()
+        except FileNotFoundError:
+            omc = None  # the compiled loop's figures alone
+        out = bench_river(config.fmu_dir, config.repeats, omc, log, models=config.river_benches)
     if config.river_scenarios:
         from kaplantools.fmu.build import build_fmu
 
         if not _fmu_path(config.fmu_dir, YEAR_MODEL).is_file():
             build_fmu(YEAR_MODEL, config.fmu_dir)
-    for count in config.river_scenarios:
-        log(f"year study of the three-plant cascade, {count} scenarios on 2 workers")
-        load = os.getloadavg()[0]
-        with tempfile.TemporaryDirectory(prefix="river_year_") as tmp:
-            t0 = time.perf_counter()
-            run_cascade_year(CascadeYearSetup(scenarios=count), Path(tmp) / "rows.csv", config.fmu_dir, workers=2)
-            seconds = time.perf_counter() - t0
-        year.append({"scenarios": count, "workers": 2, "seconds": seconds, "load_before": load,
-                     "load_after": os.getloadavg()[0]})
-    out["year_study"] = year
+    out["year_study"] = bench_cascade_year(config.fmu_dir, config.river_scenarios, workers=2, log=log)
     return out
 
 
@@ -559,12 +553,9 @@ def format_table(results: Mapping[str, Any]) -> str:
         rows.append((label, f"build {row['build_s']:.1f} s, peak {row['build_peak_bytes'] / 1e9:.2f} GB; run "
                             f"compiled loop (ME) {row['compiled_me_s']:.3f} s, CS {row['cs_s']:.3f} s{omc}"))
     if "river" in results:
-        from kaplantools.river.benchmark import format_river_rows
+        from kaplantools.river.benchmark import format_river_rows, format_year_rows
 
-        rows += format_river_rows(results["river"])
-        for y in results["river"].get("year_study", []):
-            rows.append((f"year study, three-plant cascade, {y['scenarios']} scenarios on {y['workers']} workers",
-                         f"{y['seconds']:.1f} s (load {y['load_before']:.1f} / {y['load_after']:.1f})"))
+        rows += format_river_rows(results["river"]) + format_year_rows(results["river"].get("year_study", []))
     if "omc_ratio" in results:
         from kaplantools.omc_ratio import format_ratio
 

@@ -13,7 +13,10 @@ from pathlib import Path
 from kaplantools.cli import output_file
 from kaplantools.benchmark import DEFAULT_SECTIONS, SECTIONS, BenchmarkConfig, format_table, run_benchmarks
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
+from kaplantools.river.benchmark import OUTPUTS as RIVER_OUTPUTS
 from kaplantools.sweep.engine import default_workers
+
+RIVER_BENCHES = tuple(RIVER_OUTPUTS)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -36,6 +39,9 @@ def main(argv: list[str] | None = None) -> int:
                    help="case counts of the dask peak-memory measurement (none: skip it)")
     p.add_argument("--river-scenarios", type=int, nargs="*", default=[100], metavar="N",
                    help="scenario counts of the year study in --section river (none: skip it)")
+    p.add_argument("--river-benches", nargs="*", choices=RIVER_BENCHES, default=list(RIVER_BENCHES), metavar="NAME",
+                   help=f"reach benches of --section river (default and choices: {', '.join(RIVER_BENCHES)}; "
+                        f"none: the year study alone)")
     args = p.parse_args(argv)
     if any(n < 1 for n in args.river_scenarios):
         p.error(f"--river-scenarios: a scenario count must be at least 1, got {args.river_scenarios}")
@@ -46,7 +52,8 @@ def main(argv: list[str] | None = None) -> int:
                              workers=args.workers, sections=tuple(args.section or DEFAULT_SECTIONS),
                              scale_ns=tuple(args.scale_n),
                              dask_memory_cases=tuple(args.dask_memory_cases),
-                             river_scenarios=tuple(args.river_scenarios))
+                             river_scenarios=tuple(args.river_scenarios),
+                             river_benches=tuple(args.river_benches))
     results = run_benchmarks(config, log=lambda msg: print(f"benchmark: {msg} ...", file=sys.stderr, flush=True))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")

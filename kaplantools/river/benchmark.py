@@ -109,3 +109,52 @@ def format_river_rows(section: dict[str, Any]) -> list[tuple[str, str]]:
         rows.append(("river benches: load average before / after",
                      f"{section['load_before']:.1f} / {section['load_after']:.1f}"))
     return rows
+
+
+#: The issue's target for the year study: 1000 one-year scenarios on 2 workers in under 15 minutes.
+YEAR_TARGET = {"scenarios": 1000, "workers": 2, "seconds": 900.0}
+
+
+def bench_cascade_year(fmu_dir: Path, counts: Sequence[int], workers: int = 2,
+                       log: Callable[[str], None] = lambda _msg: None) -> list[dict[str, Any]]:
+    """Per scenario count: the whole year study of ThreePlantCascadeYear (kaplantools.river.cascade_year) on
+    ``workers`` processes, one run each: wall clock (pool start-up and table included) and the CPU time of
+    this process and its workers (getrusage, the workers reaped when the pool closes), per scenario."""
+    import resource
+
+    from kaplantools.river.cascade_year import CascadeYearSetup, run_cascade_year
+
+    if any(n < 1 for n in counts):
+        raise ValueError(f"river benchmark: a scenario count must be at least 1, got {list(counts)}")
+    out = []
+    for count in counts:
+        log(f"year study of the three-plant cascade, {count} scenarios on {workers} workers")
+        load = os.getloadavg()[0]
+        with tempfile.TemporaryDirectory(prefix="river_year_") as tmp:
+            before = [resource.getrusage(who) for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)]
+            t0 = time.perf_counter()
+            outcome = run_cascade_year(CascadeYearSetup(scenarios=count), Path(tmp) / "rows.csv", Path(fmu_dir),
+                                       workers=workers)
+            seconds = time.perf_counter() - t0
+            after = [resource.getrusage(who) for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)]
+        cpu = sum((a.ru_utime + a.ru_stime) - (b.ru_utime + b.ru_stime) for a, b in zip(after, before))
+        row: dict[str, Any] = {"scenarios": count, "workers": workers, "seconds": seconds, "cpu_s": cpu,
+                               "cpu_per_scenario_s": cpu / count, "rows": outcome.rows, "failed": outcome.failed,
+                               "driver": "lean (inflow series on the input)", "load_before": load,
+                               "load_after": os.getloadavg()[0]}
+        if count == YEAR_TARGET["scenarios"] and workers == YEAR_TARGET["workers"]:
+            row["target_s"] = YEAR_TARGET["seconds"]
+            row["target_met"] = seconds < YEAR_TARGET["seconds"] and outcome.failed == 0
+        out.append(row)
+    return out
+
+
+def format_year_rows(rows: Sequence[dict[str, Any]]) -> list[tuple[str, str]]:
+    out = []
+    for y in rows:
+        target = (f"; target {y['target_s']:g} s: {'met' if y['target_met'] else 'MISSED'}" if "target_s" in y
+                  else "")
+        out.append((f"year study, three-plant cascade, {y['scenarios']} scenarios on {y['workers']} workers",
+                    f"{y['seconds']:.1f} s wall, {y.get('cpu_per_scenario_s', float('nan')):.3f} s CPU per scenario, "
+                    f"{y.get('failed', 0)} failed{target} (load {y['load_before']:.1f} / {y['load_after']:.1f})"))
+    return out
