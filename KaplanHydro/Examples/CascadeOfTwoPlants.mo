@@ -118,6 +118,31 @@ mean delay L/c<sub>k</sub>: c<sub>k</sub> the kinematic celerity at Q_base, abou
 four stages match the diffusion wave's spread, n = L&middot;c<sub>k</sub>&middot;S<sub>0</sub>/q<sub>0</sub> &asymp; 4.1);
 with <code>false</code> its inflow signal stays at Q_base and only the level feedback acts. One FMU serves both
 runs (the Boolean is a parameter).</p>
+<h4>Why each plant is a prescribed discharge</h4>
+<p>What the chain passes on from plant to plant is discharge: the reach carries the upper plant's release, the lower
+pond integrates the difference between what arrives and what its plant lets through, and the controllers act on the
+plants' outflows. The time scales of that exchange are those of the reach and the ponds: the travel time
+L/c<sub>k</sub> &asymp; 7350 s, the lower pond's level under a flow mismatch (100 m<sup>3</sup>/s on 2 km<sup>2</sup>
+move it by 5 cm in 1000 s), and the outflow's ramp limit (the 100 m<sup>3</sup>/s step takes 1000 s at
+r_ramp = 0.1 m<sup>3</sup>/s per second). A plant's units follow a discharge command within seconds: the library's
+reference unit has a water starting time of 1.5 s (Tw of
+<a href=\"modelica://KaplanHydro.Examples.GridConnectedHYGOV\">GridConnectedHYGOV</a>) and a gate servo time
+constant of 1 s (T_servo of
+<a href=\"modelica://KaplanHydro.Components.Turbines.KaplanTurbine\">KaplanTurbine</a>). Three orders of magnitude
+apart, the units' dynamics pass the commanded
+discharge on to the reach unchanged on the time scale of the study, and
+<a href=\"modelica://KaplanHydro.Components.Waterway.PlantDischarge\">PlantDischarge</a>, whose discharge is the
+controller's command, keeps what the reach and the ponds see: the release, its ramp, the capacity limit above which
+the plant spills. How the discharge is shared among the units (dispatch, unit starts and stops, the hill chart)
+changes the power and the energy (PlantDischarge takes a constant efficiency) but not the water passed on; the
+head enters the power only. The abstraction also keeps the model small (no stiff unit states), which the year
+study of <a href=\"modelica://KaplanHydro.Examples.ThreePlantCascadeYear\">ThreePlantCascadeYear</a> needs: about
+a second of computing per simulated year.</p>
+<p>It does not fit where the units' own dynamics reach the river: a unit trip or a load rejection (a discharge
+change within seconds, faster than the controller's ramp limit, which sends a surge down the reach), start-up and
+shut-down sequences, frequency control with its fast discharge changes, or the energy of a plant whose efficiency
+varies much over its range. There a plant made of units belongs in place of the PlantDischarge, connected to the
+same pond and tailwater ports.</p>
 <h4>Start</h4>
 <p>At rest: both ponds at their normal levels, the lower one at the reach's normal depth over its end, so
 that the reach starts in uniform flow at Q_base (OpenChannel's steady start below z_lower).</p>
