@@ -365,8 +365,16 @@ class InflowFmuRunner(FmuRunner):
         slopes = (np.diff(series.Q) / np.diff(series.time)).tolist()
         last = len(times) - 2
         cursor = [0]
+        # The time of the value the input holds: CVODE evaluates its root functions at the time of the
+        # right-hand side just before, and the loop sets the inputs again at each accepted time, so about half
+        # of the calls repeat the time before (measured: 75160 of 138771 in a year of ThreePlantCascadeYear).
+        # The value for a time is always the same, so a repeated call need not reach the FMU.
+        held = [math.nan]
 
         def set_inputs(t: float) -> int:
+            if t == held[0]:
+                return 0  # fmi2OK
+            held[0] = t
             i = cursor[0]
             if not times[i] <= t < times[i + 1]:
                 i = min(max(bisect_right(times, t) - 1, 0), last)
