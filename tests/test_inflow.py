@@ -247,3 +247,24 @@ def test_an_interrupted_inflow_study_resumed_gives_the_table_of_an_uninterrupted
     resumed = run_study(setup, out, fmu_dir, workers=2, resume=True)
     assert resumed.complete and resumed.resumed == first.rows
     assert out.read_bytes() == full.path.read_bytes()
+
+
+def test_scenario_options_are_the_hydrographs_fields_and_bad_values_are_refused_with_their_name(capsys):
+    """One helper declares the studies' options; its defaults are the given hydrograph's, bad values name the option."""
+    import argparse
+
+    from kaplantools.sweep.inflow import add_scenario_options, hydrograph_from_options
+
+    base = Hydrograph(mean=300.0, peak_day=100.0)
+    parser = argparse.ArgumentParser()
+    add_scenario_options(parser, base, workers=3)
+    args = parser.parse_args([])
+    assert (args.scenarios, args.days, args.workers) == (1000, 365.0, 3)
+    assert hydrograph_from_options(args, base) == base
+    args = parser.parse_args(["--mean", "120", "--sigma", "0.1"])
+    assert hydrograph_from_options(args, base) == Hydrograph(mean=120.0, peak_day=100.0, sigma=0.1)
+    with pytest.raises(ValueError, match="amplitude = 1.5 must lie in"):
+        hydrograph_from_options(parser.parse_args(["--amplitude", "1.5"]), base)
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--workers", "0"])
+    assert "--workers: must be at least 1, got 0" in capsys.readouterr().err
