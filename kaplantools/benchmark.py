@@ -20,8 +20,8 @@ Every figure is the median of ``repeats`` wall-clock measurements
    (:mod:`kaplantools.sweep.dask_benchmark`).
 10. river (asked for by name): a 50-cell reach and the two-plant cascade over two days at 60 s output in
    the compiled loop next to omc's executable (:mod:`kaplantools.river.benchmark`), and the year study
-   of the three-plant cascade for the given scenario counts on the given workers
-   (:mod:`kaplantools.river.cascade_year`).
+   of the three-plant cascade for the given scenario counts on 2 workers, its wall clock and CPU time per
+   scenario (:func:`kaplantools.river.benchmark.bench_cascade_year`).
 
 A section whose prerequisite is missing (an FMU that does not build, a model
 that does not exist) is recorded with the reason instead of numbers.
@@ -85,7 +85,8 @@ NOTES = {
     "dask_memory": "each case count in a fresh process and cluster; 100 s horizon, 2 output points; "
                    "peak RSS (ru_maxrss) of the client and of the largest worker",
     "river": "benches built from one file on both routes (build times once); runs alternate omc, compiled; "
-             "year study: whole sweep on the workers (pool start-up included), one run per scenario count",
+             "year study: whole streamed sweep on the workers (pool start-up included), one run per scenario "
+             "count; CPU of the process and its reaped workers (getrusage)",
 }
 
 #: Sections of run_benchmarks, in the order they run.
