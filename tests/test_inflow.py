@@ -226,3 +226,45 @@ def test_spilled_volume_is_the_integral_of_the_named_spill_flow(fmu_dir):
     assert spec.indicator_columns == ["energy_MWh", "spilled_m3"]
     [row] = run_sweep(spec, fmu_dir=fmu_dir)
     assert row.results["spilled_m3"] == pytest.approx(120.0 * stop, rel=1e-12)
+
+
+def test_an_interrupted_inflow_study_resumed_gives_the_table_of_an_uninterrupted_one(fmu_dir, tmp_path):
+    """The reference is a separate uninterrupted run of the same study; the resumed table must equal its bytes."""
+    import threading
+
+    from kaplantools.sweep.inflow_study import StudySetup, run_study
+
+    setup = StudySetup(scenarios=10, days=20.0)
+    full = run_study(setup, tmp_path / "full" / "rows.csv", fmu_dir, workers=2)
+    assert full.complete and full.failed == 0
+    out = tmp_path / "stopped" / "rows.csv"
+    stop = threading.Event()
+    first = run_study(setup, out, fmu_dir, workers=2, progress=lambda *_counts: stop.set(), stop=stop, grace=60.0)
+    assert not first.complete and 0 < first.rows < setup.scenarios, first
+    assert full.path.read_bytes().startswith(out.with_name("rows.csv.partial").read_bytes())
+    with pytest.raises(ValueError, match="--resume"):
+        run_study(setup, out, fmu_dir, workers=1)  # a fresh run would overwrite the kept rows: refused
+    resumed = run_study(setup, out, fmu_dir, workers=2, resume=True)
+    assert resumed.complete and resumed.resumed == first.rows
+    assert out.read_bytes() == full.path.read_bytes()
+
+
+def test_scenario_options_are_the_hydrographs_fields_and_bad_values_are_refused_with_their_name(capsys):
+    """One helper declares the studies' options; its defaults are the given hydrograph's, bad values name the option."""
+    import argparse
+
+    from kaplantools.sweep.inflow import add_scenario_options, hydrograph_from_options
+
+    base = Hydrograph(mean=300.0, peak_day=100.0)
+    parser = argparse.ArgumentParser()
+    add_scenario_options(parser, base, workers=3)
+    args = parser.parse_args([])
+    assert (args.scenarios, args.days, args.workers) == (1000, 365.0, 3)
+    assert hydrograph_from_options(args, base) == base
+    args = parser.parse_args(["--mean", "120", "--sigma", "0.1"])
+    assert hydrograph_from_options(args, base) == Hydrograph(mean=120.0, peak_day=100.0, sigma=0.1)
+    with pytest.raises(ValueError, match="amplitude = 1.5 must lie in"):
+        hydrograph_from_options(parser.parse_args(["--amplitude", "1.5"]), base)
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--workers", "0"])
+    assert "--workers: must be at least 1, got 0" in capsys.readouterr().err
