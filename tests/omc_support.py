@@ -10,30 +10,57 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from kaplantools.library import example_models, short_name
+from kaplantools.omc.compare import deviations
 from kaplantools.paths import REPO_ROOT
+from kaplantools.simulation.trajectories import Trajectories
 
 
-#: Examples whose omc result (simulation at tolerance 1e-9, and omc's FMU) lies outside 1e-4 of a variable's
-#: range from rumoca's native run and the project FMU; each must still fail (strict), so a fix shows up as an
-#: unexpected pass. The FCR benches: solver error, not a difference between the compilers' equations. The
-#: generator speed is held by the 50 Hz bus and swings by 2.4e-6 (FCRNTest) and 5.4e-6 (FCRDTest) of its
-#: 14.28 rad/s, so 1e-4 of the swing is a quarter of rtol = 1e-9 of |w|. Measured (docs/fcr.md section 8): the
-#: project FMU at 1e-9 against itself at 1e-11 deviates 1.0e-2 and 4.3e-3 of the swing (24 rtol |w|); omc's
-#: simulation at 1e-9 against the project FMU at 1e-11 1.8e-3 and 1.0e-3, omc's FMU 9.3e-3 and 3.3e-3. The
-#: electrical power follows the speed's error through the bus angle (omc's FMU vs the project FMU, both at 1e-9:
-#: 1.3e-4 of its range in FCRNTest). The comparison that fits is one against a reference solved at 1e-11, with the
-#: speed bounded by a multiple of rtol |w|.
-OMC_TIGHT_KNOWN_OPEN = {
-    "KaplanHydro.Examples.FCR.FCRNTest": "solver error on a tiny swing: generator.w deviates 4.5e-3 (omc vs native) "
-                                         "and 1.5e-2 (omc FMU vs project FMU) of its range, the project FMU at 1e-9 "
-                                         "1.0e-2 from itself at 1e-11",
-    "KaplanHydro.Examples.FCR.FCRDTest": "solver error on a tiny swing: generator.w deviates 2.4e-3 (omc vs native) "
-                                         "and 5.5e-3 (omc FMU vs project FMU) of its range, the project FMU at 1e-9 "
-                                         "4.3e-3 from itself at 1e-11",
-}
+#: Examples whose omc result (simulation at tolerance 1e-9, and omc's FMU) lies outside the bounds of
+#: :func:`tight_excess` from rumoca's native run and the project FMU; each must still fail (strict), so a fix shows
+#: up as an unexpected pass.
+OMC_TIGHT_KNOWN_OPEN: dict[str, str] = {}
+
+#: Examples whose generator speed is held by the 50 Hz bus: the speed swings by only 2.4e-6 (FCRNTest) and 5.4e-6
+#: (FCRDTest) of its 14.28 rad/s, so 1e-4 of the swing is a quarter of rtol = 1e-9 of |w|, below what any solver
+#: at that tolerance resolves. For these the reference is solved at BUS_REFERENCE_RTOL and the speed is bounded in
+#: units of rtol |w| (BUS_SPEED_RTOL_MULTIPLE), every other key variable at 1e-4 of its range as for every example.
+BUS_HELD_SPEED: dict[str, str] = {"KaplanHydro.Examples.FCR.FCRNTest": "generator.w",
+                                  "KaplanHydro.Examples.FCR.FCRDTest": "generator.w"}
+#: The reference's tolerance: at 1e-11 its own error on w is about 1/100 of the error of a run at 1e-9 (measured
+#: docs/fcr.md section 8: the project FMU at 1e-9 against itself at 1e-11 24 rtol |w|), so what the comparison sees
+#: is the compared run's error, not the reference's.
+BUS_REFERENCE_RTOL = 1e-11
+#: Why a multiple of rtol |w|: the integrators (CVODE, DASSL) keep each step's local error of w below about
+#: rtol |w| (atol is far below it at |w| = 14 rad/s); the global error is that local error accumulated over the
+#: steps and damped by the rotor's swing against the bus, so it scales with rtol |w|, not with w's swing.
+#: Measured at rtol 1e-9 against the references at 1e-11 (FCRNTest, FCRDTest): omc's DASSL 4.2, 5.4 rtol |w|, omc's
+#: FMU (CVODE) 22.5, 17.7, the project FMU 23.0, 19.4, rumoca's native run 12.0, 13.2; the two references at 1e-11
+#: agree within 0.3 (docs/fcr.md section 8). 50 is twice the worst measured; it is 2 % of FCRNTest's swing of w, and
+#: a difference in the equations shows in the power, flow, gate and blade, still held to 1e-4 of their range.
+BUS_SPEED_RTOL_MULTIPLE = 50.0
+
+
+def reference_rtol(model: str, rtol: float) -> float:
+    """The tolerance the reference of ``model`` is solved at when the compared run uses ``rtol``."""
+    return BUS_REFERENCE_RTOL if model in BUS_HELD_SPEED else rtol
+
+
+def tight_excess(model: str, reference: Trajectories, other: Trajectories, names: list[str], grid: np.ndarray,
+                 rtol: float) -> dict[str, float]:
+    """Each key variable's deviation over its bound (<= 1 passes): 1e-4 of the variable's range, and for the
+    bus-held speed of :data:`BUS_HELD_SPEED` BUS_SPEED_RTOL_MULTIPLE rtol max|w| (``rtol`` of the compared run)."""
+    found = deviations(reference, other, names, grid)
+    out = {name: d / 1e-4 for name, d in found.items()}
+    speed = BUS_HELD_SPEED.get(model)
+    if speed in found:
+        ref = np.interp(grid, reference.time, reference[speed])
+        err = np.abs(np.interp(grid, other.time, other[speed]) - ref).max()
+        out[speed] = float(err / (BUS_SPEED_RTOL_MULTIPLE * rtol * np.abs(ref).max()))
+    return out
 
 
 def with_known_open(models: list[str], known: dict[str, str]) -> list:

@@ -9,7 +9,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy import simulate_fmu as fmpy_simulate
 
-from omc_support import OMC_TIGHT_KNOWN_OPEN, OmcFmus, with_known_open
+from omc_support import OMC_TIGHT_KNOWN_OPEN, OmcFmus, reference_rtol, tight_excess, with_known_open
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus, recorded_key_variables
 from kaplantools.fmu.compliance import check_fmu, euler_check_step
 from kaplantools.fmu.simulate import simulate_fmu
@@ -141,10 +141,14 @@ def test_omc_fmu_agrees_with_the_project_fmu_within_1e_4_of_the_range(omc_fmus: 
     exp = experiment_annotation(model)
     recorded = {v.name for v in read_model_description(str(fmus.path(model))).modelVariables}
     names = recorded_key_variables(model, recorded)
-    ours = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names, rtol=TIGHT)
+    # The bus-held speed of the FCR benches: against a reference at 1e-11 and in units of rtol |w| (omc_support).
+    ours = simulate_fmu(fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names,
+                        rtol=reference_rtol(model, TIGHT))
     theirs = simulate_fmu(omc_fmus.path(model), exp["StopTime"], output_interval=exp["Interval"], outputs=names,
                           rtol=TIGHT)
     grid = comparison_grid([ours, theirs], 0.0, exp["StopTime"], exp["Interval"])
     found = deviations(ours, theirs, names, grid)
-    worst = max(found, key=found.get)
-    assert found[worst] <= 1e-4, f"{model}: omc FMU vs project FMU: {worst} deviates {found[worst]:.2e} of its range"
+    excess = tight_excess(model, ours, theirs, names, grid, TIGHT)
+    worst = max(excess, key=excess.get)
+    assert excess[worst] <= 1, (f"{model}: omc FMU vs project FMU: {worst} deviates {found[worst]:.2e} of its range, "
+                                f"{excess[worst]:.2f} times its bound")

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from fmu_support import EXAMPLES, NATIVE_TWIN, BuiltFmus, built_fmus, recorded_key_variables
-from omc_support import OMC_TIGHT_KNOWN_OPEN, with_known_open
+from omc_support import OMC_TIGHT_KNOWN_OPEN, reference_rtol, tight_excess, with_known_open
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation
 from kaplantools.simulation.native import simulate_native
@@ -83,12 +83,15 @@ def test_omc_agrees_with_native_and_fmu_within_1e_4_of_the_range(omc_runs, fmus:
     omc = omc_runs[(model, TIGHT)].trajectories
     names = recorded_key_variables(model, omc.names)
     exp = experiment_annotation(model)
-    for label, ref in _references(model, fmus, names, TIGHT).items():
+    # The bus-held speed of the FCR benches: against a reference at 1e-11 and in units of rtol |w| (omc_support).
+    for label, ref in _references(model, fmus, names, reference_rtol(model, TIGHT)).items():
         grid = comparison_grid([omc, ref], 0.0, exp["StopTime"], exp["Interval"])
         assert len(grid) >= 0.9 * exp["StopTime"] / exp["Interval"]
         found = deviations(ref, omc, names, grid)
-        worst = max(found, key=found.get)
-        assert found[worst] <= 1e-4, f"{model}: omc vs {label}: {worst} deviates {found[worst]:.2e} of its range"
+        excess = tight_excess(model, ref, omc, names, grid, TIGHT)
+        worst = max(excess, key=excess.get)
+        assert excess[worst] <= 1, (f"{model}: omc vs {label}: {worst} deviates {found[worst]:.2e} of its range, "
+                                    f"{excess[worst]:.2f} times its bound")
 
 
 def test_the_rerun_at_1e_9_gives_what_omcs_own_simulation_at_1e_9_gives(omc_runs, omc_path: Path, tmp_path: Path) -> None:
