@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -26,11 +26,13 @@ from kaplantools.fcr.criteria import fcrn_performance, stability_margin
 from kaplantools.fcr.errors import FcrInputError
 from kaplantools.fcr.grid import grid_model
 from kaplantools.fcr.linear import frequency_ratio, linearise_bench
-from kaplantools.fcr.prequalification import FCRN_PERIODS
+from kaplantools.fcr.prequalification import FCRD_PERIODS, FCRN_PERIODS, PRODUCTS
 
 
 @dataclass(frozen=True)
-class Candidate:
+class Setting:
+    """A governor setting (the rule's inputs, the capacity and the gains they give) and the linearised unit's
+    verdict on it: stable, and the stability margin of the product's requirement."""
     Tw: float
     Tm: float
     capacity: float
@@ -38,14 +40,45 @@ class Candidate:
     Ki: float
     stable: bool
     margin: float
+
+    def settings(self) -> dict[str, float]:
+        return {"fcr.Tw": self.Tw, "fcr.Tm": self.Tm, "fcr.capacity": self.capacity}
+
+
+@dataclass(frozen=True)
+class Candidate(Setting):
+    """An FCR-N setting with the performance requirement's worst ratio on the linearised unit."""
     worst_ratio: float
 
     @property
     def admissible(self) -> bool:
         return self.stable and self.margin > 0.43 and self.worst_ratio < 1
 
-    def settings(self) -> dict[str, float]:
-        return {"fcr.Tw": self.Tw, "fcr.Tm": self.Tm, "fcr.capacity": self.capacity}
+
+@dataclass(frozen=True)
+class LinearEvaluation:
+    setting: Setting
+    omega: np.ndarray
+    """The product's sine-test frequencies [rad/s]."""
+    F: np.ndarray
+    """The normalised response there, F = -H(jw)/|H(0)|: the power per frequency over its steady value."""
+
+
+def evaluate_linearised(fmu_path: Path, product: str, y_op: float, Tw: float, Tm: float, capacity: float,
+                        extra: dict[str, float] | None = None, stable_below: float = 1e-4) -> LinearEvaluation:
+    """One candidate setting on the linearised bench: stable (every eigenvalue's real part below
+    ``stable_below``), normalised response at the product's periods and its stability margin. ``extra``: further
+    start values of the bench (FCR-D: the deadband set to 0)."""
+    spec = PRODUCTS[product]
+    periods = FCRN_PERIODS if product == "FCR-N" else FCRD_PERIODS
+    sv = {"y_op": y_op, "fcr.Tw": Tw, "fcr.Tm": float(Tm), "fcr.capacity": capacity, **dict(extra or {})}
+    sys = linearise_bench(fmu_path, sv)
+    stable = bool(np.max(np.linalg.eigvals(sys.A).real) < stable_below)
+    omega = np.array([2 * math.pi / T for T in sorted(periods)])
+    F = -frequency_ratio(sys, omega) / abs(frequency_ratio(sys, [1e-7])[0])
+    Kp, Ki = rule_gains(Tw, float(Tm))
+    margin = stability_margin(omega, F, grid_model(spec["grid"], "stability")).margin
+    return LinearEvaluation(Setting(Tw, float(Tm), capacity, Kp, Ki, stable, margin), omega, F)
 
 
 def rule_gains(Tw: float, Tm: float) -> tuple[float, float]:
@@ -56,39 +89,28 @@ def rule_gains(Tw: float, Tm: float) -> tuple[float, float]:
 
 def tune_fcrn(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.05, 0.075, 0.1),
               tws: Sequence[float] = (0.5, 0.75, 1.0, 1.5, 2.0, 3.0),
-              tms: Sequence[float] = tuple(np.geomspace(6, 60, 7)), stable_below: float = 1e-4) -> dict[str, Any]:
-    """All candidates and the chosen one (None when none is admissible)."""
+              tms: Sequence[float] = tuple(np.geomspace(6, 60, 7)), stable_below: float = 1e-4,
+              extra: dict[str, float] | None = None) -> dict[str, Any]:
+    """All candidates and the chosen one (None when none is admissible). ``extra``: further start values of the
+    bench for every candidate (e.g. the operating head ``H_op``)."""
     if not tws or not tms or not capacities:
         raise FcrInputError("tune_fcrn: tws, tms and capacities must not be empty")
-    omega = np.array([2 * math.pi / T for T in sorted(FCRN_PERIODS)])
-    gs, gp = grid_model("FCR-N", "stability"), grid_model("FCR-N", "performance")
+    gp = grid_model("FCR-N", "performance")
     cands: list[Candidate] = []
     for cap in capacities:
         for Tw in tws:
             for Tm in tms:
-                sys = linearise_bench(fmu_path, {"y_op": y_op, "fcr.Tw": Tw, "fcr.Tm": Tm, "fcr.capacity": cap})
-                stable = bool(np.max(np.linalg.eigvals(sys.A).real) < stable_below)
-                H = frequency_ratio(sys, omega)
-                dp = abs(frequency_ratio(sys, [1e-7])[0]) * 0.1
-                F = -H * 0.1 / dp
-                Kp, Ki = rule_gains(Tw, Tm)
-                cands.append(Candidate(Tw, float(Tm), cap, Kp, Ki, stable, stability_margin(omega, F, gs).margin,
-                                       fcrn_performance(omega, F, gp).worst_ratio))
+                ev = evaluate_linearised(fmu_path, "FCR-N", y_op, Tw, float(Tm), cap, extra, stable_below)
+                worst = fcrn_performance(ev.omega, ev.F, gp).worst_ratio
+                cands.append(Candidate(**asdict(ev.setting), worst_ratio=worst))
     ok = [c for c in cands if c.admissible]
     best = min(ok, key=lambda c: (-c.capacity, c.Kp, c.Ki)) if ok else None
     return {"candidates": cands, "best": best}
 
 
 @dataclass(frozen=True)
-class FcrdCandidate:
+class FcrdCandidate(Setting):
     """An FCR-D setting: the linearised unit's stability margin and the ramp test on the FMU."""
-    Tw: float
-    Tm: float
-    capacity: float
-    Kp: float
-    Ki: float
-    stable: bool
-    margin: float
     dp_ss: float = float("nan")
     """Steady activation of the ramp test [MW] (nan where the ramp was not run)."""
     power: float = float("nan")
@@ -96,9 +118,6 @@ class FcrdCandidate:
     remaining: float = float("nan")
     qualified_MW: float = 0.0
     """The capacity the ramp qualifies for, activation.fcrd_capacity, where every other criterion holds; else 0."""
-
-    def settings(self) -> dict[str, float]:
-        return {"fcr.Tw": self.Tw, "fcr.Tm": self.Tm, "fcr.capacity": self.capacity}
 
 
 def tune_fcrd(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.2, 0.225, 0.25),
@@ -119,27 +138,19 @@ def tune_fcrd(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.2, 0
     """
     from kaplantools.fcr.activation import fcrd_capacity
     from kaplantools.fcr.criteria import step_steady_state
-    from kaplantools.fcr.prequalification import FCRD_PERIODS
     from kaplantools.fcr.runner import STOP_KEY, FcrRunnerFactory
     from kaplantools.sweep.engine import run_cases
 
     if not tws or not tms or not capacities:
         raise FcrInputError("tune_fcrd: tws, tms and capacities must not be empty")
     f_from, f_to = ramp
-    omega = np.array([2 * math.pi / T for T in sorted(FCRD_PERIODS)])
-    gs = grid_model("FCR-D", "stability")
     linear: list[FcrdCandidate] = []
     for cap in capacities:
         for Tw in tws:
             for Tm in tms:
-                sv = {"y_op": y_op, "fcr.Tw": Tw, "fcr.Tm": float(Tm), "fcr.capacity": cap, "fcr.df_db": 0.0}
-                sys = linearise_bench(fmu_path, sv)
-                stable = bool(np.max(np.linalg.eigvals(sys.A).real) < stable_below)
-                H = frequency_ratio(sys, omega)
-                dp = abs(frequency_ratio(sys, [1e-7])[0]) * 0.4
-                Kp, Ki = rule_gains(Tw, float(Tm))
-                linear.append(FcrdCandidate(Tw, float(Tm), cap, Kp, Ki, stable,
-                                            stability_margin(omega, -H * 0.4 / dp, gs).margin))
+                ev = evaluate_linearised(fmu_path, "FCR-D", y_op, Tw, float(Tm), cap, {"fcr.df_db": 0.0},
+                                         stable_below)
+                linear.append(FcrdCandidate(**asdict(ev.setting)))
     to_run = [c for c in linear if c.stable and c.margin > 0.43]
     t_ramp = 10.0
     t_return = t_ramp + abs(f_to - f_from) / ramp_rate + t_hold
@@ -157,9 +168,8 @@ def tune_fcrd(fmu_path: Path, y_op: float, capacities: Sequence[float] = (0.2, 0
         q = fcrd_capacity(dp_ss, r["power_7p5"], r["energy_7p5"]) if abs(dp_ss) > 0 else 0.0
         ok = (step_steady_state(dp_ss, math.copysign(c.capacity * p_rated, dp_ss)).passed
               and r["remaining_7p5"] <= 0.14 * q and 0.0 <= r["p0"] - q and r["p0"] + q <= p_rated)
-        done[(c.capacity, c.Tw, c.Tm)] = FcrdCandidate(
-            c.Tw, c.Tm, c.capacity, c.Kp, c.Ki, c.stable, c.margin, dp_ss, r["power_7p5"], r["energy_7p5"],
-            r["remaining_7p5"], q if ok and q > 0 else 0.0)
+        done[(c.capacity, c.Tw, c.Tm)] = replace(c, dp_ss=dp_ss, power=r["power_7p5"], energy=r["energy_7p5"],
+                                                 remaining=r["remaining_7p5"], qualified_MW=q if ok and q > 0 else 0.0)
     cands = [done.get((c.capacity, c.Tw, c.Tm), c) for c in linear]
     ok = [c for c in cands if c.qualified_MW > 0]
     best = min(ok, key=lambda c: (-round(c.qualified_MW, 3), c.Kp, c.Ki)) if ok else None
