@@ -58,9 +58,10 @@ def test_fcrd_capacity_bad_input_and_no_activation() -> None:
     assert fcrd_capacity(5.0, -1.0, 3.0) == 0.0  # power against the required direction
 
 
-def _rows(product: str, power_share: float, energy_s: float) -> tuple[Condition, list[CaseRow]]:
-    """Sweep rows of an FCR-D product: sines of a first-order response (T = 2 s, F(0) = 1) and a ramp with the
-    given activation a = power_share dP_ss, E = energy_s dP_ss at 7.5 s."""
+def _rows(product: str, power_share: float, energy_s: float, step_offset: float = 0.0) -> tuple[Condition, list[CaseRow]]:
+    """Sweep rows of an FCR-D product: sines of a first-order response (T = 2 s, F(0) = 1), the linearity steps on
+    the droop's line (closed form, linear_activation) with the third level off by step_offset of the capacity, and
+    a ramp with the given activation a = power_share dP_ss, E = energy_s dP_ss at 7.5 s."""
     cond = Condition("c", 0.7)
     plan = FcrTestPlan(fcrd_periods={10: 5, 40: 5, 70: 5})
     cases = product_cases(product, cond, plan)
@@ -71,6 +72,9 @@ def _rows(product: str, power_share: float, energy_s: float) -> tuple[Condition,
             w = 2 * math.pi / c["signal.T_period"]
             z = -(abs(dp) / 0.4) / (1 + 2j * w)
             res = {"ratio_re": z.real, "ratio_im": z.imag, "settled": 1.0, "gain_spread": 0.0}
+        elif c["signal.shape"] == 2:
+            res = {"p0": 20.0, **{f"step{k}_dP": linear_activation(c[f"signal.f_levels[{k}]"] - 50.0, 6.0, 0.4, 0.1)
+                                  + (step_offset * dp if k == 3 else 0.0) for k in range(1, 6)}}
         else:
             res = {"p0": 20.0, "dP_ss": dp, "power_7p5": power_share * abs(dp), "energy_7p5": energy_s * abs(dp),
                    "remaining_7p5": 0.0}
@@ -89,6 +93,21 @@ def test_evaluation_reduces_the_fcrd_capacity_to_what_the_ramp_qualifies_for(pro
     cond, rows = _rows(product, 0.9, 3.3)
     out = evaluate_product(product, cond, rows)
     assert out["passed"] and out["prequalified_capacity_MW"] == pytest.approx(6.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("product", ["FCR-D", "FCR-D down"])
+@pytest.mark.parametrize("offset, passes", [(0.099, True), (0.101, False)])
+def test_evaluation_checks_the_fcrd_linearity_steps(product: str, offset: float, passes: bool) -> None:
+    # The steps at a quarter, half, three quarters and all of the range beyond the 0.1 Hz deadband and back to 50 Hz,
+    # on the droop's line but for the third, off by offset of the 6 MW capacity (tolerance 0.1): a capacity that
+    # fails linearity is not prequalified, the activation passing in full.
+    cond, rows = _rows(product, 0.9, 3.3, offset)
+    out = evaluate_product(product, cond, rows)
+    assert out["linearity"]["levels_Hz"] == ([49.8, 49.7, 49.6, 49.5, 50.0] if product == "FCR-D"
+                                             else [50.2, 50.3, 50.4, 50.5, 50.0])
+    assert out["linearity"]["worst"] == pytest.approx(offset, rel=1e-9)
+    assert out["checks"]["linearity"] is passes and out["passed"] is passes
+    assert out["prequalified_capacity_MW"] == (pytest.approx(6.0, rel=1e-12) if passes else 0.0)
 
 
 def test_fcrd_downward_cases_ramp_up_and_centre_on_50_3_hz() -> None:

@@ -118,67 +118,112 @@ def test_script_refuses_bad_amplitude(tmp_path: Path) -> None:
     assert "sine amplitude = 0" in proc.stderr
 
 
-def test_stability_margin_of_the_linearised_unit_matches_the_simulated_sine_tests(fcr_fmu_dir: Path) -> None:
+#: The operating point of the linearised-against-simulated comparisons: gate 0.65 at the head 18 m, with the gains
+#: of rule inputs Tw = 1.5 s, Tm = 20 s (10/3 of the reference gains).
+OFF_NODE_POINT = {"H_op": 18.0, "y_op": 0.65, "fcr.Tw": 1.5, "fcr.Tm": 20.0}
+#: Each table input of the runner and the cam, and the bench parameters that hold its table's nodes.
+TABLE_INPUTS = {"turbine.n11": ("chart.n11",), "turbine.b_in": ("chart.b",), "turbine.y_in": ("chart.y", "cam.gate"),
+                "turbine.H_net": ("cam.head",)}
+
+
+@pytest.fixture(scope="module")
+def off_node_sines(fcr_fmu_dir: Path) -> list:
+    """The FCR-N sine tests at +-10 mHz (the issue's amplitude) at every prescribed period, at OFF_NODE_POINT, with
+    the range of every table input (TABLE_INPUTS) over each run; shared by the comparisons below.
+
+    Why this point: it must not lie within the sine's excursion of a node of the hill chart's or the cam's tables,
+    where a table's slope changes and a linearisation is not defined (PartialFCRBench, "Operating head and the
+    chart's nodes"). At the rated head n11 = 143.3116 is 8.1e-5 above the kT node 143.3, and with these gains the
+    head swings enough at the short periods for n11 to cross it at +-10 mHz (the margins then differed by 1.5 %, the
+    gain at T = 10 s by 1.15 %). At 18 m n11 = 151.1, but at gate 0.7 the blades sit 9e-5 above the chart's node
+    b = 0.625 (measured: the gain 4-7 % off the linearisation). At gate 0.65 and 18 m every input is inside a cell:
+    n11 151.1, blade 0.571, gate 0.65, head 18 m (the cam's nodes 16 and 20 m)."""
+    from kaplantools.fcr.prequalification import FCRN_PERIODS
+
+    cases = [{**OFF_NODE_POINT, "signal.shape": 1, "signal.T_period": float(T), "signal.A": 0.01,
+              STOP_KEY: sine_stop_time(T, n, 600), PERIODS_KEY: float(n)} for T, n in sorted(FCRN_PERIODS.items())]
+    rows = run_cases(FcrRunnerFactory(fcr_fmu_dir / "FCRNTest.fmu", output_interval=0.1, ranges=tuple(TABLE_INPUTS)),
+                     cases, (), 0.0, workers=2)
+    assert all(r.ok for r in rows), [r.error for r in rows]
+    assert all(r.results["settled"] for r in rows)
+    return rows
+
+
+def _table_nodes(fmu: Path, axis: str) -> list[float]:
+    """The nodes of a table axis of the bench (``chart.n11``, ``cam.head``, ...), as the FMU holds them."""
+    from fmpy import read_model_description
+
+    found = {v.name: float(v.start) for v in read_model_description(str(fmu)).modelVariables
+             if v.name.startswith(f"{axis}[") and v.start is not None}
+    return [found[k] for k in sorted(found, key=lambda k: int(k[len(axis) + 1:-1]))]
+
+
+def _omega() -> np.ndarray:
+    from kaplantools.fcr.prequalification import FCRN_PERIODS
+
+    return np.array([2 * math.pi / T for T in sorted(FCRN_PERIODS)])
+
+
+def test_no_node_of_a_table_lies_inside_the_sines_excursion(fcr_fmu_dir: Path, off_node_sines: list) -> None:
+    """The premise of the comparisons below, from every run's recorded table inputs (over the whole run, start
+    included): no node of the chart's or the cam's axes lies inside the range an input swept."""
+    n11_op = 3000 / 22 * 4.7 / math.sqrt(OFF_NODE_POINT["H_op"])  # n_r D / sqrt(H_op), Data.ReferenceKaplanUnit
+    at_rest = {"turbine.n11": n11_op, "turbine.y_in": OFF_NODE_POINT["y_op"], "turbine.H_net": OFF_NODE_POINT["H_op"]}
+    for name, axes in TABLE_INPUTS.items():
+        lo = min(r.results[f"{name}.min"] for r in off_node_sines)
+        hi = max(r.results[f"{name}.max"] for r in off_node_sines)
+        assert lo < hi and (name not in at_rest or lo < at_rest[name] < hi), (name, lo, hi)  # measured, not empty
+        for axis in axes:
+            nodes = _table_nodes(fcr_fmu_dir / "FCRNTest.fmu", axis)
+            assert len(nodes) >= 5 and not [n for n in nodes if lo <= n <= hi], (name, lo, hi, axis, nodes)
+
+
+def test_stability_margin_of_the_linearised_unit_matches_the_simulated_sine_tests(fcr_fmu_dir: Path,
+                                                                                  off_node_sines: list) -> None:
     """Independent routes to the same number: the FMU's state equations linearised at rest (python-control) and
     the sine tests simulated on the nonlinear FMU at +-10 mHz, both normalised with the theoretical activation
-    1.5 MW, give the FCR-N stability margin within 1 % of the margin."""
+    1.5 MW (0.05 pu of 30 MW at 0.1 Hz), give the FCR-N stability margin within 1 % of the margin."""
     from kaplantools.fcr.criteria import stability_margin
     from kaplantools.fcr.grid import grid_model
     from kaplantools.fcr.linear import frequency_ratio, linearise_bench
     from kaplantools.fcr.normalise import normalised_response
-    from kaplantools.fcr.prequalification import FCRN_PERIODS
 
     fmu = fcr_fmu_dir / "FCRNTest.fmu"
-    periods = sorted(FCRN_PERIODS)
-    cases = [{"signal.shape": 1, "signal.T_period": float(T), "signal.A": 0.01, STOP_KEY: sine_stop_time(T, n, 1200),
-              PERIODS_KEY: float(n)} for T, n in sorted(FCRN_PERIODS.items())]
-    rows = run_cases(FcrRunnerFactory(fmu, output_interval=0.1), cases, (), 0.0, workers=2)
-    assert all(r.ok for r in rows), [r.error for r in rows]
-    omega = np.array([2 * math.pi / T for T in periods])
-    sim = np.array([normalised_response(complex(r.results["ratio_re"], r.results["ratio_im"]), 0.1, 1.5) for r in rows])
-    lin = np.array([normalised_response(z, 0.1, 1.5) for z in frequency_ratio(linearise_bench(fmu), omega)])
+    omega = _omega()
+    sim = np.array([normalised_response(complex(r.results["ratio_re"], r.results["ratio_im"]), 0.1, 1.5)
+                    for r in off_node_sines])
+    lin = np.array([normalised_response(z, 0.1, 1.5)
+                    for z in frequency_ratio(linearise_bench(fmu, OFF_NODE_POINT), omega)])
     grid = grid_model("FCR-N", "stability")
     m_sim = stability_margin(omega, sim, grid).margin
     m_lin = stability_margin(omega, lin, grid).margin
     assert abs(m_lin - m_sim) < 0.01 * m_sim, (m_lin, m_sim)
 
 
-def test_tuning_on_the_linearised_unit_is_confirmed_on_the_fmu(fcr_fmu_dir: Path) -> None:
+def test_tuning_on_the_linearised_unit_is_confirmed_on_the_fmu(fcr_fmu_dir: Path, off_node_sines: list) -> None:
     """The reference gains (rule inputs Tw = 1.5 s, Tm = 6 s) fail the FCR-N performance requirement, as the
     nonlinear prequalification finds too; a 10/3 times larger Tm (both gains) passes on the linearised unit, and the
-    sine tests simulated on the FMU at +-1 mHz with that setting confirm it, margin and performance within 1 % of
-    the linear prediction (measured: 0.02 %).
-
-    Why +-1 mHz and not +-10 mHz: the hill chart's unit-torque table kT(n11, b) has a node at n11 = 143.3, and the
-    unit runs at n11 = n_r D/sqrt(H_r) = 143.3116, 8.1e-5 above it. With these faster gains the head swings enough
-    at the short periods (10-25 s) for n11 to cross the node at +-10 mHz, where the slope of kT changes: the unit
-    is nonlinear there (at T = 10 s the gain is 1.15 % higher and the phase 0.72 degrees later at +-10 mHz than at
-    +-1 mHz, the stability margin 1.5 % lower), while at +-1 mHz n11 stays on one side and the FMU agrees with the
-    linearisation (one-sided slope) to 0.02 % in gain and 0.01 degrees in phase at every period. Moving the node
-    (chart.n11[4] = 143.0) removes the amplitude dependence. The reference gains' smaller head swing keeps the
-    +-10 mHz comparison of the test above within 0.1 %."""
+    sine tests simulated on the FMU at +-10 mHz with that setting confirm it, margin and performance within 1 % of
+    the linear prediction. At the off-node operating point of ``off_node_sines`` (gate 0.65, head 18 m)."""
     from kaplantools.fcr.criteria import fcrn_performance, stability_margin
     from kaplantools.fcr.grid import grid_model
     from kaplantools.fcr.normalise import normalised_response
-    from kaplantools.fcr.prequalification import FCRN_PERIODS
     from kaplantools.fcr.linear import frequency_ratio, linearise_bench
     from kaplantools.fcr.tuning import rule_gains, tune_fcrn
 
     fmu = fcr_fmu_dir / "FCRNTest.fmu"
-    res = tune_fcrn(fmu, 0.7, capacities=(0.05,), tws=(1.5,), tms=(6.0, 20.0))
+    res = tune_fcrn(fmu, 0.65, capacities=(0.05,), tws=(1.5,), tms=(6.0, 20.0), extra={"H_op": 18.0})
     reference, faster = res["candidates"]
     assert (reference.Kp, reference.Ki) == pytest.approx(rule_gains(1.5, 6.0))
     assert rule_gains(1.5, 6.0) == pytest.approx((1 / 0.55625, 1 / (0.55625 * 7.125)))  # Kundur's rule by hand
     assert reference.worst_ratio > 1 and not reference.admissible
     assert res["best"] == faster and faster.admissible
-    cases = [{**faster.settings(), "y_op": 0.7, "signal.shape": 1, "signal.T_period": float(T), "signal.A": 0.001,
-              STOP_KEY: sine_stop_time(T, n, 1200), PERIODS_KEY: float(n)} for T, n in sorted(FCRN_PERIODS.items())]
-    rows = run_cases(FcrRunnerFactory(fmu, output_interval=0.1, relative_tolerance=1e-9), cases, (), 0.0, workers=2)
-    assert all(r.ok for r in rows), [r.error for r in rows]
-    omega = np.array([2 * math.pi / T for T in sorted(FCRN_PERIODS)])
+    assert {**faster.settings(), "y_op": 0.65, "H_op": 18.0} == {**OFF_NODE_POINT, "fcr.capacity": 0.05}
+    omega = _omega()
     # Normalised as the tuning does, with the linearised unit's steady activation for 0.1 Hz.
-    dp = abs(frequency_ratio(linearise_bench(fmu, {**faster.settings(), "y_op": 0.7}), [1e-7])[0]) * 0.1
-    F = np.array([normalised_response(complex(r.results["ratio_re"], r.results["ratio_im"]), 0.1, dp) for r in rows])
+    dp = abs(frequency_ratio(linearise_bench(fmu, OFF_NODE_POINT), [1e-7])[0]) * 0.1
+    F = np.array([normalised_response(complex(r.results["ratio_re"], r.results["ratio_im"]), 0.1, dp)
+                  for r in off_node_sines])
     margin = stability_margin(omega, F, grid_model("FCR-N", "stability")).margin
     worst = fcrn_performance(omega, F, grid_model("FCR-N", "performance")).worst_ratio
     # Confirmed on the nonlinear FMU: the requirements hold there too.
@@ -213,3 +258,27 @@ def test_fcrd_activation_is_limited_by_the_pi_gains_not_by_the_servo_rates(fcr_f
     # With the strong gains the droop's steady state is reached within the 40 s hold (integrator at rest).
     assert a[2]["dP_ss"] == pytest.approx(capacity, rel=2e-3)
     assert a[2]["power_7p5"] >= 0.86 * capacity and a[2]["energy_7p5"] >= 3.2 * capacity
+
+
+def test_fcrd_linearity_steps_on_the_fmu_follow_the_droop_beyond_its_deadband(fcr_fmu_dir: Path) -> None:
+    """The FCR-D linearity step sequence of both directions (kaplantools.fcr.prequalification: a quarter, half, three
+    quarters and all of the range beyond the 0.1 Hz deadband, then back to 50 Hz) with the gains of the FCR-D tuning
+    (rule inputs Tw = 1 s, Tm = 80 s). Expected from the settings record in closed form: with the integrator at rest
+    the power-feedback droop holds dP = C clip((|df| - 0.1 Hz)/0.4 Hz, 0, 1), C = 0.2 pu of 30 MW = 6 MW, so
+    1.5, 3, 4.5, 6 and 0 MW (negative downwards); the linearity requirement holds with that margin."""
+    from kaplantools.fcr.prequalification import fcrd_linearity
+
+    strong = {"fcr.Tw": 1.0, "fcr.Tm": 80.0}
+    plan = FcrTestPlan(t_hold=100.0)
+    cases = [c for product in ("FCR-D", "FCR-D down")
+             for c in product_cases(product, Condition("high load", 0.7), plan, strong) if c["signal.shape"] == 2]
+    assert [c["signal.f_levels[1]"] for c in cases] == [49.8, 50.2]
+    rows = run_cases(FcrRunnerFactory(fcr_fmu_dir / "FCRDTest.fmu", output_interval=0.5), cases, (), 0.0, workers=2)
+    assert all(r.ok for r in rows), [r.error for r in rows]
+    capacity = 0.2 * 30.0
+    for sign, product, row in ((1, "FCR-D", rows[0]), (-1, "FCR-D down", rows[1])):
+        for k, share in enumerate((0.25, 0.5, 0.75, 1.0)):
+            assert row.results[f"step{k + 1}_dP"] == pytest.approx(sign * share * capacity, rel=2e-3), (product, k)
+        assert row.results["step5_dP"] == pytest.approx(0.0, abs=2e-3 * capacity)
+        lin = fcrd_linearity(product, row.results, capacity)
+        assert lin["passed"] and lin["worst"] < 2e-3

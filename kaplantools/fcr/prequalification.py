@@ -42,11 +42,14 @@ P_RATED_MW = 30.0
 PRODUCTS: dict[str, dict[str, Any]] = {
     "FCR-N": {"model": "FCRNTest", "df": 0.1, "capacity": 0.05, "grid": "FCR-N", "centre": 50.0},
     "FCR-D": {"model": "FCRDTest", "df": 0.4, "capacity": 0.2, "grid": "FCR-D", "centre": 49.7,
-              "ramp": (49.9, 49.0)},
+              "ramp": (49.9, 49.0), "deadband": 0.1, "levels": (49.8, 49.7, 49.6, 49.5, 50.0)},
     "FCR-D down": {"model": "FCRDTest", "df": 0.4, "capacity": 0.2, "grid": "FCR-D", "centre": 50.3,
-                   "ramp": (50.1, 51.0)}}
+                   "ramp": (50.1, 51.0), "deadband": 0.1, "levels": (50.2, 50.3, 50.4, 50.5, 50.0)}}
 """Bench model, full-activation deviation [Hz], default capacity [pu] (Control.Governors.FCRN/FCRD), grid model,
-sine centre [Hz] and, for FCR-D, the ramp (from the edge of the normal band to 1 Hz off nominal) [Hz]."""
+sine centre [Hz] and, for FCR-D, the ramp (from the edge of the normal band to 1 Hz off nominal) [Hz], the
+deadband [Hz] (Control.Governors.FCRD: activation beyond 49.9/50.1 Hz) and the levels of the linearity step
+sequence [Hz] (docs/fcr.md section 3: a quarter, half, three quarters and all of the activation range beyond the
+deadband, then back to 50 Hz)."""
 DEFAULT_PRODUCTS = ("FCR-N", "FCR-D", "FCR-D down")
 
 
@@ -115,6 +118,10 @@ def product_cases(product: str, condition: Condition, plan: FcrTestPlan,
     if product == "FCR-N":
         cases.append({**base, "signal.shape": 2, "signal.T_hold": plan.t_hold, STOP_KEY: 10.0 + 5 * plan.t_hold})
     else:
+        # Linearity: each level held t_hold, as the FCR-N steps, then the ramp.
+        levels = {f"signal.f_levels[{k + 1}]": float(f) for k, f in enumerate(PRODUCTS[product]["levels"])}
+        cases.append({**base, **levels, "signal.shape": 2, "signal.T_hold": plan.t_hold,
+                      STOP_KEY: 10.0 + 5 * plan.t_hold})
         # The level 49.0 Hz is held t_hold, long enough for the steady activation dP_ss to settle.
         t_ramp, t_hold = 10.0, plan.t_hold
         f_from, f_to = PRODUCTS[product]["ramp"]
@@ -132,7 +139,9 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
     if failed:
         return {"product": product, "condition": condition.name, "error": "; ".join(r.error for r in failed)}
     sines = [r for r in rows if int(r.parameters["signal.shape"]) == 1]
-    other = [r for r in rows if int(r.parameters["signal.shape"]) != 1][0].results
+    steps = [r.results for r in rows if int(r.parameters["signal.shape"]) == 2]
+    # FCR-N: the step sequence; FCR-D: the ramp (its step sequence is the linearity test).
+    other = [r for r in rows if int(r.parameters["signal.shape"]) == (2 if product == "FCR-N" else 3)][0].results
     df = PRODUCTS[product]["df"]
     capacity = base_capacity(product, settings) * condition.capacity_factor * p_rated
     out: dict[str, Any] = {"product": product, "condition": condition.name, "y_op": condition.y_op,
@@ -161,6 +170,7 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
                              "energy_passed": other["energy_7p5"] >= 3.2 * dp_ss}
         out["deactivation"] = {"remaining_MW": other["remaining_7p5"], "allowed_MW": 0.14 * dp_ss,
                                "passed": other["remaining_7p5"] <= 0.14 * dp_ss}
+        out["linearity"] = fcrd_linearity(product, steps[0], capacity)
         # The capacity the response qualifies for where the activation falls short (activation.fcrd_capacity).
         c_act = fcrd_capacity(dp_ss, other["power_7p5"], other["energy_7p5"])
         out["activation"]["capacity_MW"] = c_act
@@ -189,6 +199,7 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
         checks["performance"] = perf.passed
         checks["linearity"] = out["linearity"]["passed"]
     else:
+        checks["linearity"] = out["linearity"]["passed"]
         checks["activation"] = out["activation"]["power_passed"] and out["activation"]["energy_passed"]
         checks["deactivation"] = out["deactivation"]["passed"]
         # Reduced to the activation's capacity, the response per MW procured is F/k: stability is checked with it,
@@ -209,6 +220,18 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
         v for n, v in checks.items() if n not in reducible) and out["k_red"] is not None else 0.0
     out["passed"] = all(checks.values())
     return out
+
+
+def fcrd_linearity(product: str, steps: Mapping[str, float], capacity: float) -> dict[str, Any]:
+    """The linearity requirement (:func:`kaplantools.fcr.limits.linearity_check`) on the stationary activations
+    of an FCR-D product's step sequence (``steps``: the runner's ``step1_dP`` ... ``step5_dP`` [MW]) against the
+    droop's line with the product's deadband; ``capacity`` [MW]."""
+    spec = PRODUCTS[product]
+    levels = spec["levels"]
+    lin = linearity_check([f - 50.0 for f in levels], [steps[f"step{k + 1}_dP"] for k in range(len(levels))],
+                          capacity, spec["df"], spec["deadband"])
+    return {"levels_Hz": list(levels), "activations_MW": [steps[f"step{k + 1}_dP"] for k in range(len(levels))],
+            "deviations": list(lin.deviations), "worst": lin.worst, "tolerance": lin.tolerance, "passed": lin.passed}
 
 
 def run_prequalification(fmu_dir: Path, conditions: Sequence[Condition], plan: FcrTestPlan, workers: int = 2,

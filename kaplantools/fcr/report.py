@@ -71,9 +71,11 @@ def markdown(results: Sequence[dict[str, Any]], seconds: float | None = None,
                   f"({_yes(e['passed'])})" for e in entity]
     lin = [r for r in results if "linearity" in r]
     if lin:
-        lines += ["", "Linearity (FCR-N holds at 49.95, 49.9 and 50.1 Hz against the droop's line, tolerance "
-                  f"{lin[0]['linearity']['tolerance']:g} of the capacity):", ""]
-        lines += [f"- {r['condition']}: worst deviation {r['linearity']['worst']:.4f} of the capacity "
+        lines += ["", "Linearity (stationary activations against the droop's line, tolerance "
+                  f"{lin[0]['linearity']['tolerance']:g} of the capacity; FCR-N: the holds at 49.95, 49.9 and "
+                  "50.1 Hz; FCR-D: the holds of its step sequence, a quarter to all of the range beyond the "
+                  "deadband and back to 50 Hz):", ""]
+        lines += [f"- {r['product']}, {r['condition']}: worst deviation {r['linearity']['worst']:.4f} of the capacity "
                   f"({_yes(r['linearity']['passed'])})" for r in lin]
     if tuning is not None:
         b = tuning["best"]

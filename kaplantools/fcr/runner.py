@@ -77,9 +77,11 @@ def evaluate_run(case: Mapping[str, float], time: np.ndarray, f: np.ndarray, p: 
 class FcrRunner(FmuRunner):
     """The sweep engine's FMU runner with a horizon per case and the FCR evaluation as its indicators."""
 
-    def __init__(self, fmu_path: Path, workdir: Path, output_interval: float, relative_tolerance: float | None) -> None:
-        super().__init__(fmu_path, workdir, 1.0, output_interval, OUTPUTS, relative_tolerance)
+    def __init__(self, fmu_path: Path, workdir: Path, output_interval: float, relative_tolerance: float | None,
+                 ranges: tuple[str, ...] = ()) -> None:
+        super().__init__(fmu_path, workdir, 1.0, output_interval, OUTPUTS + tuple(ranges), relative_tolerance)
         self._case: dict[str, float] = {}
+        self._ranges = tuple(ranges)
 
     def run(self, parameters: Mapping[str, float]) -> Trajectories:
         case = dict(parameters)
@@ -94,10 +96,14 @@ class FcrRunner(FmuRunner):
 
     def indicators(self, traj: Trajectories) -> dict[str, float]:
         try:
-            return evaluate_run(self._case, np.asarray(traj.time), np.asarray(traj["f_test"]),
-                                np.asarray(traj["P_MW"]))
+            out = evaluate_run(self._case, np.asarray(traj.time), np.asarray(traj["f_test"]),
+                               np.asarray(traj["P_MW"]))
         except FcrInputError as error:
             raise CaseFailure(str(error)) from error
+        for name in self._ranges:
+            values = np.asarray(traj[name], dtype=float)
+            out[f"{name}.min"], out[f"{name}.max"] = float(values.min()), float(values.max())
+        return out
 
 
 @dataclass(frozen=True)
@@ -105,9 +111,12 @@ class FcrRunnerFactory:
     fmu_path: Path
     output_interval: float = 0.05
     relative_tolerance: float | None = 1e-6
+    ranges: tuple[str, ...] = ()
+    """Further variables recorded, each reduced to its smallest and largest value over the whole run
+    (results ``<name>.min`` and ``<name>.max``)."""
 
     def create(self, workdir: Path) -> FcrRunner:
-        return FcrRunner(self.fmu_path, workdir, self.output_interval, self.relative_tolerance)
+        return FcrRunner(self.fmu_path, workdir, self.output_interval, self.relative_tolerance, self.ranges)
 
 
 def sine_stop_time(period: float, n_periods: int, t_transient: float) -> float:

@@ -10,34 +10,37 @@ partial model PartialFCRBench
     "Governor settings of the reserve" annotation (Dialog(group="Reserve"));
   parameter KaplanHydro.Units.PerUnit y_op = 0.6 "Gate opening of the operating point (the unit starts at rest there)"
     annotation (Dialog(group="Operating point"));
+  parameter KaplanHydro.Units.Height H_op = 20
+    "Head of the operating point, the head pond's level above the tailwater (default: the unit's rated head H_r)"
+    annotation (Dialog(group="Operating point"));
   parameter Boolean elastic = false "= true: elastic water passage (ElasticPenstock), else rigid"
     annotation (Evaluate=true, Dialog(group="Water passage"), choices(checkBox=true));
   parameter KaplanHydro.Units.Velocity a = 1000 "Wave speed of the elastic water passage"
     annotation (Dialog(group="Water passage", enable=elastic));
-  parameter KaplanHydro.Units.PerUnit b_op = KaplanHydro.Functions.Interpolate2D(y_op, unit.H_r, cam.gate, cam.head, cam.blade)
+  parameter KaplanHydro.Units.PerUnit b_op = KaplanHydro.Functions.Interpolate2D(y_op, H_op, cam.gate, cam.head, cam.blade)
     "On-cam blade opening at the operating point" annotation (Dialog(group="Operating point"));
   parameter KaplanHydro.Units.VolumeFlowRate Q_op = KaplanHydro.Functions.Interpolate2D(y_op, b_op, chart.y, chart.b, chart.Q11)
-    *unit.D^2*sqrt(unit.H_r) "Flow at the operating point: Q11(y_op, b_op)*D^2*sqrt(H_r)"
+    *unit.D^2*sqrt(H_op) "Flow at the operating point: Q11(y_op, b_op)*D^2*sqrt(H_op)"
     annotation (Dialog(group="Operating point"));
-  parameter Real n11_op = unit.n_r*unit.D/sqrt(unit.H_r) "Unit speed at rated speed and head [rpm]"
+  parameter Real n11_op = unit.n_r*unit.D/sqrt(H_op) "Unit speed at rated speed and the head H_op [rpm]"
     annotation (Dialog(group="Operating point"));
-  parameter KaplanHydro.Units.Power P_op = environment.rho*environment.g*unit.D^3*unit.H_r
+  parameter KaplanHydro.Units.Power P_op = environment.rho*environment.g*unit.D^3*H_op
     *KaplanHydro.Functions.Interpolate2D(y_op, b_op, chart.y, chart.b, chart.eta_ref)
     *KaplanHydro.Functions.Interpolate2D(y_op, b_op, chart.y, chart.b, chart.Q11)/(2*3.141592653589793*chart.n11_ref/60)
     *KaplanHydro.Functions.Interpolate2D(n11_op, b_op, chart.n11, chart.b, chart.kT)*unit.w_r
-    "Shaft power at the operating point: rho*g*D^3*H_r*cT(y_op, b_op, n11_op)*w_r (the turbine's torque law)"
+    "Shaft power at the operating point: rho*g*D^3*H_op*cT(y_op, b_op, n11_op)*w_r (the turbine's torque law)"
     annotation (Dialog(group="Operating point"));
 
   inner KaplanHydro.Environment environment annotation (Placement(transformation(extent={{-100,80},{-80,100}})));
   KaplanHydro.Components.Waterway.WaterSource source(Q_fixed=Q_op) "River inflow equal to the initial turbine flow"
     annotation (Placement(transformation(extent={{-100,0},{-80,20}})));
-  KaplanHydro.Components.Waterway.Dam dam(A=1e7, h_start=unit.H_r) "Large head pond: the head stays at H_r"
+  KaplanHydro.Components.Waterway.Dam dam(A=1e7, h_start=H_op) "Large head pond: the head stays at H_op"
     annotation (Placement(transformation(extent={{-70,0},{-50,20}})));
   KaplanHydro.Components.Waterway.Penstock penstock(L=unit.L_water, A=unit.A_water, Cf=0, Q_start=Q_op) if not elastic
     "Water passage of the unit, rigid (Tw = 1.5 s, losses neglected)"
     annotation (Placement(transformation(extent={{-40,10},{-20,30}})));
   KaplanHydro.Components.Waterway.ElasticPenstock elasticPenstock(N=10, L=unit.L_water, A=unit.A_water, Cf=0, a=a,
-    H_a_start=unit.H_r, Q_start=Q_op) if elastic "Water passage of the unit, elastic (4L/a = 0.24 s for a = 1000 m/s)"
+    H_a_start=H_op, Q_start=Q_op) if elastic "Water passage of the unit, elastic (4L/a = 0.24 s for a = 1000 m/s)"
     annotation (Placement(transformation(extent={{-40,-30},{-20,-10}})));
   KaplanHydro.Components.Turbines.HillChartKaplanTurbine turbine(D=unit.D, chart=chart, Q(start=Q_op)) "Runner"
     annotation (Placement(transformation(extent={{0,-10},{20,10}})));
@@ -69,6 +72,9 @@ partial model PartialFCRBench
     annotation (Placement(transformation(extent={{100,-70},{120,-50}})));
 
 equation
+  assert(H_op >= cam.head[1] and H_op <= cam.head[size(cam.head, 1)], "PartialFCRBench: operating head H_op = "
+    + String(H_op) + " m lies outside the cam's head range [" + String(cam.head[1]) + ", "
+    + String(cam.head[size(cam.head, 1)]) + "] m");
   assert(y_op > cam.gate[1] and y_op < cam.gate[size(cam.gate, 1)], "PartialFCRBench: operating point y_op = "
     + String(y_op) + " lies outside the unit's gate range (" + String(cam.gate[1]) + ", "
     + String(cam.gate[size(cam.gate, 1)]) + ")");
@@ -109,9 +115,21 @@ the governor its droop, gains, deadband and filters and the linkages their backl
 governor's servo and the gate (the cam reads the gate after the linkage), the blade linkage between the blade servo
 and the runner blades. The gate servo and the blade servo are the reference unit's.</p>
 <h4>Steady start</h4>
-<p>At the gate y_op (a node of the cam at the rated head H_r, inside the gate range: asserted) the blades are on the cam,
-the flow Q_op = Q11(y_op, b_op)&middot;D<sup>2</sup>&radic;H_r and the shaft power P_op follow from the chart, the bus takes P_op
-at rated frequency, and the governor starts at rest. The water passage is rigid (<code>penstock</code>) by default and
+<p>At the gate y_op (a node of the cam's gate axis, inside the gate range: asserted) the blades are on the cam,
+the flow Q_op = Q11(y_op, b_op)&middot;D<sup>2</sup>&radic;H_op and the shaft power P_op follow from the chart, the bus takes P_op
+at rated frequency, and the governor starts at rest. The head H_op is the reference unit's rated head (20 m) by default (a value, not a binding to
+<code>unit.H_r</code>, so that it stays settable in a built FMU); the head pond
+holds it and the water passage has no losses, so the unit speed n11 = n_r D/&radic;H_op of the operating point does
+not depend on the load (at H_r: n11 = 143.3116). The water passage is rigid (<code>penstock</code>) by default and
 elastic (<code>elasticPenstock</code>, 10 volumes) with <code>elastic = true</code>.</p>
+<h4>Operating head and the chart's nodes</h4>
+<p>The hill chart and the cam are tables, interpolated linearly between nodes: at a node the slope of the
+unit-torque ratio kT(n11, b) changes, and a linearisation there is not defined (the numerical one takes the slope of
+one side, a sine that crosses the node sees both). At the rated head n11 = 143.3116 lies 8.1e-5 (relative) above the
+kT node 143.3, and the head's swing in the FCR-N sines at &plusmn;10 mHz with fast gains carries n11 across it: the
+response then depends on the amplitude. A comparison of the linearised unit with the simulated sines therefore runs
+at an operating head whose n11 lies inside a cell of the kT table, checked by the test
+(tests/test_fcr_prequalification.py): H_op = 18 m gives n11 = 151.1 (between the kT nodes 143.3 and 180) and a head
+between the cam's nodes 16 and 20 m. The chart's data are not changed.</p>
 </html>"));
 end PartialFCRBench;
