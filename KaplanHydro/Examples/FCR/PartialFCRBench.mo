@@ -127,9 +127,11 @@ elastic (<code>elasticPenstock</code>, 10 volumes) with <code>elastic = true</co
 unit-torque ratio kT(n11, b) changes, and a linearisation there is not defined (the numerical one takes the slope of
 one side, a sine that crosses the node sees both). At the rated head n11 = 143.3116 lies 8.1e-5 (relative) above the
 kT node 143.3, and the head's swing in the FCR-N sines at &plusmn;10 mHz with fast gains carries n11 across it: the
-response then depends on the amplitude. A comparison of the linearised unit with the simulated sines therefore runs
-at an operating head whose n11 lies inside a cell of the kT table, checked by the test
-(tests/test_fcr_prequalification.py): H_op = 18 m gives n11 = 151.1 (between the kT nodes 143.3 and 180) and a head
-between the cam's nodes 16 and 20 m. The chart's data are not changed.</p>
+response then depends on the amplitude. The same holds for the blade opening against the chart's blade nodes (at 18 m
+and gate 0.7 the blades sit 9e-5 above the node 0.625). A comparison of the linearised unit with the simulated sines
+therefore runs where every table input stays inside a cell, checked by the test (tests/test_fcr_prequalification.py):
+gate y_op = 0.65 at H_op = 18 m gives n11 = 151.1 (between the kT nodes 143.3 and 180), blades at 0.571 (between 0.5
+and 0.625), a gate between the chart's nodes 0.625 and 0.75 and a head between the cam's nodes 16 and 20 m. The
+chart's and the cam's data are not changed (docs/fcr.md section 8).</p>
 </html>"));
 end PartialFCRBench;
