@@ -66,7 +66,7 @@ TARGETS = {
     "build_one_max_s": 10.0,  # the slowest single example FMU build
     "water_hammer_10s_fmu_s": 0.100,  # 10 s of the N = 20 water hammer under 100 ms
     "compiled_speedup_1000": 10.0,  # compiled loop at least 10x the lean loop's runs/s
-    "fcr_one_condition_s": 120.0,  # whole FCR-N + FCR-D prequalification, one operating condition
+    "fcr_one_condition_s": 120.0,  # whole FCR-N + FCR-D (both directions) prequalification, one operating condition
     "fcr_all_conditions_s": 480.0,  # the same in all four operating conditions
 }
 

@@ -149,10 +149,12 @@ def test_reproduce_writes_every_figure_json_and_report(tmp_path: Path, fmu_dir: 
         assert (out / f"{name}.png").stat().st_size > 10_000
         assert f"({name}.png)" in text
     assert set(data["governor"]["examples"]) == {short_name(m) for m in available_examples()}
-    # The FCR section: the reference unit's prequalification in one operating condition, both products.
-    assert "## Frequency containment reserves: prequalification for FCR-N and FCR-D" in text
-    assert {r["product"] for r in data["fcr"]} == {"FCR-N", "FCR-D"} and not any("error" in r for r in data["fcr"])
-    for name in ("bode_FCR-N", "nyquist_FCR-N", "performance_FCR-N", "bode_FCR-D", "nyquist_FCR-D"):
+    # The FCR section: the reference unit's prequalification in one operating condition, all three products.
+    assert "## Frequency containment reserves: prequalification for FCR-N, FCR-D upwards and FCR-D downwards" in text
+    assert {r["product"] for r in data["fcr"]} == {"FCR-N", "FCR-D", "FCR-D down"}
+    assert not any("error" in r for r in data["fcr"])
+    for name in ("bode_FCR-N", "nyquist_FCR-N", "performance_FCR-N", "bode_FCR-D", "nyquist_FCR-D", "bode_FCR-D_down",
+                 "nyquist_FCR-D_down"):
         assert (out / f"{name}.png").stat().st_size > 10_000
         assert f"({name}.png)" in text
     design = data["control"]["design"]

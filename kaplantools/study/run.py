@@ -70,7 +70,7 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         progress("[governor] tuning table, island load step, load rejection, HYGOV on a grid")
     governor = run_governor_study(run)
     if progress is not None:
-        progress("[FCR] FCR-N and FCR-D prequalification of the reference unit (one operating condition)")
+        progress("[FCR] FCR-N, FCR-D up and FCR-D down prequalification of the reference unit (one operating condition)")
     fcr_results = run_fcr_study(fmu_dir)
     elapsed = time.perf_counter() - started
 
