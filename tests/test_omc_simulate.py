@@ -6,7 +6,9 @@ Two comparisons (deviation = max|err| / range of the variable, kaplantools.omc.c
   differ by 1.6e-4 of the gate angle's size there, by 1.3e-6 of its range at tolerance 1e-9), so the
   bound there is 1000 x Tolerance of the variable's largest magnitude;
 - with every solver at tolerance 1e-9 (the only change to the experiment): what is left is the
-  difference between the compilers' equations, and it must stay within 1e-4 of each variable's range.
+  difference between the compilers' equations, and it must stay within 1e-4 of each variable's range
+  (for the generator speed held by the 50 Hz bus in the FCR benches: against a reference at 1e-11, within a
+  multiple of rtol |w|; tests/omc_support.py says why).
 """
 from __future__ import annotations
 
