@@ -170,6 +170,8 @@ def evaluate_product(product: str, condition: Condition, rows: Sequence[Any], p_
                              "energy_passed": other["energy_7p5"] >= 3.2 * dp_ss}
         out["deactivation"] = {"remaining_MW": other["remaining_7p5"], "allowed_MW": 0.14 * dp_ss,
                                "passed": other["remaining_7p5"] <= 0.14 * dp_ss}
+        if not steps:
+            raise FcrInputError(f"{product} in {condition.name!r}: no linearity step run (signal.shape = 2) among the rows")
         out["linearity"] = fcrd_linearity(product, steps[0], capacity)
         # The capacity the response qualifies for where the activation falls short (activation.fcrd_capacity).
         c_act = fcrd_capacity(dp_ss, other["power_7p5"], other["energy_7p5"])
