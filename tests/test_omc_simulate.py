@@ -6,7 +6,9 @@ Two comparisons (deviation = max|err| / range of the variable, kaplantools.omc.c
   differ by 1.6e-4 of the gate angle's size there, by 1.3e-6 of its range at tolerance 1e-9), so the
   bound there is 1000 x Tolerance of the variable's largest magnitude;
 - with every solver at tolerance 1e-9 (the only change to the experiment): what is left is the
-  difference between the compilers' equations, and it must stay within 1e-4 of each variable's range.
+  difference between the compilers' equations, and it must stay within 1e-4 of each variable's range
+  (for the generator speed held by the 50 Hz bus in the FCR benches: against a reference at 1e-11, within a
+  multiple of rtol |w|; tests/omc_support.py says why).
 """
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ import numpy as np
 import pytest
 
 from fmu_support import EXAMPLES, NATIVE_TWIN, BuiltFmus, built_fmus, recorded_key_variables
-from omc_support import OMC_TIGHT_KNOWN_OPEN, with_known_open
+from omc_support import OMC_TIGHT_KNOWN_OPEN, reference_rtol, tight_excess, with_known_open
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.library import experiment_annotation
 from kaplantools.simulation.native import simulate_native
@@ -83,12 +85,15 @@ def test_omc_agrees_with_native_and_fmu_within_1e_4_of_the_range(omc_runs, fmus:
     omc = omc_runs[(model, TIGHT)].trajectories
     names = recorded_key_variables(model, omc.names)
     exp = experiment_annotation(model)
-    for label, ref in _references(model, fmus, names, TIGHT).items():
+    # The bus-held speed of the FCR benches: against a reference at 1e-11 and in units of rtol |w| (omc_support).
+    for label, ref in _references(model, fmus, names, reference_rtol(model, TIGHT)).items():
         grid = comparison_grid([omc, ref], 0.0, exp["StopTime"], exp["Interval"])
         assert len(grid) >= 0.9 * exp["StopTime"] / exp["Interval"]
         found = deviations(ref, omc, names, grid)
-        worst = max(found, key=found.get)
-        assert found[worst] <= 1e-4, f"{model}: omc vs {label}: {worst} deviates {found[worst]:.2e} of its range"
+        excess = tight_excess(model, ref, omc, names, grid, TIGHT)
+        worst = max(excess, key=excess.get)
+        assert excess[worst] <= 1, (f"{model}: omc vs {label}: {worst} deviates {found[worst]:.2e} of its range, "
+                                    f"{excess[worst]:.2f} times its bound")
 
 
 def test_the_rerun_at_1e_9_gives_what_omcs_own_simulation_at_1e_9_gives(omc_runs, omc_path: Path, tmp_path: Path) -> None:
