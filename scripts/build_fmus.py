@@ -13,11 +13,17 @@ it after adding an example) and builds nothing.  --file builds the named
 models (full names, at least one) of a file outside the library with the
 rumoca route; --path (repeatable) adds library roots, such as a Modelica
 Standard Library installation; the KaplanHydro root is always one.
+
+With --tool omc and ccache on PATH, omc compiles through ccache, so that its
+simulation runtime, the same C files in every FMU, is compiled once
+(kaplantools.omc.ccache; $KAPLANHYDRO_OMC_CCACHE=off exports without it).
 """
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -27,6 +33,7 @@ from kaplantools.fmu.errors import FmuBuildError
 from kaplantools.fmu.omc import write_mos
 from kaplantools.fmu.user_model import build_user_fmu
 from kaplantools.library import example_models, qualified_name
+from kaplantools.omc.ccache import ccache_env
 from kaplantools.paths import DEFAULT_FMU_DIR, LIBRARY_DIR, REPO_ROOT
 
 MOS_PATH = REPO_ROOT / "scripts" / "build_fmus.mos"
@@ -65,6 +72,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {error.args[0]}", file=sys.stderr)
         return 1
     tool = resolve_tool(args.tool)
+    via = ""
+    if tool == "omc":
+        # omc's export works in a folder of tempfile's (kaplantools.fmu.omc), so that is the base folder.
+        try:
+            launcher = ccache_env(os.environ, Path(tempfile.gettempdir()))
+        except ValueError as error:
+            print(f"error: {error}", file=sys.stderr)
+            return 1
+        os.environ.update(launcher)
+        via = " through ccache" if launcher else ""
     t0 = time.perf_counter()
     try:
         paths = build_all(args.out, tool=tool, models=models)
@@ -73,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     for path in paths:
         print(path)
-    print(f"built {len(paths)} FMU(s) with {tool} in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    print(f"built {len(paths)} FMU(s) with {tool}{via} in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0
 
 

@@ -12,6 +12,9 @@ from kaplantools.fmu.provenance import built_with, describe
 from kaplantools.fmu.simulate import simulate_fmu
 from kaplantools.simulation.simulators import fmu_simulator
 from omc_support import OmcFmus
+from kaplantools.study.experiments import PLANT_MODEL
+from kaplantools.study.governor import HYGOV_MODEL, ISLAND_MODEL, REJECTION_MODEL
+from kaplantools.study.kaplan import CURVE_MODEL, STEP_MODEL
 
 
 @pytest.fixture(scope="session")
@@ -31,14 +34,26 @@ def test_the_simulator_refuses_an_fmu_of_the_other_tool(fmus: BuiltFmus) -> None
         run("KaplanHydro.Examples.OpenLoopPlant", 1000.0, 100.0, {}, ["dam.h"])
 
 
+#: Every model reproduce --tool omc simulates through its FMU simulator (kaplantools.study: the experiments'
+#: plant, the Kaplan and the governor sections). Without them in the folder it would export each again with omc,
+#: one omc process per model, although the session has them already (tests/conftest.py: omc_fmus).
+STUDY_OMC_MODELS = (PLANT_MODEL, CURVE_MODEL, STEP_MODEL, ISLAND_MODEL, REJECTION_MODEL, HYGOV_MODEL)
+
+
 def test_reproduce_runs_the_study_on_omc_fmus(omc_fmus: OmcFmus, fmus: BuiltFmus, tmp_path: Path) -> None:
     from kaplantools.study.run import reproduce
 
     fmu_dir = tmp_path / "fmus"
     fmu_dir.mkdir()
-    shutil.copy(omc_fmus.path("KaplanHydro.Examples.OpenLoopPlant"), fmu_dir)
+    for model in STUDY_OMC_MODELS:
+        shutil.copy(omc_fmus.path(model), fmu_dir)
+    given = {path.name: path.read_bytes() for path in fmu_dir.glob("*.fmu")}
     report = reproduce(tmp_path / "results", fmu_dir, tool="omc")
-    assert built_with(fmu_dir / "OpenLoopPlant.fmu") == "omc"  # used, not rebuilt by the other route
+    # Used as given, neither rebuilt by the other route nor exported again by omc.
+    assert {name: (fmu_dir / name).read_bytes() for name in given} == given
+    # The only FMUs it built itself are the FCR section's benches, on the project route as before.
+    assert {built_with(path) for path in fmu_dir.glob("*.fmu") if path.name not in given} <= {"rumoca"}
+    assert built_with(fmu_dir / "OpenLoopPlant.fmu") == "omc"
     text = report.read_text()
     assert "exported by OpenModelica" in text
     data = json.loads((report.parent / "results.json").read_text())
