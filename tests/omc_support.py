@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import fcntl
 import os
-import shutil
 import subprocess
 import sys
 import time
@@ -53,33 +52,58 @@ class OmcFmus:
         return self.directory / f"{short_name(model)}.fmu"
 
 
-def build_omc_fmus(directory: Path, omc: Path) -> OmcFmus:
-    """Through the user's command, scripts/build_fmus.py --tool omc, with ``omc`` first on the PATH."""
+def build_omc_fmus(directory: Path, omc: Path, models: list[str] | None = None) -> OmcFmus:
+    """Through the user's command, scripts/build_fmus.py --tool omc [MODEL ...], with ``omc`` first on the PATH;
+    every example when ``models`` is None."""
     env = {**os.environ, "PATH": f"{omc.parent}{os.pathsep}{os.environ.get('PATH', '')}"}
     t0 = time.perf_counter()
     proc = subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--tool", "omc",
-                           "--out", str(directory)], cwd=REPO_ROOT, env=env, capture_output=True, text=True)
+                           "--out", str(directory), *(models or [])], cwd=REPO_ROOT, env=env, capture_output=True,
+                          text=True)
     seconds = time.perf_counter() - t0
     if proc.returncode != 0:
         raise RuntimeError(f"build_fmus.py --tool omc failed:\n{proc.stdout}\n{proc.stderr}")
-    missing = [m for m in example_models() if not (directory / f"{short_name(m)}.fmu").is_file()]
+    missing = [m for m in models or example_models() if not (directory / f"{short_name(m)}.fmu").is_file()]
     if missing:
         raise RuntimeError(f"build_fmus.py --tool omc built no FMU of {missing}:\n{proc.stdout}")
     return OmcFmus(directory, seconds)
 
 
+#: Under pytest-xdist the examples are exported in batches of this many, one build_fmus.py (one omc process,
+#: 0.6 s of CPU to start and load the library) per batch, so that every worker that needs omc's FMUs while
+#: they are being built exports batches of its own instead of waiting for one worker to export them all.
+OMC_BATCH = 3
+
+
+def omc_batches(models: list[str], size: int = OMC_BATCH) -> list[list[str]]:
+    """``models`` in consecutive batches of ``size`` (the last one shorter)."""
+    return [models[i:i + size] for i in range(0, len(models), size)]
+
+
 def shared_omc_fmus(tmp_path_factory: pytest.TempPathFactory, omc: Path) -> OmcFmus:
-    """:func:`build_omc_fmus` once per test run: under pytest-xdist the first worker builds them into the
-    folder the workers share (the parent of their base temp dirs) while the others wait on its lock."""
+    """:func:`build_omc_fmus` once per test run. Under pytest-xdist the batches (:data:`OMC_BATCH`) are exported
+    into the folder the workers share (the parent of their base temp dirs): a worker first exports every
+    batch no worker has started, each under its own lock, then waits on the locks of the batches the others
+    are exporting; a batch whose worker failed is exported again by the next one. ``seconds`` is the sum of
+    the batches' times."""
     if not os.environ.get("PYTEST_XDIST_WORKER"):
         return build_omc_fmus(tmp_path_factory.mktemp("omc_fmus"), omc)
     shared = tmp_path_factory.getbasetemp().parent
-    directory, done = shared / "omc_fmus", shared / "omc_fmus.seconds"
-    with open(shared / "omc_fmus.lock", "a") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not done.is_file():
-            shutil.rmtree(directory, ignore_errors=True)  # a worker that failed halfway
-            directory.mkdir()
-            built = build_omc_fmus(directory, omc)
-            done.write_text(repr(built.seconds))
-        return OmcFmus(directory, float(done.read_text()))
+    directory = shared / "omc_fmus"
+    directory.mkdir(exist_ok=True)
+    batches = omc_batches(example_models())
+    seconds = {}
+    for blocking in (False, True):
+        for i, models in enumerate(batches):
+            if i in seconds:
+                continue
+            done = shared / f"omc_fmus.{i}.seconds"
+            with open(shared / f"omc_fmus.{i}.lock", "a") as lock:
+                try:
+                    fcntl.flock(lock, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
+                except BlockingIOError:
+                    continue  # another worker is exporting this batch: first the ones nobody has started
+                if not done.is_file():
+                    done.write_text(repr(build_omc_fmus(directory, omc, models).seconds))
+                seconds[i] = float(done.read_text())
+    return OmcFmus(directory, sum(seconds.values()))

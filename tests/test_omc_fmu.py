@@ -2,6 +2,8 @@
 Model Exchange and Co-Simulation and agree with the project-built FMU of the same example."""
 from __future__ import annotations
 
+import shutil
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +12,7 @@ from fmpy import read_model_description
 from fmpy import simulate_fmu as fmpy_simulate
 
 from omc_support import OMC_TIGHT_KNOWN_OPEN, OmcFmus, with_known_open
+from tool_gate import tool_or_skip
 from fmu_support import EXAMPLES, BuiltFmus, built_fmus, recorded_key_variables
 from kaplantools.fmu.compliance import check_fmu, euler_check_step
 from kaplantools.fmu.simulate import simulate_fmu
@@ -31,6 +34,26 @@ def test_omc_fmu_is_fmi2_model_exchange_and_co_simulation(omc_fmus: OmcFmus, mod
     assert md.fmiVersion == "2.0" and md.modelExchange is not None and md.coSimulation is not None
     assert md.generationTool.startswith("OpenModelica")
     assert float(md.defaultExperiment.stopTime) == experiment_annotation(model)["StopTime"]
+
+
+def _ccache() -> Path:
+    found = shutil.which("ccache")
+    if found is None:
+        raise FileNotFoundError("ccache is not on PATH")
+    return Path(found)
+
+
+def test_omc_compiled_the_fmus_through_ccache(omc_fmus: OmcFmus) -> None:
+    """With ccache on PATH, scripts/build_fmus.py --tool omc compiles through it (kaplantools.omc.ccache), so
+    that omc's simulation runtime is compiled once for all examples. The sign in the binary: the source paths
+    of the runtime's messages are relative to the build folder (ccache's base folder), not in omc's temporary
+    export folder (<prefix>.fmutmp/sources/...), as a compile without ccache leaves them."""
+    tool_or_skip(_ccache, "ccache", "install ccache (e.g. apt-get install ccache, or from https://ccache.dev)")
+    model = "KaplanHydro.Examples.OpenLoopPlant"
+    with zipfile.ZipFile(omc_fmus.path(model)) as fmu:
+        binary = fmu.read(f"binaries/linux64/{short_name(model)}.so")
+    assert b"../util/" in binary
+    assert b".fmutmp/sources/util/" not in binary
 
 
 # Known open differences of omc's Co-Simulation (CVODE at the experiment's tolerance) from the
