@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from omc_support import OmcFmus, shared_omc_fmus
+from omc_support import OmcFmus, shared_omc_fmus, shared_once
 from tool_gate import tool_or_skip
 
 #: The files that take longest (docs/test-suite.md, measured with --durations), longest first. They are
@@ -60,3 +60,14 @@ def fmucheck_path() -> Path:
 @pytest.fixture(scope="session")
 def omc_fmus(omc_path: Path, tmp_path_factory: pytest.TempPathFactory) -> OmcFmus:
     return shared_omc_fmus(tmp_path_factory, omc_path)
+
+
+@pytest.fixture(scope="session")
+def omc_class_views(omc_path: Path, tmp_path_factory: pytest.TempPathFactory) -> dict:
+    """omc's view (kaplantools.omc.annotations.ClassView) of every class the gallery draws, the classes
+    tests/test_omc_omedit.py checks and tests/test_omc_render.py renders: queried once per test run."""
+    from kaplantools.omc.annotations import query_classes
+    from kaplantools.omc.gallery import gallery_classes
+
+    return shared_once(tmp_path_factory, "omc_class_views",
+                       lambda work: query_classes([c.name for c in gallery_classes()], work, omc=omc_path))

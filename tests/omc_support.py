@@ -3,16 +3,20 @@ from __future__ import annotations
 
 import fcntl
 import os
+import pickle
 import subprocess
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable, TypeVar
 
 import pytest
 
 from kaplantools.library import example_models, short_name
 from kaplantools.paths import REPO_ROOT
+
+T = TypeVar("T")
 
 
 #: Examples whose omc result (simulation at tolerance 1e-9, and omc's FMU) lies outside 1e-4 of a variable's
@@ -107,3 +111,22 @@ def shared_omc_fmus(tmp_path_factory: pytest.TempPathFactory, omc: Path) -> OmcF
                     done.write_text(repr(build_omc_fmus(directory, omc, models).seconds))
                 seconds[i] = float(done.read_text())
     return OmcFmus(directory, sum(seconds.values()))
+
+
+def shared_once(tmp_path_factory: pytest.TempPathFactory, name: str, compute: Callable[[Path], T]) -> T:
+    """``compute(work folder)`` once per test run: under pytest-xdist the first worker that asks computes it
+    under a lock in the folder the workers share and stores it (pickled, written whole and renamed into
+    place); the others wait on the lock and load it."""
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return compute(tmp_path_factory.mktemp(name))
+    shared = tmp_path_factory.getbasetemp().parent
+    stored = shared / f"{name}.pickle"
+    with open(shared / f"{name}.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not stored.is_file():
+            work = shared / name
+            work.mkdir(exist_ok=True)
+            partial = shared / f"{name}.pickle.partial"
+            partial.write_bytes(pickle.dumps(compute(work)))
+            partial.replace(stored)
+        return pickle.loads(stored.read_bytes())

@@ -4,12 +4,11 @@ The classes come from kaplantools.library, so a new class faces the same checks.
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import pytest
 
 from kaplantools.library import library_classes
-from kaplantools.omc.annotations import GRAPHIC_PRIMITIVES, ClassView, query_classes
+from kaplantools.omc.annotations import GRAPHIC_PRIMITIVES, ClassView
 from kaplantools.paths import LIBRARY_DIR
 
 CLASSES = [c for c in library_classes(LIBRARY_DIR) if c.restriction in ("model", "block", "connector", "record")]
@@ -21,8 +20,10 @@ EXAMPLE_CLASSES = [c.name for c in CLASSES if c.name.startswith("KaplanHydro.Exa
 
 
 @pytest.fixture(scope="session")
-def views(omc_path: Path, tmp_path_factory: pytest.TempPathFactory) -> dict[str, ClassView]:
-    return query_classes([c.name for c in CLASSES], tmp_path_factory.mktemp("omc_omedit"), omc=omc_path)
+def views(omc_class_views: dict[str, ClassView]) -> dict[str, ClassView]:
+    # The session's query (tests/conftest.py), shared with the gallery's test: it must cover every class here.
+    assert set(omc_class_views) == {c.name for c in CLASSES}
+    return omc_class_views
 
 
 def _drawable(type_name: str) -> bool:

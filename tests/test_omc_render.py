@@ -25,11 +25,13 @@ def test_rotation_and_origin_follow_the_modelica_transformation() -> None:
     assert np.allclose(_apply(m, [(100, 0), (0, 0)]), [(0, 70), (0, 80)], atol=1e-9)
 
 
-def test_gallery_renders_every_component_and_example(omc_path: Path, tmp_path: Path) -> None:
+def test_gallery_renders_every_component_and_example(omc_class_views, tmp_path: Path) -> None:
     from kaplantools.library import example_models
     from kaplantools.omc.gallery import render_gallery
 
-    paths = render_gallery(tmp_path, omc=omc_path)
+    # omc's views of the gallery's classes from the session's one query (tests/conftest.py: omc_class_views,
+    # which asks omc for exactly kaplantools.omc.gallery.gallery_classes, as render_gallery does without them).
+    paths = render_gallery(tmp_path, views=omc_class_views)
     names = {p.name for p in paths}
     assert {f"diagram_{m.rsplit('.', 1)[1]}.png" for m in example_models()} <= names
     assert {"icon_KaplanTurbine.png", "icon_Dam.png", "icon_LimitedPI.png"} <= names

@@ -73,3 +73,19 @@ def test_a_batch_whose_worker_failed_is_exported_by_the_next(tmp_path: Path, mon
     # Batch 2's worker failed: its lock is free and it left no record of being done.
     fmus = omc_support.shared_omc_fmus(_Factory(tmp_path / "popen-gw1"), Path("omc"))
     assert exported == [batches[2]] and fmus.seconds == len(batches)
+
+
+def test_a_value_the_workers_share_is_computed_once_and_loaded_by_the_others(tmp_path: Path,
+                                                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    calls: list[Path] = []
+
+    def compute(work: Path) -> dict[str, tuple[int, ...]]:
+        calls.append(work)
+        return {"KaplanHydro.Components.Dam": (1, 2, 3)}
+
+    for worker in ("gw0", "gw1"):
+        monkeypatch.setenv("PYTEST_XDIST_WORKER", worker)
+        value = omc_support.shared_once(_Factory(tmp_path / f"popen-{worker}"), "views", compute)
+        assert value == {"KaplanHydro.Components.Dam": (1, 2, 3)}
+    assert calls == [tmp_path / "views"]
+    assert not list(tmp_path.glob("*.partial"))
