@@ -146,11 +146,28 @@ def test_functions_of_the_start_at_o0_give_the_same_numbers(small_water_hammer, 
         assert np.array_equal(np.asarray(new[name]), np.asarray(old[name])), name
 
 
+def test_run_time_functions_without_the_superlinear_passes_give_the_same_numbers(
+        small_water_hammer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The evaluation, asserts, events and derivatives compiled at plain -O2 as before: PRE, GCSE, dead store
+    # elimination and the alias-walk cap move and drop stores and loads, never a floating-point operation,
+    # so the trajectories are the same to the bit.
+    assert codegen.RUN_TIME_OPTIMIZATION.split()[0] == "-O2" and "-fno-tree-pre" in codegen.RUN_TIME_OPTIMIZATION
+    monkeypatch.setattr(codegen, "RUN_TIME_OPTIMIZATION", "-O2")
+    source, new = small_water_hammer
+    with time_limit(180):
+        old = _run(build_user_fmu(source, model_name(N_SMALL), tmp_path, cache=False))
+    for name in NAMES:
+        assert np.array_equal(np.asarray(new[name]), np.asarray(old[name])), name
+
+
 def test_each_c_file_is_compiled_at_its_level(tmp_path: Path) -> None:
-    # SUBSCRIPTS' FMU: the start's functions in a C file of their own at -O0, the rest at -O2.
+    # SUBSCRIPTS' FMU: the start's functions in a C file of their own at -O0, the rest (the wrapper too) with
+    # the run-time options.
     sources = _sources_of(SUBSCRIPTS, "M", tmp_path)
     levels = {c.name: sources.optimization_of(c) for c in sources.c_files}
-    assert levels == {"fmi2_wrapper.c": "-O2", "M_casadi_init.c": "-O0", "M_casadi.c": "-O2", "M_casadi_deriv.c": "-O2"}
+    run_time = codegen.RUN_TIME_OPTIMIZATION
+    assert levels == {"fmi2_wrapper.c": run_time, "M_casadi_init.c": "-O0", "M_casadi.c": run_time,
+                      "M_casadi_deriv.c": run_time}
     init = (tmp_path / "M_casadi_init.c").read_text()
     assert "M_start(" in init and "M_param(" in init and "M_eval(" not in init
     assert "M_eval(" in (tmp_path / "M_casadi.c").read_text()
@@ -215,3 +232,22 @@ def test_array_symbols_are_looked_up_once_not_once_per_loop_iteration(tmp_path: 
             build_system(dae)
             counts.append(len(calls))
     assert counts[1] <= 2.3 * counts[0], counts
+
+
+def test_the_dense_absolute_jacobian_is_that_of_numpy_on_every_element() -> None:
+    # Old and new side by side: |J| through numpy's conversion of every element (as before) and filled from the
+    # nonzeros, on a sparse matrix with a structural zero stored, a negative zero, a NaN and an infinity.
+    from kaplantools.fmu.initialization import dense_abs
+
+    rng = np.random.default_rng(19)
+    dense = rng.standard_normal((7, 5)) * (rng.random((7, 5)) < 0.4)
+    dense[0, 0], dense[1, 2], dense[3, 4] = -0.0, np.nan, -np.inf
+    matrix = ca.sparsify(ca.DM(dense))
+    matrix = ca.DM(ca.Sparsity.triplet(7, 5, [*matrix.sparsity().get_triplet()[0], 6],
+                                       [*matrix.sparsity().get_triplet()[1], 0]),
+                   [*matrix.nonzeros(), 0.0]) if not matrix.has_nz(6, 0) else matrix
+    expected = np.abs(np.asarray(matrix))
+    got = dense_abs(matrix)
+    assert got.shape == expected.shape
+    assert np.array_equal(got, expected, equal_nan=True)
+    assert np.array_equal(np.signbit(got), np.signbit(expected))

@@ -147,10 +147,11 @@ def _build(dae: FlatDae, out_dir: Path, identifier: str, experiment: dict[str, f
 
 def _compile(compiler: str, c_files: Sequence[Path], include: Path, binary: Path, identifier: str,
              levels: Sequence[str] | None = None) -> None:
-    """Compile the C files in parallel, each at its -O level (``levels``; default -O2), then link."""
+    """Compile the C files in parallel, each with its optimisation options (``levels``, space-separated; default
+    -O2), then link."""
     objects = [binary.parent / f"{c.stem}.o" for c in c_files]
     levels = list(levels) if levels is not None else ["-O2"] * len(c_files)
-    procs = [subprocess.Popen([compiler, "-c", "-fPIC", level, "-o", str(o), str(c), f"-I{include}"],
+    procs = [subprocess.Popen([compiler, "-c", "-fPIC", *level.split(), "-o", str(o), str(c), f"-I{include}"],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for c, o, level in zip(c_files, objects, levels)]
     errors = []

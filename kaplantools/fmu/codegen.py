@@ -56,8 +56,16 @@ STIFF_TEMPLATE = Path(__file__).with_name("rosenbrock.inc")
 #: On x86-64 every level does the same IEEE double operations (SSE2, no contraction into FMA without
 #: -march), so the values do not depend on it (tests/test_fmu_build_scale.py).
 ONCE_PER_RUN_OPTIMIZATION = "-O0"
-#: The functions of every step (evaluation, asserts, events, Jacobian, directional derivatives).
-RUN_TIME_OPTIMIZATION = "-O2"
+#: The functions of every step (evaluation, asserts, events, Jacobian, directional derivatives): -O2 without
+#: the passes whose time grows faster than the function on this straight-line code (CasADi has already
+#: eliminated its common subexpressions, and every value is stored once): partial redundancy elimination
+#: (tree PRE, RTL GCSE), dead store elimination (tree, RTL), and value numbering's alias walk capped at 100
+#: queries per access. Measured with gcc 12 -ftime-report on WaterHammer's evaluation file, N = 80 to 320:
+#: -O2 2.15 -> 13.8 s (log-log slope 1.33), this set 1.77 -> 8.1 s (1.10). None of them changes a floating-point
+#: operation (no -ffast-math, no FMA contraction without -march): the values are the same to the bit
+#: (tests/test_fmu_build_scale.py).
+RUN_TIME_OPTIMIZATION = ("-O2 -fno-tree-pre -fno-gcse -fno-tree-dse -fno-dse "
+                         "--param=sccvn-max-alias-queries-per-access=100")
 
 
 @dataclass(frozen=True)

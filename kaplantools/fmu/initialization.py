@@ -259,7 +259,7 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     f_default = ca.Function(f"{name}_default", [t, u, p], [z_sol, g_jac_unscaled(z_sol, params)])
     z0, jac0 = f_default(0.0, _default_inputs(system), [info.default for info in system.parameters])
     with np.errstate(invalid="ignore", over="ignore"):
-        row_scale = 1.0 + np.abs(np.asarray(ca.DM(jac0))) @ np.abs(np.asarray(ca.DM(z0)).ravel())
+        row_scale = 1.0 + dense_abs(ca.DM(jac0)) @ np.abs(np.asarray(ca.DM(z0)).ravel())
     row_scale = np.where(np.isfinite(row_scale), row_scale, 1.0)
     z_sol, scaled = solve(ca.DM(row_scale))
     x0 = z_sol[:nx] if nx else ca.MX(0, 1)
@@ -278,6 +278,19 @@ def _newton_function(model: CausalModel, name: str, nodes: list[Node], free: lis
     return (ca.Function(name, [t, u, p], [x0, p_free, scaled], ["t", "u", "p"], outs),
             jacobian_at_guess,
             ca.Function(name, [t, u, p], [x0, p_free, scaled, step], ["t", "u", "p"], [*outs, "step"]))
+
+
+def dense_abs(matrix: ca.DM) -> np.ndarray:
+    """|matrix| as a dense array, filled from its nonzeros.
+
+    ``np.asarray`` of a DM goes through a Python list of every element, zeros included: at WaterHammer
+    N = 640 (3 256 unknowns, three start problems per build) that was some 40 s of a profiled build. The
+    dense product that follows is kept as it was, so that the row scales are the same to the bit.
+    """
+    dense = np.zeros(matrix.shape)
+    rows, cols = matrix.sparsity().get_triplet()
+    dense[np.asarray(rows, dtype=np.intp), np.asarray(cols, dtype=np.intp)] = np.abs(np.asarray(matrix.nonzeros()))
+    return dense
 
 
 def _default_inputs(system) -> list[float]:
