@@ -173,6 +173,24 @@ def growth_slopes(rows: Sequence[dict[str, Any]], low: int = 80, high: int = 640
     return out
 
 
+def merge_scale_results(results: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """One ``--section scale`` result from several (e.g. one run per N, each short enough to measure alone):
+    the rows by N (a later result's row replaces an earlier one of the same N), the slopes recomputed."""
+    if not results:
+        raise ValueError("no scale results to merge")
+    settings = [(r.get("stop_time"), r.get("interval"), r.get("tolerance")) for r in results]
+    if len(set(settings)) > 1:
+        raise ValueError(f"the scale results were measured with different settings (stop time, interval, "
+                         f"tolerance): {sorted(set(settings), key=str)}")
+    by_n: dict[int, dict[str, Any]] = {}
+    for result in results:
+        for row in result.get("rows", []):
+            by_n[int(row["n"])] = row
+    rows = [by_n[n] for n in sorted(by_n)]
+    merged = {k: v for k, v in results[-1].items() if k not in ("rows", "slopes")}
+    return {**merged, "rows": rows, "slopes": growth_slopes(rows)}
+
+
 def plot_scale(result: dict[str, Any], out: Path) -> Path:
     """Log-log plot of the build time, peak build memory and run times against N."""
     import matplotlib

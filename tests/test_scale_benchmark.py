@@ -50,3 +50,39 @@ def test_the_plot_is_written_with_the_slopes(tmp_path: Path) -> None:
     out = plot_scale({"rows": rows, "slopes": growth_slopes(rows)}, tmp_path / "figs" / "scale.png")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert [p.name for p in out.parent.iterdir()] == ["scale.png"]  # no partial file left behind
+
+
+def test_results_of_one_run_per_n_merge_into_one_sweep(tmp_path: Path) -> None:
+    # Three runs (N = 80 and 160, then 320, then 640 and a rerun of 160): the rows by N, the later 160 kept, and the
+    # slopes of the merged rows those of exact power laws (build ~ N, memory ~ N^0.5) from 80 to 640.
+    import importlib.util
+    import json
+
+    from kaplantools.paths import REPO_ROOT
+    from kaplantools.scale_benchmark import merge_scale_results
+
+    spec = importlib.util.spec_from_file_location("scale_plot_script", REPO_ROOT / "scripts" / "scale_plot.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    main = script.main
+
+    def row(n: int, factor: float = 1.0) -> dict:
+        return {"n": n, "states": 2 * n + 2, "build_s": 0.5 * n * factor, "build_peak_bytes": 1e6 * n ** 0.5}
+
+    settings = {"stop_time": 10.0, "interval": 0.01, "tolerance": 1e-6}
+    runs = [{**settings, "rows": [row(80), row(160, 9.0)]}, {**settings, "rows": [row(320)]},
+            {**settings, "rows": [row(640), row(160)]}]
+    merged = merge_scale_results(runs)
+    assert [r["n"] for r in merged["rows"]] == [80, 160, 320, 640]
+    assert merged["rows"][1]["build_s"] == 80.0
+    assert merged["slopes"]["build_s"] == pytest.approx(1.0, abs=1e-12)
+    assert merged["slopes"]["build_peak_bytes"] == pytest.approx(0.5, abs=1e-12)
+    with pytest.raises(ValueError, match="different settings"):
+        merge_scale_results([runs[0], {**runs[1], "tolerance": 1e-8}])
+    files = []
+    for k, run in enumerate(runs):
+        files.append(tmp_path / f"run{k}.json")
+        files[-1].write_text(json.dumps({"scale": run}))
+    assert main([*map(str, files), "--out", str(tmp_path / "scale.png"), "--json", str(tmp_path / "scale.json")]) == 0
+    assert (tmp_path / "scale.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert json.loads((tmp_path / "scale.json").read_text())["rows"] == merged["rows"]
