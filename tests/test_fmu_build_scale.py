@@ -251,3 +251,49 @@ def test_the_dense_absolute_jacobian_is_that_of_numpy_on_every_element() -> None
     assert got.shape == expected.shape
     assert np.array_equal(got, expected, equal_nan=True)
     assert np.array_equal(np.signbit(got), np.signbit(expected))
+
+
+def test_large_derivatives_at_o0_give_the_same_numbers(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The derivative file at -O0 (as above its size bound) and with the run-time options (as below it): the same
+    # IEEE operations, so fmi2GetDirectionalDerivative gives the same products to the bit, along every state,
+    # at the start states at t = 0 and at t = 0.5 s (the valve's opening is a function of time).
+    from fmpy import extract, read_model_description
+    from test_fmu_stiff import _instantiate
+
+    source = _water_hammer_source(tmp_path, N_SMALL)
+    products = {}
+    for tag, bound in (("o0", 0), ("run_time", codegen.LARGE_DERIVATIVES_BYTES)):
+        monkeypatch.setattr(codegen, "LARGE_DERIVATIVES_BYTES", bound)
+        with time_limit(180):
+            fmu_path = build_user_fmu(source, model_name(N_SMALL), tmp_path / tag, cache=False)
+        md = read_model_description(str(fmu_path))
+        _, fmu = _instantiate(fmu_path, Path(extract(str(fmu_path), unzipdir=str(tmp_path / f"{tag}_unzipped"))),
+                              "ModelExchange")
+        try:
+            fmu.newDiscreteStates()
+            fmu.enterContinuousTimeMode()
+            states = [d.variable.derivative.valueReference for d in md.derivatives]
+            unknowns = [d.variable.valueReference for d in md.derivatives]
+            rows = []
+            for t in (0.0, 0.5):
+                fmu.setTime(t)
+                for vr in states:
+                    rows.append(fmu.getDirectionalDerivative(unknowns, [vr], [1.0]))
+            products[tag] = np.array(rows)
+        finally:
+            fmu.terminate()
+            fmu.freeInstance()
+    assert products["o0"].shape == (2 * (2 * N_SMALL + 2), 2 * N_SMALL + 2)
+    assert np.count_nonzero(products["o0"]) > 0
+    assert np.array_equal(products["o0"], products["run_time"])
+
+
+def test_the_derivatives_of_a_large_model_are_compiled_at_o0(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The bound in bytes of the derivative file: SUBSCRIPTS' file (a few kB) is below the default, above 0.
+    sources = _sources_of(SUBSCRIPTS, "M", tmp_path / "small")
+    assert (tmp_path / "small" / "M_casadi_deriv.c").stat().st_size < codegen.LARGE_DERIVATIVES_BYTES
+    assert sources.optimization_of(tmp_path / "small" / "M_casadi_deriv.c") == codegen.RUN_TIME_OPTIMIZATION
+    monkeypatch.setattr(codegen, "LARGE_DERIVATIVES_BYTES", 0)
+    sources = _sources_of(SUBSCRIPTS, "M", tmp_path / "large")
+    levels = {c.name: sources.optimization_of(c) for c in sources.c_files}
+    assert levels["M_casadi_deriv.c"] == "-O0" and levels["M_casadi.c"] == codegen.RUN_TIME_OPTIMIZATION

@@ -66,6 +66,15 @@ ONCE_PER_RUN_OPTIMIZATION = "-O0"
 #: (tests/test_fmu_build_scale.py).
 RUN_TIME_OPTIMIZATION = ("-O2 -fno-tree-pre -fno-gcse -fno-tree-dse -fno-dse "
                          "--param=sccvn-max-alias-queries-per-access=100")
+#: The derivatives (Jacobian, directional derivatives) at -O0 where their C file is larger than
+#: LARGE_DERIVATIVES_BYTES. Only Co-Simulation's Rosenbrock method (once per step, next to an LU of the n x n
+#: Jacobian) and fmi2GetDirectionalDerivative call them; the sweep loops' CVODE takes difference quotients.
+#: On WaterHammer N = 640 (2.5 MB of C) gcc took 29.7 s and 0.62 GB with the run-time options, 2.1 s and
+#: 0.19 GB at -O0; the values are the same to the bit (tests/test_fmu_build_scale.py). Below the size the
+#: file is cheap to compile and a small model's Jacobian is a larger part of a Rosenbrock step.
+LARGE_DERIVATIVES_OPTIMIZATION = "-O0"
+#: WaterHammer's derivative file has 0.33 MB at N = 80, 1.25 MB at N = 320.
+LARGE_DERIVATIVES_BYTES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -136,9 +145,12 @@ def model_functions(model: CausalModel, layout: FmuLayout, prefix: str) -> list[
 
 
 #: write_sources' C files: (suffix of the file name, number of model_functions in it, gcc -O option).
+DERIVATIVES_SUFFIX = "_casadi_deriv"
+
+
 def _source_groups(n_functions: int) -> list[tuple[str, int, str]]:
     return [("_casadi_init", 4, ONCE_PER_RUN_OPTIMIZATION), ("_casadi", n_functions - 6, RUN_TIME_OPTIMIZATION),
-            ("_casadi_deriv", 2, RUN_TIME_OPTIMIZATION)]
+            (DERIVATIVES_SUFFIX, 2, RUN_TIME_OPTIMIZATION)]
 
 
 def parameter_assert_function(system, name: str) -> ca.Function:
@@ -274,6 +286,8 @@ def write_sources(model: CausalModel, layout: FmuLayout, identifier: str, guid: 
         gen.generate(str(out_dir) + "/")
         c_names.append(name)
         h_names.append(f"{identifier}{suffix}.h")
+        if suffix == DERIVATIVES_SUFFIX and (out_dir / name).stat().st_size > LARGE_DERIVATIVES_BYTES:
+            level = LARGE_DERIVATIVES_OPTIMIZATION
         optimization[name] = level
 
     system = model.reduced.system
