@@ -113,6 +113,8 @@ class BenchmarkConfig:
     """The sections to run (all but omc_ratio and scale by default)."""
     #: Cells N of the WaterHammer models of the scale section.
     scale_ns: tuple[int, ...] = (20, 40, 80, 160, 320, 640)
+    #: Largest N of the scale section's Co-Simulation run (None: every N).
+    scale_cs_max_n: int | None = None
     #: Scenario counts of the river section's year study (run on 2 workers); () skips it.
     river_scenarios: tuple[int, ...] = (100,)
 
@@ -350,7 +352,7 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
             omc = find_omc()
         except FileNotFoundError:
             omc = None  # the project's figures alone
-        results["scale"] = bench_scale(config.scale_ns, omc, log=log)
+        results["scale"] = bench_scale(config.scale_ns, omc, log=log, cs_max_n=config.scale_cs_max_n)
     if "fcr" in wanted:
         log("FCR prequalification, one and all operating conditions")
         results["fcr"] = bench_fcr(config.fmu_dir, config.workers)
@@ -557,7 +559,8 @@ def format_table(results: Mapping[str, Any]) -> str:
             continue
         omc = (f"; omc build {row['omc_build_s']:.1f} s, run {row['omc_run_s']:.3f} s" if "omc_build_s" in row else "")
         rows.append((label, f"build {row['build_s']:.1f} s, peak {row['build_peak_bytes'] / 1e9:.2f} GB; run "
-                            f"compiled loop (ME) {row['compiled_me_s']:.3f} s, CS {row['cs_s']:.3f} s{omc}"))
+                            f"compiled loop (ME) {row['compiled_me_s']:.3f} s, "
+                            + (f"CS {row['cs_s']:.3f} s" if "cs_s" in row else "CS not run") + f"{omc}"))
     if "river" in results:
         from kaplantools.river.benchmark import format_river_rows
 

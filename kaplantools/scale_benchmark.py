@@ -88,8 +88,9 @@ def build_figures(n: int, source: Path, out: Path, timeout: float) -> dict[str, 
 
 
 def bench_scale(ns: Sequence[int] = DEFAULT_NS, omc: Path | None = None, build_timeout: float = 3600.0,
-                log: Callable[[str], None] = lambda _msg: None) -> dict[str, Any]:
-    """Build time, peak build memory and run times per N, with omc's where ``omc`` is given."""
+                log: Callable[[str], None] = lambda _msg: None, cs_max_n: int | None = None) -> dict[str, Any]:
+    """Build time, peak build memory and run times per N, with omc's where ``omc`` is given; the Co-Simulation
+    run only up to ``cs_max_n`` cells (None: every N), since its dense implicit method grows with N cubed."""
     from kaplantools.sweep.compiled import CompiledRunner
 
     bad = [n for n in ns if n < 1]
@@ -117,7 +118,8 @@ def bench_scale(ns: Sequence[int] = DEFAULT_NS, omc: Path | None = None, build_t
                 int(v) for v in outcome.counts[0][:3])
             row["compiled_linear_solver"] = runner.linear_solver.describe()
             runner.close()
-            row["cs_s"], row["cs_log"] = _cs_seconds(fmu)
+            if cs_max_n is None or n <= cs_max_n:
+                row["cs_s"], row["cs_log"] = _cs_seconds(fmu)
             if omc is not None:
                 row.update(_omc_figures(n, source, work / "omc", omc, build_timeout, log))
             rows.append(row)

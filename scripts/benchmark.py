@@ -30,6 +30,8 @@ def main(argv: list[str] | None = None) -> int:
                    help=f"run only this section (repeatable; default: {', '.join(DEFAULT_SECTIONS)})")
     p.add_argument("--scale-n", type=int, nargs="+", default=[20, 40, 80, 160, 320, 640], metavar="N",
                    help="cells N of the WaterHammer models of --section scale")
+    p.add_argument("--scale-cs-max-n", type=int, metavar="N",
+                   help="--section scale: run Co-Simulation only up to N cells (default: every N)")
     p.add_argument("--scale-plot", type=output_file(".png"), default=DEFAULT_RESULTS_DIR / "scale.png",
                    help="log-log plot of --section scale (default: results/scale.png)")
     p.add_argument("--dask-memory-cases", type=int, nargs="*", default=[1000, 10000, 100000], metavar="N",
@@ -39,12 +41,14 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if any(n < 1 for n in args.river_scenarios):
         p.error(f"--river-scenarios: a scenario count must be at least 1, got {args.river_scenarios}")
+    if args.scale_cs_max_n is not None and args.scale_cs_max_n < 1:
+        p.error(f"--scale-cs-max-n: the number of cells N must be at least 1, got {args.scale_cs_max_n}")
     if any(n < 1 for n in args.scale_n):
         p.error(f"--scale-n: the number of cells N must be at least 1, got {args.scale_n}")
     config = BenchmarkConfig(fmu_dir=args.fmu_dir, repeats=args.repeats, sweep_cases=args.sweep_cases,
                              large_sweep_cases=args.large_sweep_cases, build=not args.no_build,
                              workers=args.workers, sections=tuple(args.section or DEFAULT_SECTIONS),
-                             scale_ns=tuple(args.scale_n),
+                             scale_ns=tuple(args.scale_n), scale_cs_max_n=args.scale_cs_max_n,
                              dask_memory_cases=tuple(args.dask_memory_cases),
                              river_scenarios=tuple(args.river_scenarios))
     results = run_benchmarks(config, log=lambda msg: print(f"benchmark: {msg} ...", file=sys.stderr, flush=True))
