@@ -88,8 +88,9 @@ def build_figures(n: int, source: Path, out: Path, timeout: float) -> dict[str, 
 
 
 def bench_scale(ns: Sequence[int] = DEFAULT_NS, omc: Path | None = None, build_timeout: float = 3600.0,
-                log: Callable[[str], None] = lambda _msg: None) -> dict[str, Any]:
-    """Build time, peak build memory and run times per N, with omc's where ``omc`` is given."""
+                log: Callable[[str], None] = lambda _msg: None, cs_max_n: int | None = None) -> dict[str, Any]:
+    """Build time, peak build memory and run times per N, with omc's where ``omc`` is given; the Co-Simulation
+    run only up to ``cs_max_n`` cells (None: every N), since its dense implicit method grows with N cubed."""
     from kaplantools.sweep.compiled import CompiledRunner
 
     bad = [n for n in ns if n < 1]
@@ -117,7 +118,8 @@ def bench_scale(ns: Sequence[int] = DEFAULT_NS, omc: Path | None = None, build_t
                 int(v) for v in outcome.counts[0][:3])
             row["compiled_linear_solver"] = runner.linear_solver.describe()
             runner.close()
-            row["cs_s"], row["cs_log"] = _cs_seconds(fmu)
+            if cs_max_n is None or n <= cs_max_n:
+                row["cs_s"], row["cs_log"] = _cs_seconds(fmu)
             if omc is not None:
                 row.update(_omc_figures(n, source, work / "omc", omc, build_timeout, log))
             rows.append(row)
@@ -171,6 +173,24 @@ def growth_slopes(rows: Sequence[dict[str, Any]], low: int = 80, high: int = 640
         if key in a and key in b and a[key] > 0 and b[key] > 0:
             out[key] = math.log(b[key] / a[key]) / math.log(b["n"] / a["n"])
     return out
+
+
+def merge_scale_results(results: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """One ``--section scale`` result from several (e.g. one run per N, each short enough to measure alone):
+    the rows by N (a later result's row replaces an earlier one of the same N), the slopes recomputed."""
+    if not results:
+        raise ValueError("no scale results to merge")
+    settings = [(r.get("stop_time"), r.get("interval"), r.get("tolerance")) for r in results]
+    if len(set(settings)) > 1:
+        raise ValueError(f"the scale results were measured with different settings (stop time, interval, "
+                         f"tolerance): {sorted(set(settings), key=str)}")
+    by_n: dict[int, dict[str, Any]] = {}
+    for result in results:
+        for row in result.get("rows", []):
+            by_n[int(row["n"])] = row
+    rows = [by_n[n] for n in sorted(by_n)]
+    merged = {k: v for k, v in results[-1].items() if k not in ("rows", "slopes")}
+    return {**merged, "rows": rows, "slopes": growth_slopes(rows)}
 
 
 def plot_scale(result: dict[str, Any], out: Path) -> Path:
