@@ -124,9 +124,11 @@ def test_stiff_model_matches_native_simulation(stiff_fmu: Path) -> None:
 def test_invalid_integrator_choice_is_refused(stiff_fmu: Path) -> None:
     messages: list[str] = []
     with pytest.raises(Exception):
-        fmpy.simulate_fmu(str(stiff_fmu), fmi_type="CoSimulation", stop_time=10.0, start_values={"_cs_integrator": 3},
+        fmpy.simulate_fmu(str(stiff_fmu), fmi_type="CoSimulation", stop_time=10.0, start_values={"_cs_integrator": 4},
                           logger=lambda env, inst, status, cat, msg: messages.append(msg.decode()))
-    assert any("_cs_integrator = 3" in m for m in messages)
+    # 3 is RODAS3 with dense linear algebra (tests/test_fmu_cosim_band.py); the message lists the choices.
+    assert any("_cs_integrator = 4: use 0 (automatic), 1 (explicit), 2 (implicit) or 3 (implicit, dense)" in m
+               for m in messages), messages
 
 
 # ---------------------------------------------------------------- directional derivatives
@@ -222,7 +224,29 @@ def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_
             # (seen: 2e-8 of it, where the difference quotient is exactly 0). Central differences
             # themselves resolve nothing below about eps |f| / step (times 100 for safety).
             floor = 1e-6 * np.max(np.abs(exact))
-            resolution = 100 * np.finfo(float).eps * np.maximum(np.abs(f_up), np.abs(f_down)) / step
+            # The evaluation itself is not a function of the point alone: Newton in the nonlinear
+            # blocks starts from the last solution and stops within the solve tolerance, so the same
+            # point can give values that differ far above round-off (LoadRejectionGoverned after 100 s
+            # of Co-Simulation: der(penstock.p_elastic[10]) jumps by 1.4e-10 of 0.16 for any change of
+            # generator.phi from 1e-8 to 1 rad, which it does not depend on). Central differences
+            # resolve nothing below that noise over the step: it is sampled where the true change is
+            # negligible, at +-1e-7 of the step (1e-7 of an entry, below the relative bound of 1e-6).
+            tiny = 1e-7 * step
+            f_point = evaluate(point)
+            nudged = [point.copy(), point.copy()]
+            nudged[0][j] += tiny
+            nudged[1][j] -= tiny
+            noise = np.maximum(*(np.abs(evaluate(p) - f_point) for p in nudged))
+            evaluate(point)
+
+            def noise_floor(h: float) -> np.ndarray:
+                # four times the sample: one value of each side may be off by the noise, the sample
+                # is not its bound
+                return 4 * noise / h
+
+            resolution = np.maximum(100 * np.finfo(float).eps * np.maximum(np.abs(f_up), np.abs(f_down)) / step,
+                                    noise_floor(step))
+
             def disagree(central: np.ndarray, resolution: np.ndarray) -> set[int]:
                 return {i for i in range(len(unknowns))
                         if abs(exact[i] - central[i]) > max(1e-6 * abs(exact[i]), floor, resolution[i])}
@@ -242,7 +266,8 @@ def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_
                 down[j] -= small
                 f_up, f_down = evaluate(up), evaluate(down)
                 evaluate(point)
-                resolution = 100 * np.finfo(float).eps * np.maximum(np.abs(f_up), np.abs(f_down)) / small
+                resolution = np.maximum(100 * np.finfo(float).eps * np.maximum(np.abs(f_up), np.abs(f_down)) / small,
+                                        noise_floor(small))
                 refined = (f_up - f_down) / (2 * small)
                 off &= disagree(refined, resolution)
                 central = np.where([i in off for i in range(len(unknowns))], central, refined)
@@ -290,7 +315,11 @@ def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_
             both = fmu.getDirectionalDerivative(unknown_vrs, [knowns[0].valueReference, knowns[1].valueReference], [2.0, -3.0])
             one = np.array(fmu.getDirectionalDerivative(unknown_vrs, [knowns[0].valueReference], [1.0]))
             two = np.array(fmu.getDirectionalDerivative(unknown_vrs, [knowns[1].valueReference], [1.0]))
-            np.testing.assert_allclose(both, 2 * one - 3 * two, rtol=1e-12, atol=1e-300)
+            # Each product runs through the blocks' solution at the point, which Newton's warm start from
+            # the previous call's solution leaves different within the solve tolerance (GateStepElastic
+            # after 100 s of Co-Simulation: 1.1e-12 relative between the calls); a seed combined wrongly
+            # is off by the order of the entries themselves.
+            np.testing.assert_allclose(both, 2 * one - 3 * two, rtol=1e-10, atol=1e-300)
         # A parameter is no known of fmi2GetDirectionalDerivative here: refused, not answered wrongly.
         parameter = next(v for v in md.modelVariables if v.causality == "parameter")
         with pytest.raises(Exception):

@@ -16,7 +16,8 @@ LOG_CATEGORIES = {
 #: Co-Simulation option after the model's variables (wrapper.c VR_CS_INTEGRATOR = N_VALUES).
 CS_INTEGRATOR_NAME = "_cs_integrator"
 CS_INTEGRATOR_DESCRIPTION = ("Co-Simulation integrator: 0 automatic (explicit Dormand-Prince 5(4), RODAS3 once "
-                             "the model is found stiff), 1 explicit only, 2 implicit RODAS3 only; unused in Model Exchange")
+                             "the model is found stiff), 1 explicit only, 2 implicit RODAS3 only (band linear algebra where the "
+                             "Jacobian is banded), 3 implicit RODAS3 with dense linear algebra; unused in Model Exchange")
 
 
 def _fmt(value: float, ftype: str) -> str:

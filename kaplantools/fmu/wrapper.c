@@ -108,7 +108,9 @@ typedef enum { MODE_INSTANTIATED, MODE_INIT, MODE_EVENT, MODE_CONTINUOUS, MODE_T
 
 /* Integer parameter of Co-Simulation after the model's own values: which integrator fmi2DoStep uses. */
 #define VR_CS_INTEGRATOR N_VALUES
-enum { CS_AUTO = 0, CS_EXPLICIT = 1, CS_IMPLICIT = 2 };
+/* CS_IMPLICIT_DENSE: RODAS3 with the dense LU of the exact Jacobian on every step, the reference
+ * of its band form (rosenbrock.inc). */
+enum { CS_AUTO = 0, CS_EXPLICIT = 1, CS_IMPLICIT = 2, CS_IMPLICIT_DENSE = 3 };
 
 typedef struct {
     char *name;
@@ -957,6 +959,7 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component comp) {
     for (int k = 0; k < N_VALUES; k++) c->v[k] = DEFAULT_VALUES[k];
     c->v[VR_CS_INTEGRATOR] = CS_AUTO;
     c->cs_implicit = c->stiff_count = c->calm_count = 0;
+    memset(c->ros_work, 0, ros_work_size()); /* RODAS3's band form is decided anew */
     c->probe_accepted = c->probe_rejected = 0;
     c->n_steps = c->n_rejected = c->n_rhs = c->n_jac = c->n_lu = c->n_switches = c->n_factor = c->n_restarts = 0;
     for (int k = 0; k < N_STATES; k++) c->state_given[k] = 0;
@@ -1031,14 +1034,15 @@ FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReferenc
 static fmi2Status set_value(Instance *c, fmi2ValueReference vr, double value) {
     if (check_vr(c, vr) != fmi2OK) return fmi2Error;
     if (vr == VR_CS_INTEGRATOR) {
-        if (value != CS_AUTO && value != CS_EXPLICIT && value != CS_IMPLICIT) {
-            char msg[160];
-            snprintf(msg, sizeof msg, "_cs_integrator = %g: use 0 (automatic), 1 (explicit) or 2 (implicit)", value);
+        if (value != CS_AUTO && value != CS_EXPLICIT && value != CS_IMPLICIT && value != CS_IMPLICIT_DENSE) {
+            char msg[200];
+            snprintf(msg, sizeof msg,
+                     "_cs_integrator = %g: use 0 (automatic), 1 (explicit), 2 (implicit) or 3 (implicit, dense)", value);
             log_message(c, fmi2Error, "logStatusError", msg);
             return fmi2Error;
         }
         c->v[vr] = value;
-        c->cs_implicit = value == CS_IMPLICIT;
+        c->cs_implicit = value == CS_IMPLICIT || value == CS_IMPLICIT_DENSE;
         return fmi2OK;
     }
     c->v[vr] = value;
@@ -1419,7 +1423,7 @@ static fmi2Status cs_fail(Instance *c, const char *message) {
 static fmi2Status cs_integrate(Instance *c, double t_end) {
     double x[NX], xs[NX], xs6[NX], x1[NX], k[RK_STAGES][NX], z0[NZ], z1[NZ];
     const int method = (int)c->v[VR_CS_INTEGRATOR];
-    if (method != CS_AUTO) c->cs_implicit = method == CS_IMPLICIT;
+    if (method != CS_AUTO) c->cs_implicit = method == CS_IMPLICIT || method == CS_IMPLICIT_DENSE;
     c->cs_unsolved = 0;
     double t = c->time;
     fmi2Status status = fmi2OK;
