@@ -66,14 +66,8 @@ def example_fmus(tmp_path_factory: pytest.TempPathFactory):
 
 
 def _runs(fmu: Path, work: Path, stop: float, outputs, band, rtol=RTOL):
-    runner_band = CompiledRunner(fmu, work / "band", stop, stop / 200, outputs, rtol, linear_solver=band)
-    runner_dense = CompiledRunner(fmu, work / "dense", stop, stop / 200, outputs, rtol,
-                                  linear_solver=dense(len(band.order), "for the comparison"))
-    try:
-        return runner_band.run({}), runner_dense.run({})
-    finally:
-        runner_band.close()
-        runner_dense.close()
+    return (_run(fmu, work / "band", stop, stop / 200, outputs, rtol, band),
+            _run(fmu, work / "dense", stop, stop / 200, outputs, rtol, dense(len(band.order), "for the comparison")))
 
 
 def _assert_close(a, b, outputs, rtol, label):
@@ -86,25 +80,32 @@ def _assert_close(a, b, outputs, rtol, label):
         assert deviation <= 10 * rtol, f"{label} {name}: band and dense differ by {deviation:.3g} of the range"
 
 
-#: Measured at rtol 1e-8 against the dense reference at 1e-10 (the deviation of the automatic band, then
-#: of the dense solver, of the signal's scale): outside the bound, cause not found yet (a coupling the
-#: initial-point probe misses would make CVODE's Jacobian approximate there).
-BAND_DEVIATIONS = {
-    "KaplanHydro.Examples.SurgeTankOscillation": "tunnel.Q: 2.3e-7 against 2.1e-11",
-    "KaplanHydro.Examples.LoadRejectionGoverned": "penstock.Q: 1.3e-7 against 3.4e-8",
-}
+#: The dense reference's tolerance: the issue's 1e-10, but SurgeTankOscillation's initialization does not
+#: converge there (its scaled Newton step stalls at 5.7e-10 in tunnel.dp against the solve tolerance
+#: max(rtol, 1e-10)), so its reference is at 1e-9, ten times tighter than the runs it judges.
+REFERENCE_RTOL = {"KaplanHydro.Examples.SurgeTankOscillation": 1e-9}
+#: The dense solver's own deviation from the reference is taken as the worst of these multiples of the
+#: tested rtol: one tolerance alone is one sample of the step sequence, and it can land on a lucky one
+#: (SurgeTankOscillation's tunnel.Q: 5e-8 of its scale at 1e-8, 8e-7 at 0.8e-8 and 1.3e-6 at 1.25e-8).
+DENSE_SPREAD = (0.8, 1.0, 1.25)
 
 
-@pytest.mark.parametrize("model", [pytest.param(m, marks=pytest.mark.xfail(strict=True, reason=BAND_DEVIATIONS[m]))
-                                   if m in BAND_DEVIATIONS else m for m in EXAMPLES], ids=short_name)
+def _run(fmu: Path, work: Path, stop: float, interval: float, outputs, rtol: float, solver):
+    runner = CompiledRunner(fmu, work, stop, interval, outputs, rtol, linear_solver=solver)
+    try:
+        return runner.run({})
+    finally:
+        runner.close()
+
+
+@pytest.mark.parametrize("model", EXAMPLES, ids=short_name)
 def test_the_automatic_solver_is_as_accurate_as_dense_on_every_example(model, example_fmus, tmp_path):
-    """Every example with the automatic choice and with the dense solver, both at rtol 1e-8, against the
-    dense solver at rtol 1e-10 (the reference of the issue). Where the choice is dense the rows are the
-    dense runner's to the bit; where it is the band, the band's deviation from the reference must stay
-    within 10 rtol of the signal's scale (its range or magnitude, the larger) or within three times the
-    dense solver's own deviation: where a signal amplifies any change of the steps (the pressure waves'
-    fronts, a rotor on the grid), two correct solvers at 1e-8 differ by more than 10 rtol, whatever their
-    linear algebra."""
+    """Every example with the automatic choice at rtol 1e-8. Where the choice is dense, the rows are the
+    dense runner's to the bit. Where it is the band, its deviation from the dense solver at rtol 1e-10
+    (the issue's reference) must stay within 10 rtol of the signal's scale (its range or magnitude, the
+    larger) or within three times the dense solver's own deviation at about the same tolerance: where a
+    signal amplifies any change of the steps (the pressure waves' fronts, a tunnel's mass oscillation),
+    two correct solvers at 1e-8 differ by more than 10 rtol, whatever their linear algebra."""
     fmu = example_fmus.path(model)
     folder = unzipped_fmu(fmu)
     md = read_model_description(str(folder))
@@ -115,26 +116,101 @@ def test_the_automatic_solver_is_as_accurate_as_dense_on_every_example(model, ex
     interval = min(stop / POINTS_BY_MODEL.get(model, 200), experiment_annotation(model).get("Interval", stop))
     n = md.numberOfContinuousStates
     automatic = choose_linear_solver(folder, md)
-    runs = {}
-    with time_limit(120):
-        for name, solver, rtol in (("automatic", automatic, 1e-8), ("dense", dense(n, "compared"), 1e-8),
-                                   ("reference", dense(n, "reference"), 1e-10)):
-            runner = CompiledRunner(fmu, tmp_path / name, stop, interval, outputs, rtol, linear_solver=solver)
-            try:
-                runs[name] = runner.run({})
-            finally:
-                runner.close()
-    for name in outputs:
+    with time_limit(150):
+        band = _run(fmu, tmp_path / "automatic", stop, interval, outputs, 1e-8, automatic)
         if automatic.kind == "dense":
-            assert np.array_equal(runs["automatic"].values[name], runs["dense"].values[name]), name
-            continue
-        ref = runs["reference"].values[name]
-        scale = max(float(np.ptp(ref)), float(np.max(np.abs(ref))), 1e-12)
-        band = float(np.max(np.abs(runs["automatic"].values[name] - ref)))
-        dense_error = float(np.max(np.abs(runs["dense"].values[name] - ref)))
-        assert band <= max(10 * 1e-8 * scale, 3 * dense_error), (
-            f"{short_name(model)} {name} ({automatic.describe()}): band {band / scale:.3g}, "
-            f"dense {dense_error / scale:.3g} of the scale off the reference")
+            same = _run(fmu, tmp_path / "dense", stop, interval, outputs, 1e-8, dense(n, "compared"))
+            for name in outputs:
+                assert np.array_equal(band.values[name], same.values[name]), name
+            return
+        ref = _run(fmu, tmp_path / "reference", stop, interval, outputs, REFERENCE_RTOL.get(model, 1e-10),
+                   dense(n, "reference"))
+        spread = [_run(fmu, tmp_path / f"dense{k}", stop, interval, outputs, k * 1e-8, dense(n, "compared"))
+                  for k in DENSE_SPREAD]
+    for name in outputs:
+        y = ref.values[name]
+        scale = max(float(np.ptp(y)), float(np.max(np.abs(y))), 1e-12)
+        error = float(np.max(np.abs(band.values[name] - y)))
+        dense_error = max(float(np.max(np.abs(run.values[name] - y))) for run in spread)
+        assert error <= max(10 * 1e-8 * scale, 3 * dense_error), (
+            f"{short_name(model)} {name} ({automatic.describe()}): band {error / scale:.3g}, "
+            f"dense at most {dense_error / scale:.3g} of the scale off the reference")
+
+
+@pytest.mark.parametrize("model", ["KaplanHydro.Examples.SurgeTankOscillation",
+                                   "KaplanHydro.Examples.LoadRejectionGoverned",
+                                   "KaplanHydro.Examples.CascadeOfTwoPlants"], ids=short_name)
+def test_the_band_holds_the_jacobian_along_the_trajectory(model, example_fmus):
+    """The coupling pattern must cover the Jacobian at every point a run reaches, not only where it was
+    found: at 11 points of the experiment (states from a dense run), CVODE's band difference quotients
+    (the columns k, k + w, k + 2w, ... of the band's order perturbed together, w = lower + upper + 1)
+    must equal the dense ones column by column, and the dense ones must vanish outside the band. An
+    entry outside the band would be added to another column's entries in the same row. Judged at 1e-6 of
+    the Jacobian's largest entry: the nonlinear blocks' Newton iterations, warm-started from the last
+    call, leave the right-hand side's value noise of their solve tolerance (seen: 6e-14 of it)."""
+    from ctypes import POINTER, c_double
+
+    import fmpy
+    from fmpy.simulation import instantiate_fmu
+
+    folder = unzipped_fmu(example_fmus.path(model))
+    md = read_model_description(str(folder))
+    solver = choose_linear_solver(folder, md)
+    assert solver.kind == "band", solver.describe()
+    states = [d.variable.derivative.name for d in md.derivatives]
+    nx = len(states)
+    stop = experiment_stop_time(model)
+    with time_limit(120):
+        run = fmpy.simulate_fmu(str(folder), stop_time=stop, output_interval=stop / 10, output=states,
+                                relative_tolerance=1e-8)
+        fmu = instantiate_fmu(str(folder), md, "ModelExchange")
+        try:
+            fmu.setupExperiment(tolerance=1e-8, startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            while True:
+                needed, terminate, *_ = fmu.newDiscreteStates()
+                if terminate or not needed:
+                    break
+            fmu.enterContinuousTimeMode()
+
+            def f(x: np.ndarray) -> np.ndarray:
+                x = np.ascontiguousarray(x, dtype=float)
+                dx = np.zeros(nx)
+                fmu.setContinuousStates(x.ctypes.data_as(POINTER(c_double)), nx)
+                fmu.getDerivatives(dx.ctypes.data_as(POINTER(c_double)), nx)
+                return dx
+
+            position = {s: k for k, s in enumerate(solver.order)}
+            width = solver.lower + solver.upper + 1
+            for row in run:
+                fmu.setTime(float(row["time"]))
+                x = np.array([row[name] for name in states])
+                f0 = f(x)
+                step = np.sqrt(np.finfo(float).eps) * np.maximum(np.abs(x), 1e-3)
+                full = np.zeros((nx, nx))
+                for j in range(nx):
+                    y = x.copy()
+                    y[j] += step[j]
+                    full[:, j] = (f(y) - f0) / step[j]
+                banded = np.zeros((nx, nx))
+                for group in range(min(width, nx)):
+                    columns = [solver.order[k] for k in range(group, nx, width)]
+                    y = x.copy()
+                    y[columns] += step[columns]
+                    fy = f(y)
+                    for j in columns:
+                        rows = [solver.order[r] for r in range(max(0, position[j] - solver.upper),
+                                                               min(nx, position[j] + solver.lower + 1))]
+                        banded[rows, j] = (fy[rows] - f0[rows]) / step[j]
+                bound = 1e-6 * np.max(np.abs(full))
+                worst = np.unravel_index(np.argmax(np.abs(banded - full)), full.shape)
+                assert np.abs(banded - full)[worst] <= bound, (
+                    f"t = {row['time']:g}: d der({states[worst[0]]}) / d {states[worst[1]]} "
+                    f"{full[worst]:.6g} dense, {banded[worst]:.6g} band ({solver.describe()})")
+        finally:
+            fmu.terminate()
+            fmu.freeInstance()
 
 
 @pytest.fixture(scope="module")
@@ -180,3 +256,49 @@ def test_water_hammer_80_compiled_and_lean_loops_are_the_same_to_the_bit_with_th
     finally:
         lean.close()
         compiled.close()
+
+
+def _without_dependencies(fmu: Path, into: Path) -> Path:
+    """A copy of ``fmu`` whose ModelStructure lists no dependencies (FMI 2.0: each derivative may depend
+    on every known), so that the band's pattern has to come from the probe."""
+    import re
+    import zipfile
+
+    with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(into, "w", zipfile.ZIP_DEFLATED) as target:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == "modelDescription.xml":
+                data = re.sub(rb'\s(dependencies|dependenciesKind)="[^"]*"', b"", data)
+            target.writestr(item, data)
+    return into
+
+
+def test_the_probed_pattern_is_cached_per_fmu(example_fmus, tmp_path, monkeypatch):
+    from kaplantools.sweep import band
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    probed: list[str] = []
+    probe = band._probe
+    monkeypatch.setattr(band, "_probe", lambda folder, md: probed.append(str(folder)) or probe(folder, md))
+    water_hammer = _without_dependencies(example_fmus.path("KaplanHydro.Examples.WaterHammer"), tmp_path / "wh.fmu")
+    surge_tank = _without_dependencies(example_fmus.path("KaplanHydro.Examples.SurgeTankOscillation"),
+                                       tmp_path / "st.fmu")
+
+    def start(fmu: Path, name: str):
+        runner = FmuRunner(fmu, tmp_path / name, 1.0, 0.1, ["valve.Q"], 1e-6, "lean")
+        runner.close()
+        return runner.linear_solver
+
+    with time_limit(60):
+        first = start(water_hammer, "first")
+        assert len(probed) == 1 and first.kind == "band", (probed, first.describe())
+        assert len(list((tmp_path / "cache" / "kaplanhydro" / "coupling-patterns").glob("*.json"))) == 1
+        second = start(water_hammer, "second")
+        assert len(probed) == 1, "the second runner start of the same FMU probed it again"
+        assert second == first
+        start(surge_tank, "other")
+        assert len(probed) == 2, "another FMU was given the first one's pattern"
+    # With its dependencies listed the FMU is never probed: the structure covers every point.
+    folder = unzipped_fmu(example_fmus.path("KaplanHydro.Examples.WaterHammer"))
+    assert choose_linear_solver(folder, read_model_description(str(folder))).kind == "band"
+    assert len(probed) == 2

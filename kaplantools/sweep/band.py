@@ -8,22 +8,42 @@ ml + mu + 1 right-hand sides per Jacobian (its difference quotients perturb the 
 no row at once: a colouring of the band) and n (ml + mu) ml operations per LU.
 
 The coupling pattern of the states is the FMU's ``ModelStructure`` (which derivative depends on which
-state), intersected with the pattern of a difference-quotient Jacobian at the FMU's initial point:
-the structural pattern of a row can be a gross over-estimate (every unknown of a nonlinear block
-listed as depending on every known of the block's inputs), and an entry that is exactly zero in the
-difference quotient there is taken as absent. The states are then ordered by reverse Cuthill-McKee on
-the symmetrised pattern, and the band is taken when it is narrower than half the states (its Jacobian
-at most half the right-hand sides of the dense one); else the dense solver stays, in the FMU's order.
+state) wherever it lists the dependencies of every derivative: it covers every entry the Jacobian can
+have at any point of any run, which a difference quotient at one point does not (a limiter inactive
+there, a throttle loss whose slope is zero at a steady start). Where ``ModelStructure`` lists no
+dependencies (FMI 2.0 then means "may depend on every known") the pattern is that of difference
+quotients at the FMU's initial point with its default parameters, cached per FMU (below). The states
+are then ordered by reverse Cuthill-McKee on the symmetrised pattern, and the band is taken when it is
+narrower than half the states (its Jacobian at most half the right-hand sides of the dense one); else
+the dense solver stays, in the FMU's order.
 
-The pattern only steers the Newton iteration: an entry missed (zero at the initial point, nonzero
-later) makes CVODE's Jacobian approximate there, so Newton may converge more slowly and CVODE may
-rebuild its Jacobian more often, but the accepted steps still pass CVODE's error test at the given
-tolerance. The compiled and the lean loop take the same choice from :func:`choose_linear_solver`,
-so their rows stay the same to the bit.
+Formerly the structural pattern was intersected with the probe, to trim rows that over-estimated it
+(a subscript by a structural parameter chosen at run time listed every cell). Those subscripts are
+evaluated at translation now, and on every example the structure alone gives the same kind and widths.
+The two examples whose band runs had deviated most from the dense reference (SurgeTankOscillation,
+LoadRejectionGoverned) were not missing a coupling: the structure, the initial probe and probes along
+the trajectory give the same order and band, and CVODE's band difference quotients equal the dense
+ones there (tests/test_sweep_band.py). Their deviation is the integrator's own at that tolerance: the
+dense solver at 0.8 to 1.25 times the same rtol deviates from the reference as much.
+
+The pattern only steers the Newton iteration: an entry missed (possible only with the probe) makes
+CVODE's Jacobian approximate there, so Newton may converge more slowly and CVODE may rebuild its
+Jacobian more often, but the accepted steps still pass CVODE's error test at the given tolerance. The
+compiled and the lean loop take the same choice from :func:`choose_linear_solver`, so their rows stay
+the same to the bit.
+
+The probe starts an FMU instance and costs one right-hand side per state: it is run once per FMU and
+its pattern kept in ``$XDG_CACHE_HOME/kaplanhydro/coupling-patterns/<digest>.json`` (else
+``~/.cache/...``), keyed by the SHA-256 of the files that decide it (the model description and the
+platform's binary), written under a temporary name and renamed, so a reader never sees half a file.
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import os
+import tempfile
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -137,11 +157,54 @@ def choose(rows: Sequence[set[int]]) -> LinearSolver:
 def coupling_pattern(unzipdir: Path, model_description) -> list[set[int]] | None:  # noqa: ANN001
     """The pattern of the module docstring; None where neither the structure nor the probe gives one."""
     structural = structural_pattern(model_description)
-    try:
-        numeric = _probe(unzipdir, model_description)
-    except Exception:  # noqa: BLE001 - an FMU that cannot start at its defaults (fmpy raises Exception)
+    if structural is not None:
         return structural
-    return numeric if structural is None else [s & m for s, m in zip(structural, numeric)]
+    return cached_probe(Path(unzipdir), model_description)
+
+
+def pattern_cache_root() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME")
+    return (Path(base) if base else Path.home() / ".cache") / "kaplanhydro" / "coupling-patterns"
+
+
+def fmu_digest(unzipdir: Path, model_description) -> str:  # noqa: ANN001
+    """SHA-256 of the files that decide the probed pattern: the model description and the binary."""
+    from fmpy import platform_tuple
+
+    digest = hashlib.sha256((unzipdir / "modelDescription.xml").read_bytes())
+    identifier = model_description.modelExchange.modelIdentifier if model_description.modelExchange else ""
+    binaries = sorted((unzipdir / "binaries" / platform_tuple).glob(f"{identifier}.*"))
+    for binary in binaries:
+        with open(binary, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                digest.update(block)
+    return digest.hexdigest()
+
+
+def cached_probe(unzipdir: Path, model_description, root: Path | None = None) -> list[set[int]] | None:  # noqa: ANN001
+    """The probed pattern of the FMU, from the cache or probed now and cached; None if the FMU does not
+    start at its defaults (not cached: the failure may be the environment's)."""
+    path = (root or pattern_cache_root()) / f"{fmu_digest(unzipdir, model_description)}.json"
+    nx = model_description.numberOfContinuousStates
+    try:
+        rows = json.loads(path.read_text())
+        if isinstance(rows, list) and len(rows) == nx:
+            return [set(map(int, r)) for r in rows]
+    except (OSError, ValueError):
+        pass
+    try:
+        rows = _probe(unzipdir, model_description)
+    except Exception:  # noqa: BLE001 - an FMU that cannot start at its defaults (fmpy raises Exception)
+        return None
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem[:16]}-", suffix=".json", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump([sorted(r) for r in rows], f)
+        os.replace(tmp, path)
+    except OSError:
+        Path(tmp).unlink(missing_ok=True)
+    return rows
 
 
 def numeric_pattern(fmu, nx: int) -> list[set[int]]:  # noqa: ANN001 - an fmpy FMU2Model in continuous-time mode
