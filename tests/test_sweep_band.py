@@ -146,8 +146,8 @@ def test_the_band_holds_the_jacobian_along_the_trajectory(model, example_fmus):
     (the columns k, k + w, k + 2w, ... of the band's order perturbed together, w = lower + upper + 1)
     must equal the dense ones column by column, and the dense ones must vanish outside the band. An
     entry outside the band would be added to another column's entries in the same row. Judged at 1e-6 of
-    the Jacobian's largest entry: the nonlinear blocks' Newton iterations, warm-started from the last
-    call, leave the right-hand side's value noise of their solve tolerance (seen: 6e-14 of it)."""
+    the row's largest entry: the nonlinear blocks' Newton iterations, warm-started from the last call,
+    leave the right-hand side's value noise of their solve tolerance (seen: 6e-14 of the row)."""
     from ctypes import POINTER, c_double
 
     import fmpy
@@ -181,13 +181,17 @@ def test_the_band_holds_the_jacobian_along_the_trajectory(model, example_fmus):
                 fmu.getDerivatives(dx.ctypes.data_as(POINTER(c_double)), nx)
                 return dx
 
+            nominal = np.zeros(nx)
+            fmu.getNominalsOfContinuousStates(nominal.ctypes.data_as(POINTER(c_double)), nx)
             position = {s: k for k, s in enumerate(solver.order)}
             width = solver.lower + solver.upper + 1
             for row in run:
                 fmu.setTime(float(row["time"]))
                 x = np.array([row[name] for name in states])
                 f0 = f(x)
-                step = np.sqrt(np.finfo(float).eps) * np.maximum(np.abs(x), 1e-3)
+                # as the sweep's probe: relative to the state or its nominal (a closed gate's 0 would
+                # otherwise get a step at which round-off swamps the quotient)
+                step = np.sqrt(np.finfo(float).eps) * np.maximum(np.abs(x), nominal)
                 full = np.zeros((nx, nx))
                 for j in range(nx):
                     y = x.copy()
@@ -203,9 +207,11 @@ def test_the_band_holds_the_jacobian_along_the_trajectory(model, example_fmus):
                         rows = [solver.order[r] for r in range(max(0, position[j] - solver.upper),
                                                                min(nx, position[j] + solver.lower + 1))]
                         banded[rows, j] = (fy[rows] - f0[rows]) / step[j]
-                bound = 1e-6 * np.max(np.abs(full))
-                worst = np.unravel_index(np.argmax(np.abs(banded - full)), full.shape)
-                assert np.abs(banded - full)[worst] <= bound, (
+                # per row: the rows' scales differ by many decades (a pipe cell's small capacitance)
+                bound = 1e-6 * np.max(np.abs(full), axis=1, keepdims=True)
+                excess = np.abs(banded - full) - bound
+                worst = np.unravel_index(np.argmax(excess), full.shape)
+                assert excess[worst] <= 0.0, (
                     f"t = {row['time']:g}: d der({states[worst[0]]}) / d {states[worst[1]]} "
                     f"{full[worst]:.6g} dense, {banded[worst]:.6g} band ({solver.describe()})")
         finally:
