@@ -17,7 +17,9 @@ locates state events by bisection and checks the asserts after every accepted
 step; inputs hold their values over a communication step.  The Integer
 parameter ``_cs_integrator`` picks the method: 1 adaptive Dormand-Prince 5(4),
 2 the Rosenbrock method RODAS3 (``rosenbrock.inc``; L-stable, order 3, with the
-exact Jacobian from :mod:`.jacobian`), 0 (default) automatic: explicit until
+exact Jacobian from :mod:`.jacobian`, or band Jacobians and band LU where that
+Jacobian is banded), 3 RODAS3 with the dense LU of the exact Jacobian on every
+step, 0 (default) automatic: explicit until
 Hairer's stiffness test fires on 15 steps, implicit until a bound of h times the
 Jacobian's spectral radius stays below 2 for 15 steps.  Switches and, at
 ``fmi2Terminate``, step and evaluation counts are logged (``logStatistics``).
