@@ -27,14 +27,16 @@ model DispatchBench "NextUnitCount for three available units and no unit in serv
   parameter Real Q = 300;
   parameter Real H = 20;
   parameter Real Qmax = 180;
+  parameter Integer n_split = 40 annotation (Evaluate=true);
+  parameter Integer n_refine = 0 annotation (Evaluate=true);
   parameter KaplanHydro.Data.OnCamEfficiency eff;
   Real k;
   Real f;
 equation
   k = KaplanHydro.Control.RunOfRiver.NextUnitCount(Q*(1 + 0*time), H, {1, 1, 1}, 0, 0.3*166.37, Qmax, 0.005, 4.7,
-    eff.Q11, eff.head, eff.eta);
+    eff.Q11, eff.head, eff.eta, n_split, n_refine);
   f = KaplanHydro.Control.RunOfRiver.BestSplit(Q*(1 + 0*time), H, integer(k + 0.5), 0.3*166.37, Qmax, 4.7,
-    eff.Q11, eff.head, eff.eta, 40, true);
+    eff.Q11, eff.head, eff.eta, n_split, true, n_refine);
 end DispatchBench;
 """
 
@@ -81,14 +83,20 @@ def _brute_force(eta: ExactEfficiency, q_total: float, q_max: float, n: int = 3,
     return best
 
 
+@pytest.mark.parametrize("search", [(40, 0), (8, 3)], ids=["grid40", "grid8-refine3"])
 @pytest.mark.parametrize("head", [16.0, 20.0, 24.0])
-def test_dispatch_is_within_a_tenth_of_a_point_of_the_brute_force_optimum(head: float) -> None:
+def test_dispatch_is_within_a_tenth_of_a_point_of_the_brute_force_optimum(head: float, search: tuple[int, int]) -> None:
     """Over a grid of plant flows the dispatcher's count and split, evaluated with the exact chart computation,
-    is within 0.1 percentage points of the best count and split found by exhaustive search."""
+    is within 0.1 percentage points of the best count and split found by exhaustive search. Both searches: the full
+    grid of 40 candidates per count, and the Dispatcher's default (a grid of 8 and three refinement steps, the one the
+    FMU route builds in reasonable time)."""
+    n_split, n_refine = search
     unit = reference_on_cam_unit()
     q_max = unit.q11_max(head) * D ** 2 * math.sqrt(head)
     eta = ExactEfficiency(unit, head, q_max)
-    compiled = rumoca.Session(roots=[str(LIBRARY_DIR)]).loads(DISPATCH, model="DispatchBench")
+    # The search's sizes are structural (loop ranges): set in the model's text, not as run-time parameters.
+    bench = DISPATCH.replace("n_split = 40", f"n_split = {n_split}").replace("n_refine = 0", f"n_refine = {n_refine}")
+    compiled = rumoca.Session(roots=[str(LIBRARY_DIR)]).loads(bench, model="DispatchBench")
     worst = 0.0
     for q in np.linspace(1.2 * Q_MIN, 2.9 * q_max, 9):
         run = simulate_compiled(compiled, "DispatchBench", 1.0, 1.0, params={"Q": float(q), "H": head, "Qmax": q_max},

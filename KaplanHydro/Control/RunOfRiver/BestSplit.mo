@@ -11,8 +11,15 @@ function BestSplit "Best split of a flow among j identical units (one odd unit, 
   input Real eta[size(Q11, 1), size(head, 1)] "On-cam efficiency table";
   input Integer n_split = 40 "Candidate flows of the last unit between Q_min and the equal share";
   input Boolean share = false "= true: return the last unit's share of Q; false: the plant efficiency (-1 if infeasible)";
+  input Integer n_refine = 0 "Refinement steps about the best candidate of the grid (each halves the step, two candidates)";
   output Real r "Plant efficiency of the best split, or the last unit's share of Q";
 protected
+  Real w_head[size(head, 1)] = KaplanHydro.Functions.LinearWeights(H, head) "Weights of the head nodes at H";
+  Real c[size(Q11, 1)] = eta*w_head "On-cam efficiency at the head H at the unit discharge nodes (the bilinear table's column at H)";
+  Real q_centre "Centre of the current refinement pair";
+  Real q_lo "Smallest flow of the last unit (Q_min)";
+  Real q_hi "Largest flow of the last unit (the equal share)";
+  Real h "Step between candidates of the last unit's flow";
   Real best "Best efficiency so far";
   Real f_best "Share of the last unit at the best split";
   Real q_last "Flow of the last unit";
@@ -23,13 +30,20 @@ algorithm
   x := 1/(D^2*sqrt(max(H, 0.1)));
   best := -1;
   f_best := 1/max(j, 1);
-  for m in 0:n_split loop
-    // m = n_split: the equal split; smaller m move the last unit down towards Q_min.
-    q_last := if j == 1 then Q else Q_min + m/n_split*(Q/max(j, 1) - Q_min);
+  q_lo := Q_min;
+  q_hi := Q/max(j, 1);
+  h := (q_hi - q_lo)/n_split;
+  q_centre := q_hi;
+  for m in 0:n_split + 2*n_refine loop
+    // m <= n_split: the grid (m = n_split is the equal split); then n_refine pairs at half the previous step on
+    // either side of the best candidate so far.
+    q_centre := if m > n_split and mod(m - n_split, 2) == 1 then f_best*Q else q_centre;
+    q_last := if j == 1 then Q elseif m <= n_split then q_lo + m*h else min(max(q_centre
+      + (if mod(m - n_split, 2) == 1 then -1 else 1)*h/2^div(m - n_split + 1, 2), q_lo), q_hi);
     q_other := if j == 1 then 0 else (Q - q_last)/max(j - 1, 1);
     if j >= 1 and q_last >= Q_min and q_last <= Q_max and (j == 1 or (q_other >= Q_min and q_other <= Q_max)) then
-      e := (KaplanHydro.Functions.Interpolate2D(q_last*x, H, Q11, head, eta)*q_last
-        + (j - 1)*KaplanHydro.Functions.Interpolate2D(q_other*x, H, Q11, head, eta)*q_other)/Q;
+      e := (KaplanHydro.Functions.Interpolate1D(q_last*x, Q11, c)*q_last
+        + (j - 1)*KaplanHydro.Functions.Interpolate1D(q_other*x, Q11, c)*q_other)/Q;
     else
       e := -1;
     end if;

@@ -9,7 +9,9 @@ block Dispatcher "Units in service and their flows for the best total efficiency
   parameter KaplanHydro.Units.Time T_min = 1800 "Minimum time between two changes of the number of units"
     annotation (Dialog(group="Dispatch"));
   parameter Real d_eta(unit="1") = 0.005 "Efficiency gain that justifies a change (hysteresis)" annotation (Dialog(group="Dispatch"));
-  parameter Integer n_split = 40 "Candidate flows of the odd unit per unit count (see BestSplit)"
+  parameter Integer n_split = 8 "Candidate flows of the odd unit per unit count on the coarse grid (see BestSplit)"
+    annotation (Evaluate=true, Dialog(tab="Advanced"));
+  parameter Integer n_refine = 3 "Refinement steps about the best candidate of the grid (see BestSplit)"
     annotation (Evaluate=true, Dialog(tab="Advanced"));
   parameter Integer k_start = 0 "Units in service at the start" annotation (Dialog(tab="Initialization"));
 
@@ -38,9 +40,9 @@ equation
 
   when sample(T_sample, T_sample) then
     k = if time - pre(t_change) >= T_min then KaplanHydro.Control.RunOfRiver.NextUnitCount(Q_units, H_net, available,
-      pre(k), Q_min, Q_max, d_eta, D, efficiency.Q11, efficiency.head, efficiency.eta, n_split) else pre(k);
+      pre(k), Q_min, Q_max, d_eta, D, efficiency.Q11, efficiency.head, efficiency.eta, n_split, n_refine) else pre(k);
     f = if k >= 1 then KaplanHydro.Control.RunOfRiver.BestSplit(Q_units, H_net, k, Q_min, Q_max, D, efficiency.Q11,
-      efficiency.head, efficiency.eta, n_split, true) else 1;
+      efficiency.head, efficiency.eta, n_split, true, n_refine) else 1;
     t_change = if k <> pre(k) then time else pre(t_change);
   end when;
   run = KaplanHydro.Control.RunOfRiver.UnitCommands(available, k, f, Q_units, false);

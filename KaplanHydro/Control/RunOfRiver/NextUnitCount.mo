@@ -12,6 +12,7 @@ function NextUnitCount "Number of units in service and their split for the best 
   input Real head[:] "Head nodes of the efficiency table";
   input Real eta[size(Q11, 1), size(head, 1)] "On-cam efficiency table";
   input Integer n_split = 40 "Candidate flows of the last unit between Q_min and the equal share";
+  input Integer n_refine = 0 "Refinement steps about the best candidate of each count (see BestSplit)";
   output Integer k "Units to have in service";
 protected
   Integer n_avail "Units that can run";
@@ -31,7 +32,7 @@ algorithm
   eta_current := -1;
   for j in 1:size(available, 1) loop
     eta_j := if j <= n_avail then KaplanHydro.Control.RunOfRiver.BestSplit(Q, H, j, Q_min, Q_max, D, Q11, head, eta,
-      n_split, false) else -1;
+      n_split, false, n_refine) else -1;
     if eta_j > eta_best then
       eta_best := eta_j;
       k_best := j;
