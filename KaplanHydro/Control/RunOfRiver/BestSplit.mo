@@ -37,9 +37,11 @@ algorithm
   for m in 0:n_split + 2*n_refine loop
     // m <= n_split: the grid (m = n_split is the equal split); then n_refine pairs at half the previous step on
     // either side of the best candidate so far.
-    q_centre := if m > n_split and mod(m - n_split, 2) == 1 then f_best*Q else q_centre;
+    // Refinement candidate r = m - n_split: pair (r + 1)/2 rounded down, below the centre for odd r, above for even r
+    // (written with (-1)^r rather than mod/div, which the FMU route does not take).
+    q_centre := if m > n_split and (-1)^(m - n_split) < 0 then f_best*Q else q_centre;
     q_last := if j == 1 then Q elseif m <= n_split then q_lo + m*h else min(max(q_centre
-      + (if mod(m - n_split, 2) == 1 then -1 else 1)*h/2^div(m - n_split + 1, 2), q_lo), q_hi);
+      + (-1)^(m - n_split + 1)*h/2^((m - n_split + (1 - (-1)^(m - n_split))/2)/2), q_lo), q_hi);
     q_other := if j == 1 then 0 else (Q - q_last)/max(j - 1, 1);
     if j >= 1 and q_last >= Q_min and q_last <= Q_max and (j == 1 or (q_other >= Q_min and q_other <= Q_max)) then
       e := (KaplanHydro.Functions.Interpolate1D(q_last*x, Q11, c)*q_last
