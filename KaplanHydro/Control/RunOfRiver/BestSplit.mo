@@ -59,8 +59,26 @@ algorithm
 <p>Candidate splits of Q among j units: the last unit takes q<sub>last</sub> = Q_min + (m/n_split)(Q/j &minus; Q_min),
 m = 0 &hellip; n_split (m = n_split: the equal split), the other j &minus; 1 units (Q &minus; q<sub>last</sub>)/(j &minus; 1) each; a
 split is feasible when every flow lies in [Q_min, Q_max]. Its plant efficiency is &Sigma;&eta;(q<sub>i</sub>, H)q<sub>i</sub>/Q
-(one head for all units) from the on-cam efficiency table. Returns the best split's efficiency (&minus;1 when no split
-is feasible) or, with <code>share = true</code>, its q<sub>last</sub>/Q (one function with one output, so that every
-back end can call it inside a when-clause).</p>
+(one head for all units) from the on-cam efficiency table. After the grid, <code>n_refine</code> steps each try the
+two flows half the previous step below and above the best candidate so far (clamped to [Q_min, Q/j]), so the
+search resolves (Q/j &minus; Q_min)/(n_split&middot;2<sup>n_refine</sup>) with n_split + 1 + 2&middot;n_refine candidates.
+Returns the best split's efficiency (&minus;1 when no split is feasible) or, with <code>share = true</code>, its
+q<sub>last</sub>/Q (one function with one output, so that every back end can call it inside a when-clause).</p>
+<p>The head is the same for every candidate, so the table is reduced once to its column at H
+(c<sub>i</sub> = &Sigma;<sub>l</sub> w<sub>l</sub>(H)&eta;<sub>il</sub>, the head weights of the bilinear interpolation), and every
+candidate reads c linearly in the unit discharge: the same value as the bilinear table, at a fifth of the
+expression per candidate.</p>
+<p>Decision: why a grid and a refinement rather than the equal split alone. For identical units with a power
+curve P(q) concave in the flow, the optimum of &Sigma;P(q<sub>i</sub>) at fixed &Sigma;q<sub>i</sub> has equal incremental
+power dP/dq at every unit in service (the equal-incremental-rate condition of economic dispatch), which for
+identical units is the equal split. The on-cam efficiency of the library's chart is neither concave near Q_min nor
+smooth (the bilinear hill chart has ripples of a few tenths of a percentage point in &eta;(q)): with two units
+just above one unit's capacity the equal split loses up to 0.7 percentage points against the best unequal split,
+and so do the candidates 'equal split or one unit at a flow limit' alone (computed against an exhaustive search
+over 50 flows per unit at 14&ndash;26 m). A grid of 8 and three refinement steps (15 candidates per count) is as
+close to the exhaustive search as a grid of 40 (worst loss 0.12 percentage points at 26 m; within 0.1 at the
+16, 20 and 24 m of the dispatch test), and its expression is a third of the grid's. For units that are not
+identical this family does not apply: each unit needs its own curve and the search its own dimension per unit
+(or a precomputed table of the best splits).</p>
 </html>"));
 end BestSplit;

@@ -76,8 +76,11 @@ rumoca's native simulator refuses (\"clocked structured root families are not co
 function the comparisons are plain evaluations; <code>available</code> changes only at the units' own events, so
 no crossing is lost. The decisions (<code>k</code>, <code>f</code>, <code>t_change</code>) are scalars, and every
 back end of the library takes the block.</p>
-<p><code>n_split</code> is the number of candidate splits per count (BestSplit): the FMU route inlines the
-efficiency search symbolically, so its build time grows with n_split (about 2 min at n_split = 4 on this 2-core
-machine under a load of 25); 40 is the default that the dispatch test checks against an exhaustive search.</p>
+<p><code>n_split</code> is the number of candidate splits per count on the coarse grid and <code>n_refine</code>
+the refinement steps about the best of them (BestSplit). The FMU route inlines the efficiency search
+symbolically, so its build time grows with the candidates' number: the full grid of 40 (n_refine = 0, the
+search before this default) did not build within 10 min on this 2-core machine under load; the default grid of
+8 with three refinement steps is as close to an exhaustive search (the dispatch test checks both) and a
+three-unit dispatcher bench built in 84 s at a load average of 40.</p>
 </html>"));
 end Dispatcher;
