@@ -7,22 +7,16 @@ Modelica records) with scipy's bilinear interpolation and a root search for the 
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
 import rumoca
-from scipy.interpolate import RegularGridInterpolator
-from scipy.optimize import brentq
 
 from kaplantools.paths import LIBRARY_DIR
 from kaplantools.simulation.native import NativeSimulationError, simulate_compiled
-from kaplantools.turbine.cam import derive_cam
-from kaplantools.turbine.hillchart import default_hill_chart
-from kaplantools.turbine.reference import reference_unit
+from unit_operating_point import operating_point as unit_operating_point
 
 RHO, G = 1000.0, 9.81
-ZETA, A_INTAKE, A_OUT = 0.3, 60.0, 70.0  # KaplanUnit defaults
 Z_POND, Z0, C_RATING, B_RATING = 100.0, 78.0, 0.25, 0.5
 
 UNIT = """
@@ -52,24 +46,7 @@ def unit_bench() -> rumoca.Model:
 
 def operating_point(q: float, z_pond: float = Z_POND) -> dict[str, float]:
     """Net head, gate, efficiency and power of the on-cam unit passing q at synchronous speed (independent)."""
-    ref, chart = reference_unit(), default_hill_chart()
-    cam = derive_cam(chart, ref.n_r, ref.D, ref.H_r)
-    z_tw = Z0 + C_RATING * q ** B_RATING
-    h = z_pond - z_tw - ZETA * (q / A_INTAKE) ** 2 / (2 * G) - (q / A_OUT) ** 2 / (2 * G)
-    q11_of = RegularGridInterpolator((chart.y, chart.b), chart.q11)
-    eta_of = RegularGridInterpolator((chart.y, chart.b), chart.eta_ref)
-    kt_of = RegularGridInterpolator((chart.n11, chart.b), chart.kT)
-    blade_of = RegularGridInterpolator((cam.gate, cam.head), cam.blade)
-
-    def flow(y: float) -> float:
-        b = float(blade_of([[y, h]])[0])
-        return float(q11_of([[y, b]])[0]) * ref.D ** 2 * math.sqrt(h)
-
-    y = brentq(lambda s: flow(s) - q, 0.05, 1.0, xtol=1e-14)
-    b = float(blade_of([[y, h]])[0])
-    n11 = ref.n_r * ref.D / math.sqrt(h)
-    eta = float(eta_of([[y, b]])[0]) * float(kt_of([[n11, b]])[0]) * n11 / chart.n11_ref
-    return {"H": h, "y": y, "eta": eta, "P": eta * RHO * G * h * q}
+    return unit_operating_point(q, z_pond, Z0 + C_RATING * q ** B_RATING, G, RHO)
 
 
 @pytest.mark.parametrize("q", [70.0, 120.0, 160.0])

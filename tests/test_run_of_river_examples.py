@@ -7,25 +7,19 @@ efficiency and the power at synchronous speed.
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.interpolate import RegularGridInterpolator
-from scipy.optimize import brentq
 
 from kaplantools.fmu.build import build_fmu
 from kaplantools.fmu.simulate import simulate_fmu
-from kaplantools.turbine.cam import derive_cam
-from kaplantools.turbine.hillchart import default_hill_chart
-from kaplantools.turbine.reference import reference_unit
 
 from time_limit import time_limit
+from unit_operating_point import A_INTAKE, A_OUT, ZETA, operating_point as unit_operating_point
 
 MODEL = "KaplanHydro.Examples.TailwaterEffect"
 RHO, G = 1000.0, 9.8  # KaplanHydro.Environment defaults (thesis table 3.1), which TailwaterEffect uses
-ZETA, A_INTAKE, A_OUT = 0.3, 60.0, 70.0  # KaplanUnit's defaults
 Z0, C, B, Q_REF = 78.0, 0.25, 0.5, 166.37  # TailwaterEffect's rating curve and reference flow
 Z_FIXED = Z0 + C * Q_REF ** B
 OUTPUTS = ["Q_fixed", "Q_rated", "H_fixed", "H_rated", "P_fixed", "P_rated", "eta_fixed", "eta_rated",
@@ -40,23 +34,7 @@ def fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def operating_point(q: float, z_pond: float, z_tailwater: float) -> dict[str, float]:
     """Net head, efficiency and power of the on-cam reference unit passing q at synchronous speed."""
-    ref, chart = reference_unit(), default_hill_chart()
-    cam = derive_cam(chart, ref.n_r, ref.D, ref.H_r)
-    h = z_pond - z_tailwater - ZETA * (q / A_INTAKE) ** 2 / (2 * G) - (q / A_OUT) ** 2 / (2 * G)
-    q11_of = RegularGridInterpolator((chart.y, chart.b), chart.q11)
-    eta_of = RegularGridInterpolator((chart.y, chart.b), chart.eta_ref)
-    kt_of = RegularGridInterpolator((chart.n11, chart.b), chart.kT)
-    blade_of = RegularGridInterpolator((cam.gate, cam.head), cam.blade)
-
-    def flow(y: float) -> float:
-        blade = float(blade_of([[y, h]])[0])
-        return float(q11_of([[y, blade]])[0]) * ref.D ** 2 * math.sqrt(h)
-
-    y = brentq(lambda s: flow(s) - q, 0.05, 1.0, xtol=1e-14)
-    blade = float(blade_of([[y, h]])[0])
-    n11 = ref.n_r * ref.D / math.sqrt(h)
-    eta = float(eta_of([[y, blade]])[0]) * float(kt_of([[n11, blade]])[0]) * n11 / chart.n11_ref
-    return {"H": h, "eta": eta, "P": eta * RHO * G * h * q}
+    return unit_operating_point(q, z_pond, z_tailwater, G, RHO)
 
 
 @pytest.mark.parametrize("q", [80.0, 150.0])
