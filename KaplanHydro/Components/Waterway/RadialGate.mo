@@ -95,15 +95,17 @@ equation
   z_down = z_b + (port_b.p - environment.p_atm)/(environment.rho*environment.g);
   h_a = z_up - z_sill;
   h_b = z_down - z_sill;
-  H_a = 0.5*(h_a + sqrt(h_a^2 + dh_small^2));
-  H_b = 0.5*(h_b + sqrt(h_b^2 + dh_small^2));
+  // 0.5*(h + sqrt(h^2 + dh^2)), for h < 0 in the equal form 0.5*dh^2/(sqrt(h^2 + dh^2) - h), which does not cancel
+  // to zero far below the sill (a zero depth would make 1/h_low below infinite at a Newton iterate).
+  H_a = noEvent(if h_a >= 0 then 0.5*(h_a + sqrt(h_a^2 + dh_small^2)) else 0.5*dh_small^2/(sqrt(h_a^2 + dh_small^2) - h_a));
+  H_b = noEvent(if h_b >= 0 then 0.5*(h_b + sqrt(h_b^2 + dh_small^2)) else 0.5*dh_small^2/(sqrt(h_b^2 + dh_small^2) - h_b));
   D = H_a^1.5 - H_b^1.5;
   h_high = noEvent(max(H_a, H_b));
   h_low = noEvent(min(H_a, H_b));
   direction = noEvent(if H_a >= H_b then 1 else -1);
 
   // Weir regime (lip clear): the Villemonte-submerged crest of Weir.
-  q_weir = Cd_weir*2/3*sqrt(2*environment.g)*h_high^0.9225*D*(D^2 + D_small^2)^(-0.3075);
+  q_weir = Cd_weir*2/3*sqrt(2*environment.g)*noEvent(max(h_high, 1e-12))^0.9225*D*(D^2 + D_small^2)^(-0.3075);
 
   // Orifice regime (Henderson 1966, sec. 6.5 and 6.6).
   y_jet = Cc*noEvent(max(a, a_small));
@@ -113,8 +115,11 @@ equation
   h_conjugate = 0.5*y_jet*(sqrt(1 + 8*q_free^2/(environment.g*y_jet^3)) - 1);
   // Submerged: energy upstream -> vena contracta (depth y over the jet) and momentum vena contracta ->
   // tailwater eliminate y: alpha^2 u^2 - 2 bq u + (h1^2 - h2^2) = 0 with u = q^2/g, smaller root.
-  alpha = 0.5*(1/y_jet^2 - 1/h_high^2);
-  bq = h_high*alpha + 1/h_low - 1/y_jet;
+  // The depths are positive (H >= dh_small^2/(4|h|)); the floor of 1e-12 m (here and in q_weir) keeps the
+  // quotients and the slope of h^0.9225 finite at an iterate of zero depth, and changes nothing closer than
+  // 2.5 km to the sill.
+  alpha = 0.5*(1/y_jet^2 - 1/noEvent(max(h_high, 1e-12))^2);
+  bq = h_high*alpha + 1/noEvent(max(h_low, 1e-12)) - 1/y_jet;
   u = noEvent(if h_low > h_conjugate then (h_high^2 - h_low^2)/(bq + sqrt(max(bq^2 - alpha^2*(h_high^2 - h_low^2), 0))) else 0);
   q_drowned = sqrt(environment.g)*u/(u^2 + q_small^4/environment.g^2)^0.25;
   q_orifice = direction*((1 - submerged)*q_free + submerged*q_drowned);
