@@ -95,10 +95,8 @@ equation
   z_down = z_b + (port_b.p - environment.p_atm)/(environment.rho*environment.g);
   h_a = z_up - z_sill;
   h_b = z_down - z_sill;
-  // 0.5*(h + sqrt(h^2 + dh^2)), for h < 0 in the equal form 0.5*dh^2/(sqrt(h^2 + dh^2) - h), which does not cancel
-  // to zero far below the sill (a zero depth would make 1/h_low below infinite at a Newton iterate).
-  H_a = noEvent(if h_a >= 0 then 0.5*(h_a + sqrt(h_a^2 + dh_small^2)) else 0.5*dh_small^2/(sqrt(h_a^2 + dh_small^2) - h_a));
-  H_b = noEvent(if h_b >= 0 then 0.5*(h_b + sqrt(h_b^2 + dh_small^2)) else 0.5*dh_small^2/(sqrt(h_b^2 + dh_small^2) - h_b));
+  H_a = 0.5*(h_a + sqrt(h_a^2 + dh_small^2));
+  H_b = 0.5*(h_b + sqrt(h_b^2 + dh_small^2));
   D = H_a^1.5 - H_b^1.5;
   h_high = noEvent(max(H_a, H_b));
   h_low = noEvent(min(H_a, H_b));
