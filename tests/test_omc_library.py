@@ -56,7 +56,9 @@ def test_instantiate_model_gives_the_flat_example(library_check: LibraryCheck, n
     definitions = re.findall(r"^(\w+) ([\w.]+)\b.*?^end \2;$", flat, re.MULTILINE | re.DOTALL)
     assert definitions and definitions[-1] == ("class", name), [d for d in definitions]
     assert flat.rstrip().endswith(f"end {name};")
-    assert all(kind == "function" and fn.startswith("KaplanHydro.Functions.") for kind, fn in definitions[:-1])
+    # (the library's functions, and the run-of-river dispatcher's, which live beside their blocks in Control.RunOfRiver)
+    assert all(kind == "function" and fn.startswith(("KaplanHydro.Functions.", "KaplanHydro.Control.RunOfRiver."))
+               for kind, fn in definitions[:-1])
     # The example's own key variables (those its FMU and omc runs are compared on) are declared in it,
     # and with a dam (Dam.mo reads g through its outer environment) the inner environment's g.
     body = flat[flat.index(f"class {name}"):]

@@ -46,6 +46,9 @@ KEY_VARIABLES_BY_EXAMPLE: dict[str, list[str]] = {
     # One unit on a fixed tailwater and one on a rating curve, swept across the flow range.
     "KaplanHydro.Examples.TailwaterEffect": ["Q_fixed", "Q_rated", "H_fixed", "H_rated", "P_fixed", "P_rated",
                                              "unitFixed.y", "unitRated.y"],
+    # The run-of-river plant's first hour: pond level, the plant's outflow command, the units' flows and power.
+    "KaplanHydro.Examples.RunOfRiverPlant": ["pond.level", "level.Q_out", "Q_turbines", "P_plant",
+                                             "powerhouse.units[1].y", "powerhouse.units[2].y"],
     # The FCR test benches: the measured electrical power and the states between test signal and power.
     "KaplanHydro.Examples.FCR.FCRNTest": ["generator.P_el", "generator.w", "penstock.Q", "governor.gate", "governor.I",
                                           "bladeServo.x"],
