@@ -91,10 +91,10 @@ NOTES = {
 #: Sections of run_benchmarks, in the order they run.
 SECTIONS: tuple[str, ...] = ("build_all", "open_loop", "dam_level_control", "sweep", "pool_startup",
                              "sweep_large", "scaling", "loops", "waterway", "cosim_integrators", "dask", "omc_ratio",
-                             "scale", "fcr", "river")
+                             "scale", "fcr", "river", "ror")
 #: What a run without --section measures: the sections that need omc or build models of up to 1282 states
 #: (minutes to hours) are asked for by name; so is river (reach builds of minutes, year studies of many minutes).
-DEFAULT_SECTIONS: tuple[str, ...] = tuple(s for s in SECTIONS if s not in ("omc_ratio", "scale", "river"))
+DEFAULT_SECTIONS: tuple[str, ...] = tuple(s for s in SECTIONS if s not in ("omc_ratio", "scale", "river", "ror"))
 
 
 @dataclass(frozen=True)
@@ -356,6 +356,8 @@ def run_benchmarks(config: BenchmarkConfig, log: Callable[[str], None] = lambda 
         results["fcr"] = bench_fcr(config.fmu_dir, config.workers)
     if "river" in wanted:
         results["river"] = _bench_river(config, log)
+    if "ror" in wanted:
+        results["ror"] = _bench_ror(config, log)
     results["targets_met"] = targets_met(results)
     return results
 
@@ -388,6 +390,18 @@ def _bench_river(config: BenchmarkConfig, log: Callable[[str], None]) -> dict[st
                      "load_after": os.getloadavg()[0]})
     out["year_study"] = year
     return out
+
+
+def _bench_ror(config: BenchmarkConfig, log: Callable[[str], None]) -> dict[str, Any]:
+    from kaplantools.plant.benchmark import bench_ror
+
+    try:
+        from kaplantools.omc.runner import find_omc
+
+        omc = find_omc()
+    except FileNotFoundError:
+        omc = None  # the compiled loop's figures alone
+    return bench_ror(config.fmu_dir, config.repeats, omc, log)
 
 
 def _bench_omc_ratio(config: BenchmarkConfig, log: Callable[[str], None]) -> dict[str, Any]:
@@ -558,6 +572,10 @@ def format_table(results: Mapping[str, Any]) -> str:
         omc = (f"; omc build {row['omc_build_s']:.1f} s, run {row['omc_run_s']:.3f} s" if "omc_build_s" in row else "")
         rows.append((label, f"build {row['build_s']:.1f} s, peak {row['build_peak_bytes'] / 1e9:.2f} GB; run "
                             f"compiled loop (ME) {row['compiled_me_s']:.3f} s, CS {row['cs_s']:.3f} s{omc}"))
+    if "ror" in results:
+        from kaplantools.plant.benchmark import format_ror_rows
+
+        rows += format_ror_rows(results["ror"])
     if "river" in results:
         from kaplantools.river.benchmark import format_river_rows
 

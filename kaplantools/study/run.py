@@ -19,6 +19,7 @@ from kaplantools.study.claims import evaluate_claims
 from kaplantools.study.experiments import EXPERIMENTS, PLANT_MODEL, run_experiments
 from kaplantools.study.report import plot_experiment, write_report, write_results_json
 from kaplantools.study.river import river_markdown, river_numbers, run_river_study, write_river_figures
+from kaplantools.study.ror import ror_markdown, ror_numbers, run_ror_study, write_ror_figures
 from kaplantools.study.waterway import run_waterway_study, waterway_markdown, waterway_numbers, write_waterway_figures
 
 #: Free space asked for the report's figures and files: the bound scripts/reproduce.py checks too.
@@ -64,6 +65,10 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         progress(f"[river] a flood wave along a 30 km reach ({waterway_simulator})")
     river = run_river_study(fmu_simulator(fmu_dir / "river") if waterway_simulator == "fmu" else native_simulator)
     if progress is not None:
+        progress("[run-of-river] a two-day flood through a three-unit plant (FMU)")
+    # The FMU route whatever the simulator: rumoca's native simulator does not get through the two days.
+    ror = run_ror_study(fmu_simulator(fmu_dir / "ror", tool=tool))
+    if progress is not None:
         progress("[Kaplan] efficiency curves and the double-regulation step")
     kaplan_results = run_kaplan_study(run)
     if progress is not None:
@@ -82,12 +87,13 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
         control_figures = write_figures(control_study, staging)
         waterway_figures = write_waterway_figures(waterway, staging)
         river_figures = write_river_figures(river, staging)
+        ror_figures = write_ror_figures(ror, staging)
         kaplan_figures = write_kaplan_figures(kaplan_results, staging)
         governor_figures = write_governor_figures(governor, staging)
         fcr_figures = write_fcr_figures(fcr_results, staging)
         write_results_json(results, claims, staging / "results.json",
                            {"control": control_numbers, "waterway": waterway_numbers(waterway),
-                            "river": river_numbers(river), "governor": governor_numbers(governor), "fcr": fcr_results,
+                            "river": river_numbers(river), "ror": ror_numbers(ror), "governor": governor_numbers(governor), "fcr": fcr_results,
                             "simulator": simulator, "waterway_simulator": waterway_simulator, "wall_time_s": elapsed,
                             "fmu_tool": tool if simulator == "fmu" else None})
         backend = (f"the FMU of {PLANT_MODEL} {describe(fmu_dir / f'{short_name(PLANT_MODEL)}.fmu')}, in fmpy "
@@ -96,6 +102,7 @@ def reproduce(out_dir: Path, fmu_dir: Path, simulator: str = "fmu",
                      appendix=control_markdown(control_numbers, control_figures) + "\n\n"
                      + waterway_markdown(waterway, waterway_figures) + "\n\n"
                      + river_markdown(river, river_figures) + "\n\n"
+                     + ror_markdown(ror, ror_figures) + "\n\n"
                      + kaplan_markdown(kaplan_results, kaplan_figures) + "\n\n"
                      + governor_markdown(governor, governor_figures) + "\n\n"
                      + fcr_markdown(fcr_results, fcr_figures))
