@@ -40,16 +40,13 @@ Exit status:
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
-import threading
 from pathlib import Path
 
 from kaplantools.cli import output_file
 from kaplantools.library import short_name
-from kaplantools.outputs import OutputLocationError
 from kaplantools.paths import DEFAULT_FMU_DIR, DEFAULT_RESULTS_DIR
-from kaplantools.sweep.engine import SweepSetupError, default_workers
+from kaplantools.sweep.engine import default_workers
 from kaplantools.sweep.output import ProgressBar
 from kaplantools.sweep.runners import DRIVERS, resolve_driver
 from kaplantools.sweep.spec import (
@@ -61,9 +58,7 @@ from kaplantools.sweep.spec import (
     spec_from_dict,
 )
 from kaplantools.sweep.stream import run_sweep_to_csv
-
-#: Exit status of a sweep that stopped on a failure of its machinery (not of a model).
-EXIT_INFRASTRUCTURE = 3
+from kaplantools.sweep.study_run import run_study_sweep
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -170,43 +165,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.time_limit is not None and args.dask is None:
         print("sweep: --time-limit needs --dask (e.g. --dask local:2)", file=sys.stderr)
         return 2
-    stop = threading.Event()
-    received: list[int] = []
-
-    def on_signal(signum: int, _frame: object) -> None:
-        received.append(signum)
-        stop.set()
-
     driver = _driver(spec, args)
-    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        outcome = run_sweep_to_csv(spec, out, backend=args.backend, fmu_dir=args.fmu_dir, driver=driver,
-                                   workers=args.workers, dask=args.dask, chunk_size=args.chunk_size,
-                                   time_limit=args.time_limit, resume=args.resume, stop=stop, grace=args.grace,
-                                   progress=None if args.quiet else ProgressBar())
-    except (FileNotFoundError, SweepSetupError, ValueError, OutputLocationError) as error:
-        # Raised before any case ran (ResumeError is a ValueError): nothing was written.
-        if received:
-            return _interrupted_early(received[0])
-        print(f"sweep: {error}", file=sys.stderr)
-        return 2
-    except (OSError, RuntimeError) as error:
-        # After work had started (SweepBroken, a full disk, a lost cluster): the sweep did not complete.
-        partial = out.with_name(out.name + ".partial")
-        kept = (f"the finished rows are kept in {partial}; run again with --resume to continue"
-                if partial.exists() else "no row was kept")
-        print(f"sweep: did not complete, stopped by {type(error).__name__}: {error}; {kept}", file=sys.stderr)
-        return EXIT_INFRASTRUCTURE
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-    if not outcome.complete:
-        name = signal.Signals(received[0]).name if received else "a stop request"
-        kept = (f"kept in {outcome.path}; run again with --resume to continue" if outcome.rows
-                else "nothing to keep")
-        print(f"sweep: interrupted by {name}: {outcome.rows} of {outcome.total} cases done "
-              f"({outcome.failed} failed), {kept}", file=sys.stderr)
-        return 128 + received[0] if received else EXIT_INFRASTRUCTURE
+    outcome = run_study_sweep("sweep", out, lambda stop: run_sweep_to_csv(
+        spec, out, backend=args.backend, fmu_dir=args.fmu_dir, driver=driver, workers=args.workers, dask=args.dask,
+        chunk_size=args.chunk_size, time_limit=args.time_limit, resume=args.resume, stop=stop, grace=args.grace,
+        progress=None if args.quiet else ProgressBar()), rows="cases")
+    if isinstance(outcome, int):
+        return outcome
     ok = outcome.rows - outcome.failed
     resumed = f" ({outcome.resumed} from the earlier run)" if outcome.resumed else ""
     print(f"{outcome.rows} runs{resumed}, {ok} ok, {outcome.failed} failed -> {out}")
@@ -230,11 +195,6 @@ def _driver(spec, args: argparse.Namespace) -> str:  # noqa: ANN001 - a SweepSpe
     driver, why = resolve_driver(args.driver, fmu)
     print(f"sweep: driver {driver} ({why})", file=sys.stderr)
     return driver
-
-
-def _interrupted_early(signum: int) -> int:
-    print(f"sweep: interrupted by {signal.Signals(signum).name} before any case ran", file=sys.stderr)
-    return 128 + signum
 
 
 if __name__ == "__main__":

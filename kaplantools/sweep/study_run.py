@@ -1,7 +1,7 @@
 """A scenario study's sweep run from a script: streamed, locked, resumable, stopped cleanly by Ctrl-C or SIGTERM.
 
-The study scripts (``scripts/inflow_study.py``, ``scripts/cascade_year_study.py``) write their
-scenarios' table through :func:`kaplantools.sweep.stream.run_sweep_to_csv`, with the options and
+``scripts/sweep.py`` and the study scripts (``scripts/inflow_study.py``, ``scripts/cascade_year_study.py``)
+write their table through :func:`kaplantools.sweep.stream.run_sweep_to_csv`, with the options and
 the exit statuses of ``scripts/sweep.py``:
 
 - 2: nothing was run (a bad set-up, an output that another process is writing, a partial output
@@ -46,10 +46,11 @@ def stop_on_signals() -> Iterator[tuple[threading.Event, list[int]]]:
             signal.signal(sig, handler)
 
 
-def run_study_sweep(name: str, out_csv: Path, run: Callable[[threading.Event], StreamOutcome]) -> StreamOutcome | int:
+def run_study_sweep(name: str, out_csv: Path, run: Callable[[threading.Event], StreamOutcome],
+                    rows: str = "scenarios") -> StreamOutcome | int:
     """The outcome of ``run(stop)`` when its table is complete, else the script's exit status (message on stderr).
 
-    ``name`` prefixes the messages (the script's name).
+    ``name`` prefixes the messages (the script's name); ``rows`` names what a row of the table is.
     """
     with stop_on_signals() as (stop, received):
         try:
@@ -72,7 +73,7 @@ def run_study_sweep(name: str, out_csv: Path, run: Callable[[threading.Event], S
         why = signal.Signals(received[0]).name if received else "a stop request"
         kept = (f"kept in {outcome.path}; run again with --resume to continue" if outcome.rows
                 else "nothing to keep")
-        print(f"{name}: interrupted by {why}: {outcome.rows} of {outcome.total} scenarios done "
+        print(f"{name}: interrupted by {why}: {outcome.rows} of {outcome.total} {rows} done "
               f"({outcome.failed} failed), {kept}", file=sys.stderr)
         return 128 + received[0] if received else EXIT_INFRASTRUCTURE
     return outcome
