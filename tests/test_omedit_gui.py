@@ -118,6 +118,139 @@ def test_omedit_starts_with_the_library_and_no_message_about_it(omedit: OMEdit) 
                c.reply.strip() == "true" for c in omedit.log.since(0))
 
 
+# The plant of Examples.OpenLoopPlant, built by hand: (class, where it is dropped [diagram units]).
+_COMPONENTS = "KaplanHydro.Components."
+HAND_BUILT_PARTS = {
+    "environment": ("KaplanHydro.Environment", (-80, 70)),
+    "waterSource": (_COMPONENTS + "Waterway.WaterSource", (-80, 20)),
+    "dam": (_COMPONENTS + "Waterway.Dam", (-50, 20)),
+    "penstock": (_COMPONENTS + "Waterway.Penstock", (-20, 14)),
+    "wicketGate": (_COMPONENTS + "Turbines.WicketGate", (10, 14)),
+    "kaplanTurbine": (_COMPONENTS + "Turbines.KaplanTurbine", (40, 14)),
+    "tailwater": (_COMPONENTS + "Waterway.Tailwater", (80, 14)),
+    "turbineInertia": (_COMPONENTS + "Mechanics.TurbineInertia", (40, -30)),
+    "generatorLoad": (_COMPONENTS + "Mechanics.GeneratorLoad", (80, -30)),
+}
+#: Connector centres in each class's own coordinates (their Placement annotations; PartialTwoPort's
+#: port_a/port_b for the penstock, gate and turbine). A dropped component is 20 x 20 units: a tenth.
+CONNECTORS = {
+    "waterSource.port": (100, 0), "dam.port_a": (-100, 40), "dam.port_b": (100, -60),
+    "penstock.port_a": (-100, 0), "penstock.port_b": (100, 0),
+    "wicketGate.port_a": (-100, 0), "wicketGate.port_b": (100, 0),
+    "kaplanTurbine.port_a": (-100, 0), "kaplanTurbine.port_b": (100, 0), "kaplanTurbine.flange": (0, -100),
+    "tailwater.port": (-100, 0), "turbineInertia.flange_a": (-100, 0), "turbineInertia.flange_b": (100, 0),
+    "generatorLoad.flange": (-100, 0),
+}
+HAND_BUILT_CONNECTIONS = [
+    ("waterSource.port", "dam.port_a"), ("dam.port_b", "penstock.port_a"),
+    ("penstock.port_b", "wicketGate.port_a"), ("wicketGate.port_b", "kaplanTurbine.port_a"),
+    ("kaplanTurbine.port_b", "tailwater.port"), ("kaplanTurbine.flange", "turbineInertia.flange_a"),
+    ("turbineInertia.flange_b", "generatorLoad.flange"),
+]
+#: Two parameters typed into the components' parameter dialogs: (component, parameter, value, the
+#: field's position in that dialog [px from its top-left corner], measured on this OMEdit's dialogs).
+HAND_SET = [("waterSource", "Q_fixed", "180", (143, 350)), ("penstock", "L", "1200", (109, 319))]
+#: The names Examples.OpenLoopPlant gives the same components.
+OPEN_LOOP_NAMES = {"waterSource": "source", "wicketGate": "gate", "kaplanTurbine": "turbine",
+                   "turbineInertia": "inertia", "generatorLoad": "generator"}
+
+
+def _open_loop_name(variable: str) -> str:
+    head, _, tail = variable.partition(".")
+    return f"{OPEN_LOOP_NAMES.get(head, head)}.{tail}" if tail else variable
+
+
+def test_a_plant_built_by_drag_and_drop_saves_checks_builds_and_matches_open_loop_plant(
+        omedit: OMEdit, shots: Path, tmp_path: Path, omc_path: Path) -> None:
+    """Examples.OpenLoopPlant's nine components dragged from the Libraries browser onto a new model,
+    connected with the mouse, two parameters set in their dialogs, saved; then the file is what a user
+    expects (placements, connection lines, the two modifiers), omc checks it without a warning, the
+    project's FMU route builds it with --file, and it simulates like OpenLoopPlant given the same
+    parameter values (the reference: OpenLoopPlant's FMU with every parameter in which the two differ
+    set to the hand-built model's value), within 1e-6 of each signal's range."""
+    import re
+    import subprocess
+    import sys
+
+    from fmpy import read_model_description
+
+    from kaplantools.fmu.build import build_fmu
+    from kaplantools.fmu.simulate import simulate_fmu
+    from kaplantools.omc.runner import run_script
+    from kaplantools.paths import REPO_ROOT
+
+    model = "DraggedPlant"
+    omedit.new_model(model)
+    omedit.screenshot(tmp_path / "new_model.png")  # kept in the test's folder for a failure's diagnosis
+    screen = omedit.sheet().point
+    rows = omedit.show_all_in_tree([class_name for class_name, _ in HAND_BUILT_PARTS.values()])
+
+    origins = {}
+    for expected, (class_name, at) in HAND_BUILT_PARTS.items():
+        call = omedit.place(model, class_name, screen(*at), row=rows[class_name])
+        name = re.match(r"addComponent\((\w+),", call.command).group(1)
+        assert name == expected, call.command  # OMEdit's default name for the class
+        origins[name] = tuple(map(float, re.search(r"origin=\{([-\d.e]+),([-\d.e]+)\}", call.command).groups()))
+
+    def connector(ref: str) -> tuple[int, int]:
+        component = ref.split(".")[0]
+        (ox, oy), (px, py) = origins[component], CONNECTORS[ref]
+        return screen(ox + px / 10, oy + py / 10)
+
+    for a, b in HAND_BUILT_CONNECTIONS:
+        call = omedit.connect(connector(a), connector(b), model)
+        assert call.command.startswith(f"addConnection({a},{b},{model},"), call.command
+    for component, parameter, value, field in HAND_SET:
+        omedit.set_parameter(screen(*origins[component]), component, model, field, value)
+    omedit.click(screen(0, -80))  # an empty spot: the diagram has the focus and nothing is selected
+    time.sleep(1.0)
+    omedit.screenshot(shots / "omedit_drag_and_drop.png", CANVAS)
+    saved = omedit.save_as(tmp_path / f"{model}.mo", model)
+
+    text = saved.read_text(encoding="utf-8")
+    declarations = re.findall(r"^\s*(?:inner\s+)?([\w.]+)\s+(\w+)(\(.*?\))?\s+annotation\(\s*Placement\(",
+                              text, flags=re.MULTILINE | re.DOTALL)
+    assert {name: cls for cls, name, _ in declarations} == {n: c for n, (c, _) in HAND_BUILT_PARTS.items()}, text
+    assert re.search(r"inner\s+KaplanHydro\.Environment\s+environment", text), text  # its defaultComponentPrefixes
+    connections = re.findall(r"connect\(([\w.]+), ([\w.]+)\)\s+annotation\(\s*Line\(points", text)
+    assert sorted(connections) == sorted(HAND_BUILT_CONNECTIONS), text
+    for component, parameter, value, _ in HAND_SET:
+        assert re.search(rf"\b{component}\({parameter} = {value}\)", text), text
+
+    replies = run_script([("loadSaved", f'loadFile("{saved.as_posix()}")'), ("check", f"checkModel({model})")],
+                         tmp_path / "omc", omc=omc_path, timeout=600)
+    assert replies["loadSaved"].value.strip() == "true", replies["loadSaved"]
+    assert "completed successfully" in replies["check"].value, replies["check"].value
+    for reply in replies.values():
+        assert "Warning" not in reply.messages and "Error" not in reply.messages, (reply.key, reply.messages)
+
+    proc = subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--file", str(saved),
+                           "--out", str(tmp_path), model], capture_output=True, text=True, cwd=REPO_ROOT, timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    hand_built = tmp_path / f"{model}.fmu"
+    reference = build_fmu("KaplanHydro.Examples.OpenLoopPlant", tmp_path / "reference", tool="rumoca")
+
+    def parameters(fmu: Path) -> dict[str, str]:
+        return {v.name: v.start for v in read_model_description(str(fmu)).modelVariables
+                if v.causality == "parameter" and v.start is not None}
+
+    own, theirs = parameters(hand_built), parameters(reference)
+    differing = {_open_loop_name(n): float(s) for n, s in own.items()
+                 if _open_loop_name(n) in theirs and float(theirs[_open_loop_name(n)]) != float(s)}
+    # The two typed values are among them (OpenLoopPlant has Q_fixed = 200 and L = 1000).
+    assert differing["source.Q_fixed"] == 180.0 and differing["penstock.L"] == 1200.0, differing
+    # The same three states under both naming schemes: level, flow and rotor speed.
+    signals = {"dam.h": "dam.h", "penstock.Q": "penstock.Q", "turbineInertia.w": "inertia.w"}
+    stop, dt = 2000.0, 10.0
+    ours = simulate_fmu(hand_built, stop, output_interval=dt, rtol=1e-9, outputs=list(signals))
+    ref = simulate_fmu(reference, stop, output_interval=dt, rtol=1e-9, start_values=differing,
+                       outputs=list(signals.values()))
+    for own_signal, signal in signals.items():
+        r, o = np.asarray(ref[signal]), np.asarray(ours[own_signal])
+        assert np.ptp(r) > 0, f"{signal} is constant: no range to compare against"
+        assert np.max(np.abs(o - r)) <= 1e-6 * np.ptp(r), (signal, np.max(np.abs(o - r)) / np.ptp(r))
+
+
 @pytest.mark.parametrize("name", EXAMPLES, ids=short_name)
 def test_example_opens_in_both_views_and_checks_from_the_gui(omedit: OMEdit, shots: Path, tmp_path: Path,
                                                              browser_entries: dict[str, list[str]],

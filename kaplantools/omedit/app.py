@@ -14,8 +14,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Sequence
 
+import numpy as np
+
 from ..paths import REPO_ROOT
 from .log import Call, CommunicationLog
+from .sheet import Sheet, find_sheet
 from .tree import row_of, rows_of_all
 
 #: The launcher printed by ../shared/tools/omedit/setup.sh; overrides the default location.
@@ -37,9 +40,6 @@ CHECK_MODEL = (821, 41)
 #: The drawing area of a model window.
 CANVAS = (264, 122, 1330, 585)  # x, y, width, height
 CANVAS_FULL = (264, 122, 1330, 750)  # with the Messages browser folded away
-WELCOME_TAB = (1211, 980)
-#: The welcome page's "Creates a new Modelica Class" button, and in its dialog the name field and OK.
-NEW_CLASS_BUTTON, NEW_CLASS_NAME, NEW_CLASS_OK = (384, 864), (873, 354), (861, 565)
 #: Simulation -> Simulate (the menu item has no short cut), and the Modeling perspective's tab.
 SIMULATION_MENU, SIMULATE_ITEM = (205, 11), (224, 135)
 MODELING_TAB = (1319, 980)
@@ -84,6 +84,20 @@ def find_omedit() -> Path:
     if missing:
         raise FileNotFoundError(f"OMEdit is there but not {', '.join(missing)} (setup.sh installs them)")
     return launcher
+
+
+def _pointer(xy: tuple[int, int]) -> list[str]:
+    # Not "mousemove --sync": it waits for a motion event, which never comes when the pointer is there.
+    return ["mousemove", str(xy[0]), str(xy[1])]
+
+
+def _path(start: tuple[int, int], end: tuple[int, int], steps: int, pause: float) -> list[str]:
+    """xdotool commands moving the pointer from ``start`` to ``end`` in ``steps`` moves ``pause`` s apart."""
+    out: list[str] = []
+    for i in range(1, steps + 1):
+        out += _pointer((start[0] + (end[0] - start[0]) * i // steps, start[1] + (end[1] - start[1]) * i // steps))
+        out += ["sleep", f"{pause:g}"]
+    return out
 
 
 @dataclass
@@ -168,17 +182,26 @@ class OMEdit:
         self.xdo("type", "--delay", "15", text)
 
     def drag(self, start: tuple[int, int], end: tuple[int, int], steps: int = 12) -> None:
-        """Press at ``start``, move in steps (Qt needs motion to start a drag), release at ``end``."""
-        self.xdo("mousemove", str(start[0]), str(start[1]))
-        time.sleep(0.1)
-        self.xdo("mousedown", "1")
-        for i in range(1, steps + 1):
-            x = start[0] + (end[0] - start[0]) * i // steps
-            y = start[1] + (end[1] - start[1]) * i // steps
-            self.xdo("mousemove", str(x), str(y))
-            time.sleep(0.05)
-        time.sleep(0.2)
-        self.xdo("mouseup", "1")
+        """Press at ``start``, move in steps, release at ``end``: a drag inside a diagram (a connection)."""
+        self.xdo(*_pointer(start), "sleep", "0.1", "mousedown", "1", *_path(start, end, steps, 0.05),
+                 "sleep", "0.2", "mouseup", "1")
+
+    def drag_item(self, start: tuple[int, int], end: tuple[int, int], steps: int = 15) -> None:
+        """Drag a row of an item view (the Libraries browser) to ``end``, with the timing a Qt drag needs.
+
+        Qt's item view starts a drag only on a second mouse move after the press, once the pointer is
+        more than QApplication::startDragDistance (10 px) from the press; the drop is accepted only if
+        the target has answered a move over it before the release. Moves sent at once can be merged into
+        one event, and a release right after the last move can come before the target's answer; so:
+        small steps past the drag distance with short waits, a wait for the drag to start, the way to the
+        target in steps, a wait, a one-pixel move there and back (a move the target answers), a wait, the
+        release. One xdotool call, so that the machine's load does not stretch the pauses between steps.
+        """
+        beyond = (start[0] + 30, start[1])
+        self.xdo(*_pointer(start), "sleep", "0.2", "mousedown", "1", "sleep", "0.3",
+                 *_path(start, beyond, 8, 0.05), "sleep", "0.4", *_path(beyond, end, steps, 0.04),
+                 "sleep", "0.4", *_pointer((end[0] + 1, end[1])), "sleep", "0.1", *_pointer(end),
+                 "sleep", "0.4", "mouseup", "1")
 
     def screenshot(self, path: Path, crop: tuple[int, int, int, int] | None = None) -> Path:
         path = Path(path)
@@ -260,64 +283,72 @@ class OMEdit:
         return self.wait_call(mark, lambda c: c.command.startswith(f'getModelInstance("{name}"'), timeout,
                               f"open {name}")
 
-    def sheet(self) -> tuple[float, float, float]:
-        """Where the open diagram's white sheet (its coordinate extent, -100..100) is: centre x, y, px/unit."""
-        import numpy as np
-
+    def sheet(self) -> Sheet:
+        """Where the open diagram's white sheet (its coordinate extent, -100..100) is on the screen."""
         from matplotlib.image import imread
 
         shot = self.screenshot(self.workdir / "sheet.png", CANVAS_FULL)
         pixels = np.atleast_3d(imread(shot))[..., :3]  # ImageMagick writes an all-grey screen as grey PNG
-        white = np.all(pixels > 0.999, axis=2)
-        # Rows of the sheet are white over its width only; a docked Messages browser below the view
-        # (after a simulation) is white across the whole canvas: the sheet is the longest run of rows
-        # whose white span is narrower than that.
-        narrow = []
-        for r in range(white.shape[0]):
-            found = np.flatnonzero(white[r])
-            narrow.append(found.size > 0 and found[-1] - found[0] < 0.9 * white.shape[1])
-        runs, start = [], None
-        for r, ok in enumerate([*narrow, False]):
-            if ok and start is None:
-                start = r
-            elif not ok and start is not None:
-                runs.append((start, r - 1))
-                start = None
-        if not runs:
-            raise OMEditError("no white diagram sheet on the screen")
-        y0, y1 = max(runs, key=lambda run: run[1] - run[0])
-        cols = np.flatnonzero(white[y0:y1 + 1].any(axis=0))
-        x0, x1 = cols.min(), cols.max()
-        return (CANVAS_FULL[0] + (x0 + x1) / 2, CANVAS_FULL[1] + (y0 + y1) / 2, (x1 - x0) / 200.0)
+        try:
+            return find_sheet(np.all(pixels > 0.999, axis=2), offset=CANVAS_FULL[:2])
+        except ValueError as error:
+            raise OMEditError(f"no diagram sheet on the screen ({error}; see {shot})") from None
 
     def new_model(self, name: str, timeout: float = 60.0) -> None:
-        """The welcome page's "Creates a new Modelica Class", its name, OK (with the Messages browser
-        folded away: docked below the page, it moves the button)."""
-        self.click(WELCOME_TAB)
-        time.sleep(1.0)
-        self.click(NEW_CLASS_BUTTON)
-        time.sleep(1.5)
-        self.click(NEW_CLASS_NAME)
-        self.type_text(name)
-        self.click(NEW_CLASS_OK)
-        self.wait_idle(timeout)
-        time.sleep(1.0)
-
-    def place(self, model: str, class_name: str, at: tuple[int, int], timeout: float = 90.0) -> Call:
-        """Drag ``class_name`` from the Libraries browser onto the screen point ``at`` of ``model``'s diagram."""
-        row = self.show_in_tree(class_name, timeout)
+        """File -> New Modelica Class (Ctrl+N, from the Modeling perspective: the welcome page's button moves
+        with the Messages browser), its name, OK; returns once OMEdit has opened the new model."""
+        self.click(MODELING_TAB)
         mark = self.log.mark()
-        self.drag(row, at)
+        self.key("ctrl+n")
+        self.wait_window("^OMEdit - Creates a new Modelica Class$", timeout)
+        self.type_text(name)
+        self.key("Return")
+        self.wait_call(mark, lambda c: c.command.startswith(f'getModelInstance("{name}"'), timeout, f"create {name}")
+
+    def _evidence(self, mark: int, done: Callable[[Call], bool], end: float, settle: float) -> Call | None:
+        """The first call since ``mark`` that satisfies ``done`` (once the log is quiet again), or None when
+        the log has not grown for ``settle`` s: the gesture did nothing, and OMEdit waits for the next one."""
+        size, since = -1, time.monotonic()
+        while time.monotonic() < end:
+            found = [c for c in self.log.since(mark) if done(c)]
+            if found:
+                self.wait_idle(max(1.0, end - time.monotonic()))
+                return found[0]
+            now = self.log.path.stat().st_size if self.log.path.is_file() else 0
+            if now != size:
+                size, since = now, time.monotonic()
+            elif time.monotonic() - since >= settle:
+                return None
+            if self._proc is not None and self._proc.poll() is not None:
+                raise OMEditError(f"OMEdit exited (see {self.workdir}/omedit.out)")
+            time.sleep(0.2)
+        return None
+
+    def place(self, model: str, class_name: str, at: tuple[int, int], row: tuple[int, int] | None = None,
+              timeout: float = 90.0, attempts: int = 3, settle: float = 5.0) -> Call:
+        """Drag ``class_name`` from the Libraries browser (its ``row`` from :meth:`show_all_in_tree`, else
+        found by filtering) onto the screen point ``at`` of ``model``'s diagram; OMEdit's addComponent call.
+
+        A drop shows in the communication log at once (OMEdit asks the compiler about the class, then adds
+        it). When the log stays still for ``settle`` s after the release, the drag did not start or the drop
+        was refused: Escape ends whatever is left of it and the drag is repeated, up to ``attempts`` times.
+        """
+        row = row if row is not None else self.show_in_tree(class_name, timeout)
+        end = time.monotonic() + timeout
 
         def added(c: Call) -> bool:
             return c.command.startswith("addComponent(") and f",{class_name},{model}," in c.command
 
-        try:
-            calls = self.wait_call(mark, added, timeout, f"drop {class_name}")
-        except OMEditError:
-            self.screenshot(self.workdir / f"failed_drop_{class_name}.png")  # what the screen showed instead
-            raise
-        return next(c for c in calls if added(c))
+        for attempt in range(1, attempts + 1):
+            mark = self.log.mark()
+            self.drag_item(row, at)
+            call = self._evidence(mark, added, end, settle)
+            if call is not None:
+                return call
+            self.screenshot(self.workdir / f"failed_drop_{class_name}_{attempt}.png")  # for the diagnosis
+            self.key("Escape")
+        raise OMEditError(f"{attempts} drags of {class_name} onto {model} at {at} added no component "
+                          f"(screenshots in {self.workdir})")
 
     def switch_to(self, name: str, timeout: float = 90.0) -> None:
         """Bring the already open ``name`` to the front (a double-click in the tree, no compiler call)."""
@@ -367,22 +398,31 @@ class OMEdit:
         return next(c for c in calls if c.command == f'checkModel("{name}")')
 
     # -- building a model by hand --------------------------------------------------------------
-    def connect(self, start: tuple[int, int], end: tuple[int, int], model: str, timeout: float = 60.0) -> Call:
+    def connect(self, start: tuple[int, int], end: tuple[int, int], model: str, timeout: float = 60.0,
+                attempts: int = 3, settle: float = 5.0) -> Call:
         """Draw a connection from the connector at ``start`` to the one at ``end``, as a user does.
 
         OMEdit starts a connection when the mouse moves with the button held on a connector, and ends
         it on the next press over a connector (GraphicsView's mouse press, not the release): a drag to
-        the end connector followed by a click there.
+        the end connector followed by a click there. Without an addConnection (the log still for
+        ``settle`` s), Escape drops the half-drawn line and the gesture is repeated.
         """
-        mark = self.log.mark()
-        self.drag(start, end, steps=20)
-        time.sleep(0.3)
-        self.xdo("click", "1")
+        deadline = time.monotonic() + timeout
 
         def added(c: Call) -> bool:
             return c.command.startswith("addConnection(") and f",{model}," in c.command
 
-        return next(c for c in self.wait_call(mark, added, timeout, f"connect {start} to {end}") if added(c))
+        for attempt in range(1, attempts + 1):
+            mark = self.log.mark()
+            self.drag(start, end, steps=20)
+            self.xdo("sleep", "0.3", "click", "1")
+            call = self._evidence(mark, added, deadline, settle)
+            if call is not None:
+                return call
+            self.screenshot(self.workdir / f"failed_connection_{start[0]}_{start[1]}_{attempt}.png")
+            self.key("Escape")
+        raise OMEditError(f"{attempts} drags from {start} to {end} in {model} added no connection "
+                          f"(screenshots in {self.workdir})")
 
     def set_parameter(self, component: tuple[int, int], name: str, model: str, field: tuple[int, int],
                       value: str, timeout: float = 90.0) -> Call:
