@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import os
 import time
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterator
 
@@ -82,12 +84,22 @@ def _library_problems(found: list[Message]) -> list[Message]:
     return [m for m in found if m.level in ("error", "warning") and m.concerns("KaplanHydro")]
 
 
-def _drawn_fraction(path: Path) -> float:
-    """Share of the canvas that is neither the white sheet nor the grey grid (i.e. drawn by the model)."""
+def _rgb(path: Path) -> np.ndarray:
     import matplotlib.image as mpimg
 
-    rgb = np.atleast_3d(mpimg.imread(path))[..., :3]  # an all-grey screen is saved as a grey PNG
+    return np.atleast_3d(mpimg.imread(path))[..., :3]  # an all-grey screen is saved as a grey PNG
+
+
+def _drawn(rgb: np.ndarray) -> float:
+    """Share of the canvas that is neither the white sheet nor the grey grid (i.e. drawn by the model)."""
     return float((rgb.std(axis=2) > 0.08).mean())
+
+
+def _red(rgb: np.ndarray) -> np.ndarray:
+    """Where the plot's first curve colour (red) is."""
+    if rgb.shape[2] != 3:
+        return np.zeros(rgb.shape[:2], dtype=bool)
+    return (rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.3) & (rgb[..., 2] < 0.3)
 
 
 def test_one_filter_shows_every_example_and_only_the_packages_on_their_way() -> None:
@@ -160,54 +172,92 @@ def _open_loop_name(variable: str) -> str:
     return f"{OPEN_LOOP_NAMES.get(head, head)}.{tail}" if tail else variable
 
 
-def test_a_plant_built_by_drag_and_drop_saves_checks_builds_and_matches_open_loop_plant(
-        omedit: OMEdit, shots: Path, tmp_path: Path, omc_path: Path) -> None:
+@dataclass
+class DraggedPlant:
+    """The model built by hand in OMEdit, and the work on it that needs no GUI, done meanwhile."""
+
+    path: Path
+    added: dict[str, str]  # OMEdit's addComponent call per expected component name
+    connected: list[str]  # its addConnection calls
+    reference: Future  # OpenLoopPlant's FMU (rumoca route)
+    check: Future  # omc's replies to loading and checking the saved file
+    build: Future  # scripts/build_fmus.py --file on the saved file (a CompletedProcess)
+    folder: Path
+
+
+@pytest.fixture(scope="module")
+def background() -> Iterator[ThreadPoolExecutor]:
+    """omc and the FMU builds run here while OMEdit is driven: OMEdit works on one core, they on the other."""
+    pool = ThreadPoolExecutor(max_workers=2)
+    yield pool
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+@pytest.fixture(scope="module")
+def dragged_plant(omedit: OMEdit, shots: Path, background: ThreadPoolExecutor, omc_path: Path,
+                  tmp_path_factory: pytest.TempPathFactory) -> DraggedPlant:
     """Examples.OpenLoopPlant's nine components dragged from the Libraries browser onto a new model,
-    connected with the mouse, two parameters set in their dialogs, saved; then the file is what a user
-    expects (placements, connection lines, the two modifiers), omc checks it without a warning, the
-    project's FMU route builds it with --file, and it simulates like OpenLoopPlant given the same
-    parameter values (the reference: OpenLoopPlant's FMU with every parameter in which the two differ
-    set to the hand-built model's value), within 1e-6 of each signal's range."""
+    connected with the mouse, two parameters set in their dialogs, saved with Ctrl+S. Right after the
+    start: the Messages browser is still folded away and the diagram has the whole model window."""
     import re
     import subprocess
     import sys
 
-    from fmpy import read_model_description
-
     from kaplantools.fmu.build import build_fmu
-    from kaplantools.fmu.simulate import simulate_fmu
     from kaplantools.omc.runner import run_script
     from kaplantools.paths import REPO_ROOT
 
-    model = "DraggedPlant"
+    model, folder = "DraggedPlant", tmp_path_factory.mktemp("dragged_plant")
+    reference = background.submit(build_fmu, "KaplanHydro.Examples.OpenLoopPlant", folder / "reference",
+                                  tool="rumoca")
     omedit.new_model(model)
-    omedit.screenshot(tmp_path / "new_model.png")  # kept in the test's folder for a failure's diagnosis
+    omedit.screenshot(folder / "new_model.png")  # kept for a failure's diagnosis
     screen = omedit.sheet().point
     rows = omedit.show_all_in_tree([class_name for class_name, _ in HAND_BUILT_PARTS.values()])
 
-    origins = {}
+    added, origins = {}, {}
     for expected, (class_name, at) in HAND_BUILT_PARTS.items():
         call = omedit.place(model, class_name, screen(*at), row=rows[class_name])
-        name = re.match(r"addComponent\((\w+),", call.command).group(1)
-        assert name == expected, call.command  # OMEdit's default name for the class
+        added[expected] = call.command
+        name = re.match(r"addComponent\((\w+),", call.command).group(1)  # OMEdit's default name for the class
         origins[name] = tuple(map(float, re.search(r"origin=\{([-\d.e]+),([-\d.e]+)\}", call.command).groups()))
 
     def connector(ref: str) -> tuple[int, int]:
         component = ref.split(".")[0]
+        if component not in origins:
+            raise KeyError(f"{component} was not placed under its default name: {sorted(origins)}")
         (ox, oy), (px, py) = origins[component], CONNECTORS[ref]
         return screen(ox + px / 10, oy + py / 10)
 
-    for a, b in HAND_BUILT_CONNECTIONS:
-        call = omedit.connect(connector(a), connector(b), model)
-        assert call.command.startswith(f"addConnection({a},{b},{model},"), call.command
+    connected = [omedit.connect(connector(a), connector(b), model).command for a, b in HAND_BUILT_CONNECTIONS]
     for component, parameter, value, field in HAND_SET:
         omedit.set_parameter(screen(*origins[component]), component, model, field, value)
     omedit.click(screen(0, -80))  # an empty spot: the diagram has the focus and nothing is selected
-    time.sleep(1.0)
+    time.sleep(0.5)
     omedit.screenshot(shots / "omedit_drag_and_drop.png", CANVAS)
-    saved = omedit.save_as(tmp_path / f"{model}.mo", model)
+    saved = omedit.save_as(folder / f"{model}.mo", model)
 
-    text = saved.read_text(encoding="utf-8")
+    check = background.submit(run_script, [("loadSaved", f'loadFile("{saved.as_posix()}")'),
+                                           ("check", f"checkModel({model})")], folder / "omc", omc=omc_path,
+                              timeout=600)
+    build = background.submit(subprocess.run, [sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"),
+                                               "--file", str(saved), "--out", str(folder), model],
+                              capture_output=True, text=True, cwd=REPO_ROOT, timeout=900)
+    return DraggedPlant(saved, added, connected, reference, check, build, folder)
+
+
+def test_a_plant_built_by_drag_and_drop_has_its_placements_connections_and_parameters(
+        dragged_plant: DraggedPlant) -> None:
+    """What a user expects in the saved file: the nine components under OMEdit's default names, each with a
+    Placement; the seven connections, each with a Line; the two typed values as modifiers."""
+    import re
+
+    model = dragged_plant.path.stem
+    for expected, command in dragged_plant.added.items():
+        assert command.startswith(f"addComponent({expected},"), command
+    for (a, b), command in zip(HAND_BUILT_CONNECTIONS, dragged_plant.connected):
+        assert command.startswith(f"addConnection({a},{b},{model},"), command
+    text = dragged_plant.path.read_text(encoding="utf-8")
     declarations = re.findall(r"^\s*(?:inner\s+)?([\w.]+)\s+(\w+)(\(.*?\))?\s+annotation\(\s*Placement\(",
                               text, flags=re.MULTILINE | re.DOTALL)
     assert {name: cls for cls, name, _ in declarations} == {n: c for n, (c, _) in HAND_BUILT_PARTS.items()}, text
@@ -217,18 +267,79 @@ def test_a_plant_built_by_drag_and_drop_saves_checks_builds_and_matches_open_loo
     for component, parameter, value, _ in HAND_SET:
         assert re.search(rf"\b{component}\({parameter} = {value}\)", text), text
 
-    replies = run_script([("loadSaved", f'loadFile("{saved.as_posix()}")'), ("check", f"checkModel({model})")],
-                         tmp_path / "omc", omc=omc_path, timeout=600)
+
+@pytest.mark.parametrize("name", EXAMPLES, ids=short_name)
+def test_example_opens_in_both_views_and_checks_from_the_gui(omedit: OMEdit, shots: Path, tmp_path: Path,
+                                                             browser_entries: dict[str, list[str]],
+                                                             example_rows: Callable[[str], tuple[int, int]],
+                                                             name: str) -> None:
+    mark = omedit.log.mark()
+    omedit.open_class(name, at=example_rows(name))
+    diagram = omedit.screenshot(shots / f"omedit_{short_name(name)}.png", CANVAS)
+    omedit.click(ICON_VIEW)
+    grey = _rgb(diagram).mean(axis=2)
+
+    def icon_drawn(rgb: np.ndarray) -> bool:  # not the diagram any more, and something drawn
+        return np.abs(rgb.mean(axis=2) - grey).mean() > 0.005 and _drawn(rgb) > 0.001
+
+    icon = omedit.screenshot_until(tmp_path / f"icon_{short_name(name)}.png", CANVAS, icon_drawn, "the icon view")
+    omedit.click(DIAGRAM_VIEW)
+    check = omedit.check_model(name)
+    found = messages(omedit.log.since(mark))
+    browser_entries[name] = [str(m) for m in found] + ["Check Model: " + " ".join(check.reply.strip('"').split())]
+    assert "completed successfully" in check.reply, check.reply
+    assert not _library_problems(found), "\n".join(map(str, found))
+    # Both views drew something, and different things (the icon is not the diagram).
+    d, i = _drawn(_rgb(diagram)), _drawn(_rgb(icon))
+    assert d > 0.001 and i > 0.001, (d, i)  # an empty sheet with its grid gives 0
+    assert np.abs(grey - _rgb(icon).mean(axis=2)).mean() > 0.005
+
+
+def test_an_example_simulates_and_plots_from_the_gui(omedit: OMEdit, shots: Path) -> None:
+    """Simulation -> Simulate on GateStepResponse (opened above), then dam.level ticked in the Variables browser.
+
+    What must come out follows from the model, not from a stored run: the level starts at the
+    operating point h_op = 6 m (the dam's start value), and the gate step at t_step raises it
+    (a larger angle throttles the outflow, see the model's documentation), to a new steady level
+    (flat at the end).
+    """
+    from kaplantools.omedit.results import read_variable
+
+    name = "KaplanHydro.Examples.GateStepResponse"
+    omedit.switch_to(name)
+    result = omedit.simulate(name)
+    omedit.plot("dam.level")
+    shot = omedit.screenshot_until(shots / "omedit_plot.png", PLOT, lambda rgb: _red(rgb).mean() > 0.001, "the curve")
+    time_s, level = read_variable(result, "dam.level")
+    _, h_op = read_variable(result, "h_op")
+    assert level[0] == pytest.approx(h_op[0], abs=1e-6) and h_op[0] == 6.0
+    assert level[-1] > level[0] + 0.01
+    late = time_s > 0.9 * time_s[-1]
+    assert np.ptp(level[late]) < 1e-3 * np.ptp(level)
+    # The curve is drawn: the plot's first curve colour (red) covers part of the plot area.
+    assert _red(_rgb(shot)).mean() > 0.001
+
+
+def test_the_dragged_plant_checks_in_omc_builds_with_file_and_matches_open_loop_plant(
+        dragged_plant: DraggedPlant) -> None:
+    """Last in the module: omc and the FMU builds ran meanwhile. omc checks the saved file without a warning,
+    the project's FMU route builds it with --file, and it simulates like OpenLoopPlant given the same
+    parameter values (the reference: OpenLoopPlant's FMU with every parameter in which the two differ set
+    to the hand-built model's value), within 1e-6 of each signal's range."""
+    from fmpy import read_model_description
+
+    from kaplantools.fmu.simulate import simulate_fmu
+
+    replies = dragged_plant.check.result(timeout=600)
     assert replies["loadSaved"].value.strip() == "true", replies["loadSaved"]
     assert "completed successfully" in replies["check"].value, replies["check"].value
     for reply in replies.values():
         assert "Warning" not in reply.messages and "Error" not in reply.messages, (reply.key, reply.messages)
 
-    proc = subprocess.run([sys.executable, str(REPO_ROOT / "scripts" / "build_fmus.py"), "--file", str(saved),
-                           "--out", str(tmp_path), model], capture_output=True, text=True, cwd=REPO_ROOT, timeout=900)
+    proc = dragged_plant.build.result(timeout=900)
     assert proc.returncode == 0, proc.stderr
-    hand_built = tmp_path / f"{model}.fmu"
-    reference = build_fmu("KaplanHydro.Examples.OpenLoopPlant", tmp_path / "reference", tool="rumoca")
+    hand_built = dragged_plant.folder / f"{dragged_plant.path.stem}.fmu"
+    reference = dragged_plant.reference.result(timeout=900)
 
     def parameters(fmu: Path) -> dict[str, str]:
         return {v.name: v.start for v in read_model_description(str(fmu)).modelVariables
@@ -249,60 +360,3 @@ def test_a_plant_built_by_drag_and_drop_saves_checks_builds_and_matches_open_loo
         r, o = np.asarray(ref[signal]), np.asarray(ours[own_signal])
         assert np.ptp(r) > 0, f"{signal} is constant: no range to compare against"
         assert np.max(np.abs(o - r)) <= 1e-6 * np.ptp(r), (signal, np.max(np.abs(o - r)) / np.ptp(r))
-
-
-@pytest.mark.parametrize("name", EXAMPLES, ids=short_name)
-def test_example_opens_in_both_views_and_checks_from_the_gui(omedit: OMEdit, shots: Path, tmp_path: Path,
-                                                             browser_entries: dict[str, list[str]],
-                                                             example_rows: Callable[[str], tuple[int, int]],
-                                                             name: str) -> None:
-    mark = omedit.log.mark()
-    omedit.open_class(name, at=example_rows(name))
-    diagram = omedit.screenshot(shots / f"omedit_{short_name(name)}.png", CANVAS)
-    omedit.click(ICON_VIEW)
-    time.sleep(1.0)
-    icon = omedit.screenshot(tmp_path / f"icon_{short_name(name)}.png", CANVAS)
-    omedit.click(DIAGRAM_VIEW)
-    check = omedit.check_model(name)
-    found = messages(omedit.log.since(mark))
-    browser_entries[name] = [str(m) for m in found] + ["Check Model: " + " ".join(check.reply.strip('"').split())]
-    assert "completed successfully" in check.reply, check.reply
-    assert not _library_problems(found), "\n".join(map(str, found))
-    # Both views drew something, and different things (the icon is not the diagram).
-    d, i = _drawn_fraction(diagram), _drawn_fraction(icon)
-    assert d > 0.001 and i > 0.001, (d, i)  # an empty sheet with its grid gives 0
-    import matplotlib.image as mpimg
-
-    assert np.abs(np.atleast_3d(mpimg.imread(diagram))[..., :3].mean(axis=2)
-                  - np.atleast_3d(mpimg.imread(icon))[..., :3].mean(axis=2)).mean() > 0.005
-
-
-def test_an_example_simulates_and_plots_from_the_gui(omedit: OMEdit, shots: Path) -> None:
-    """Simulation -> Simulate on GateStepResponse (opened above), then dam.level ticked in the Variables browser.
-
-    What must come out follows from the model, not from a stored run: the level starts at the
-    operating point h_op = 6 m (the dam's start value), and the gate step at t_step raises it
-    (a larger angle throttles the outflow, see the model's documentation), to a new steady level
-    (flat at the end).
-    """
-    from kaplantools.omedit.results import read_variable
-
-    name = "KaplanHydro.Examples.GateStepResponse"
-    omedit.switch_to(name)
-    result = omedit.simulate(name)
-    omedit.plot("dam.level")
-    shot = omedit.screenshot(shots / "omedit_plot.png", PLOT)
-    time_s, level = read_variable(result, "dam.level")
-    _, h_op = read_variable(result, "h_op")
-    assert level[0] == pytest.approx(h_op[0], abs=1e-6) and h_op[0] == 6.0
-    assert level[-1] > level[0] + 0.01
-    late = time_s > 0.9 * time_s[-1]
-    assert np.ptp(level[late]) < 1e-3 * np.ptp(level)
-    # The curve is drawn: the plot's first curve colour (red) covers part of the plot area.
-    import matplotlib.image as mpimg
-
-    rgb = np.atleast_3d(mpimg.imread(shot))[..., :3]
-    red = ((rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.3) & (rgb[..., 2] < 0.3) if rgb.shape[2] == 3
-           else np.zeros(rgb.shape[:2], dtype=bool))
-    assert red.mean() > 0.001
-

@@ -170,10 +170,7 @@ class OMEdit:
         return out.split()[0]
 
     def click(self, xy: tuple[int, int], button: int = 1, repeat: int = 1) -> None:
-        # Not "mousemove --sync": it waits for a motion event, which never comes when the pointer is there.
-        self.xdo("mousemove", str(xy[0]), str(xy[1]))
-        time.sleep(0.1)
-        self.xdo("click", "--repeat", str(repeat), "--delay", "80", str(button))
+        self.xdo(*_pointer(xy), "sleep", "0.1", "click", "--repeat", str(repeat), "--delay", "80", str(button))
 
     def key(self, *keys: str) -> None:
         self.xdo("key", "--delay", "40", *keys)
@@ -183,10 +180,10 @@ class OMEdit:
 
     def drag(self, start: tuple[int, int], end: tuple[int, int], steps: int = 12) -> None:
         """Press at ``start``, move in steps, release at ``end``: a drag inside a diagram (a connection)."""
-        self.xdo(*_pointer(start), "sleep", "0.1", "mousedown", "1", *_path(start, end, steps, 0.05),
+        self.xdo(*_pointer(start), "sleep", "0.1", "mousedown", "1", *_path(start, end, steps, 0.04),
                  "sleep", "0.2", "mouseup", "1")
 
-    def drag_item(self, start: tuple[int, int], end: tuple[int, int], steps: int = 15) -> None:
+    def drag_item(self, start: tuple[int, int], end: tuple[int, int], steps: int = 12) -> None:
         """Drag a row of an item view (the Libraries browser) to ``end``, with the timing a Qt drag needs.
 
         Qt's item view starts a drag only on a second mouse move after the press, once the pointer is
@@ -198,10 +195,10 @@ class OMEdit:
         release. One xdotool call, so that the machine's load does not stretch the pauses between steps.
         """
         beyond = (start[0] + 30, start[1])
-        self.xdo(*_pointer(start), "sleep", "0.2", "mousedown", "1", "sleep", "0.3",
-                 *_path(start, beyond, 8, 0.05), "sleep", "0.4", *_path(beyond, end, steps, 0.04),
-                 "sleep", "0.4", *_pointer((end[0] + 1, end[1])), "sleep", "0.1", *_pointer(end),
-                 "sleep", "0.4", "mouseup", "1")
+        self.xdo(*_pointer(start), "sleep", "0.15", "mousedown", "1", "sleep", "0.25",
+                 *_path(start, beyond, 8, 0.04), "sleep", "0.3", *_path(beyond, end, steps, 0.03),
+                 "sleep", "0.3", *_pointer((end[0] + 1, end[1])), "sleep", "0.05", *_pointer(end),
+                 "sleep", "0.3", "mouseup", "1")
 
     def screenshot(self, path: Path, crop: tuple[int, int, int, int] | None = None) -> Path:
         path = Path(path)
@@ -213,8 +210,23 @@ class OMEdit:
         tmp.replace(path)
         return path
 
+    def screenshot_until(self, path: Path, crop: tuple[int, int, int, int], accept: Callable[[np.ndarray], bool],
+                         what: str, timeout: float = 20.0) -> Path:
+        """Screenshots of ``crop`` until ``accept`` holds for one (its RGB pixels, 0..1); that one is kept at
+        ``path``. For what the screen shows without a compiler call: a view switched, a curve drawn."""
+        from matplotlib.image import imread
+
+        end = time.monotonic() + timeout
+        while True:
+            shot = self.screenshot(path, crop)
+            if accept(np.atleast_3d(imread(shot))[..., :3]):  # an all-grey screen is saved as a grey PNG
+                return shot
+            if time.monotonic() >= end:
+                raise OMEditError(f"the screen did not show {what} within {timeout:.0f} s (see {shot})")
+            time.sleep(0.2)
+
     # -- waiting on the compiler -------------------------------------------------------------------
-    def wait_idle(self, timeout: float = 60.0, quiet: float = 0.8) -> None:
+    def wait_idle(self, timeout: float = 60.0, quiet: float = 0.5) -> None:
         """Until the log has not grown for ``quiet`` seconds."""
         end = time.monotonic() + timeout
         size, since = -1, time.monotonic()
@@ -353,17 +365,17 @@ class OMEdit:
     def switch_to(self, name: str, timeout: float = 90.0) -> None:
         """Bring the already open ``name`` to the front (a double-click in the tree, no compiler call)."""
         self.click(MODELING_TAB)
-        time.sleep(1.0)
+        time.sleep(0.5)
         self.click(self.show_in_tree(name, timeout), repeat=2)
         self.wait_idle(timeout)
-        time.sleep(1.0)
+        time.sleep(0.5)
 
     def simulate(self, name: str, timeout: float = 600.0) -> Path:
         """Simulation -> Simulate on the open model; its result file once OMEdit has read it."""
         self.click(MODELING_TAB)
-        time.sleep(1.0)
+        time.sleep(0.5)
         self.click(SIMULATION_MENU)
-        time.sleep(1.0)
+        time.sleep(0.7)  # the menu opens without a window name or compiler call to wait for
         self.click(SIMULATE_ITEM)
         end = time.monotonic() + timeout
         short = name.rsplit(".", 1)[-1]
@@ -371,25 +383,25 @@ class OMEdit:
             found = sorted(self.log.root.glob(f"OpenModelica_*/OMEdit/{name}/{short}_res.mat"))
             if found:
                 self.wait_idle(max(1.0, end - time.monotonic()))
-                time.sleep(2.0)  # OMEdit reads the file into the Variables browser after the run ends
+                time.sleep(1.0)  # OMEdit reads the file into the Variables browser after the run ends
                 return found[0]
             if self._proc is not None and self._proc.poll() is not None:
                 raise OMEditError(f"OMEdit exited while simulating {name}")
-            time.sleep(1.0)
+            time.sleep(0.25)
         raise OMEditError(f"OMEdit did not simulate {name} within {timeout:.0f} s")
 
     def plot(self, variable: str) -> None:
-        """Tick ``variable`` (a component's variable, "dam.level") in the Variables browser."""
+        """Tick ``variable`` (a component's variable, "dam.level") in the Variables browser (the curve is
+        drawn a moment later: :meth:`screenshot_until`)."""
         if variable.count(".") != 1:
             raise ValueError(f"plot: {variable!r} is not of the form component.variable")
         self.click(VARIABLES_FILTER)
         self.key("ctrl+a")
         self.type_text(variable)
-        time.sleep(1.5)
+        time.sleep(1.0)  # the browser filters after a pause in the typing
         self.click(VARIABLES_EXPAND_ALL)
-        time.sleep(1.5)
+        time.sleep(1.0)
         self.click(THIRD_VARIABLE_CHECKBOX)
-        time.sleep(2.0)
 
     def check_model(self, name: str, timeout: float = 120.0) -> Call:
         mark = self.log.mark()
@@ -414,8 +426,8 @@ class OMEdit:
 
         for attempt in range(1, attempts + 1):
             mark = self.log.mark()
-            self.drag(start, end, steps=20)
-            self.xdo("sleep", "0.3", "click", "1")
+            self.drag(start, end, steps=12)
+            self.xdo("sleep", "0.2", "click", "1")
             call = self._evidence(mark, added, deadline, settle)
             if call is not None:
                 return call
