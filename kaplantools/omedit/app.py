@@ -200,13 +200,20 @@ class OMEdit:
                  "sleep", "0.3", *_pointer((end[0] + 1, end[1])), "sleep", "0.05", *_pointer(end),
                  "sleep", "0.3", "mouseup", "1")
 
+    def _diagnosis(self, name: str) -> None:
+        """A screenshot kept in OMEdit's folder for the diagnosis of a step that is then repeated."""
+        try:
+            self.screenshot(self.workdir / name)
+        except (subprocess.SubprocessError, OSError):
+            pass  # the repeat matters, not the picture
+
     def screenshot(self, path: Path, crop: tuple[int, int, int, int] | None = None) -> Path:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(path.name + ".tmp.png")
         geometry = ["-crop", "{2}x{3}+{0}+{1}".format(*crop)] if crop else []
         subprocess.run(["import", "-window", "root", *geometry, "+repage", str(tmp)], env=self.env(),
-                       check=True, timeout=60, capture_output=True)
+                       check=True, timeout=120, capture_output=True)
         tmp.replace(path)
         return path
 
@@ -227,12 +234,12 @@ class OMEdit:
 
     # -- waiting on the compiler -------------------------------------------------------------------
     def wait_idle(self, timeout: float = 60.0, quiet: float = 0.5) -> None:
-        """Until the log has not grown for ``quiet`` seconds."""
+        """Until the log has not grown for ``quiet`` seconds with no compiler call under way."""
         end = time.monotonic() + timeout
         size, since = -1, time.monotonic()
         while time.monotonic() < end:
             now = self.log.path.stat().st_size if self.log.path.is_file() else 0
-            if now != size:
+            if now != size or self.log.in_call():
                 size, since = now, time.monotonic()
             elif time.monotonic() - since >= quiet:
                 return
@@ -327,7 +334,7 @@ class OMEdit:
                 self.wait_idle(max(1.0, end - time.monotonic()))
                 return found[0]
             now = self.log.path.stat().st_size if self.log.path.is_file() else 0
-            if now != size:
+            if now != size or self.log.in_call():
                 size, since = now, time.monotonic()
             elif time.monotonic() - since >= settle:
                 return None
@@ -337,7 +344,7 @@ class OMEdit:
         return None
 
     def place(self, model: str, class_name: str, at: tuple[int, int], row: tuple[int, int] | None = None,
-              timeout: float = 90.0, attempts: int = 3, settle: float = 5.0) -> Call:
+              timeout: float = 90.0, attempts: int = 3, settle: float = 8.0) -> Call:
         """Drag ``class_name`` from the Libraries browser (its ``row`` from :meth:`show_all_in_tree`, else
         found by filtering) onto the screen point ``at`` of ``model``'s diagram; OMEdit's addComponent call.
 
@@ -352,12 +359,15 @@ class OMEdit:
             return c.command.startswith("addComponent(") and f",{class_name},{model}," in c.command
 
         for attempt in range(1, attempts + 1):
+            # While the compiler works the GUI thread takes no events; moves queued meanwhile would come as
+            # one burst, which starts no drag.
+            self.wait_idle(max(1.0, end - time.monotonic()))
             mark = self.log.mark()
             self.drag_item(row, at)
             call = self._evidence(mark, added, end, settle)
             if call is not None:
                 return call
-            self.screenshot(self.workdir / f"failed_drop_{class_name}_{attempt}.png")  # for the diagnosis
+            self._diagnosis(f"failed_drop_{class_name}_{attempt}.png")
             self.key("Escape")
         raise OMEditError(f"{attempts} drags of {class_name} onto {model} at {at} added no component "
                           f"(screenshots in {self.workdir})")
@@ -411,7 +421,7 @@ class OMEdit:
 
     # -- building a model by hand --------------------------------------------------------------
     def connect(self, start: tuple[int, int], end: tuple[int, int], model: str, timeout: float = 60.0,
-                attempts: int = 3, settle: float = 5.0) -> Call:
+                attempts: int = 3, settle: float = 8.0) -> Call:
         """Draw a connection from the connector at ``start`` to the one at ``end``, as a user does.
 
         OMEdit starts a connection when the mouse moves with the button held on a connector, and ends
@@ -425,13 +435,14 @@ class OMEdit:
             return c.command.startswith("addConnection(") and f",{model}," in c.command
 
         for attempt in range(1, attempts + 1):
+            self.wait_idle(max(1.0, deadline - time.monotonic()))
             mark = self.log.mark()
             self.drag(start, end, steps=12)
             self.xdo("sleep", "0.2", "click", "1")
             call = self._evidence(mark, added, deadline, settle)
             if call is not None:
                 return call
-            self.screenshot(self.workdir / f"failed_connection_{start[0]}_{start[1]}_{attempt}.png")
+            self._diagnosis(f"failed_connection_{start[0]}_{start[1]}_{attempt}.png")
             self.key("Escape")
         raise OMEditError(f"{attempts} drags from {start} to {end} in {model} added no connection "
                           f"(screenshots in {self.workdir})")

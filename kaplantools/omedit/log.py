@@ -101,3 +101,15 @@ class CommunicationLog:
 
     def since(self, mark: int) -> list[Call]:
         return read_calls(self.text()[mark:])
+
+    def in_call(self) -> bool:
+        """Whether the last command written has no reply yet: OMEdit's GUI thread is waiting for the compiler
+        (the log does not grow during a long call, which is not the quiet of an idle compiler)."""
+        path = self.path
+        if not path.is_file():
+            return False
+        with path.open("rb") as f:
+            f.seek(0, 2)
+            f.seek(max(0, f.tell() - 8192))
+            lines = [line for line in f.read().decode("utf-8", errors="replace").splitlines() if line.strip()]
+        return bool(lines) and not lines[-1].startswith("#s#;")
