@@ -97,10 +97,16 @@ class CommunicationLog:
         return self.path.read_text(encoding="utf-8", errors="replace") if self.path.is_file() else ""
 
     def mark(self) -> int:
-        return len(self.text())
+        """The log's length in bytes now (it grows by whole lines, so a mark never splits a character)."""
+        return self.path.stat().st_size if self.path.is_file() else 0
 
     def since(self, mark: int) -> list[Call]:
-        return read_calls(self.text()[mark:])
+        """The calls completed after ``mark``; read from there only (the log reaches several MB)."""
+        if not self.path.is_file():
+            return []
+        with self.path.open("rb") as f:
+            f.seek(mark)
+            return read_calls(f.read().decode("utf-8", errors="replace"))
 
     def in_call(self) -> bool:
         """Whether the last command written has no reply yet: OMEdit's GUI thread is waiting for the compiler
