@@ -361,7 +361,7 @@ class OMEdit:
         for attempt in range(1, attempts + 1):
             # While the compiler works the GUI thread takes no events; moves queued meanwhile would come as
             # one burst, which starts no drag.
-            self.wait_idle(max(1.0, end - time.monotonic()))
+            self.wait_idle(max(1.0, end - time.monotonic()), quiet=0.2)
             mark = self.log.mark()
             self.drag_item(row, at)
             call = self._evidence(mark, added, end, settle)
@@ -435,7 +435,7 @@ class OMEdit:
             return c.command.startswith("addConnection(") and f",{model}," in c.command
 
         for attempt in range(1, attempts + 1):
-            self.wait_idle(max(1.0, deadline - time.monotonic()))
+            self.wait_idle(max(1.0, deadline - time.monotonic()), quiet=0.2)
             mark = self.log.mark()
             self.drag(start, end, steps=12)
             self.xdo("sleep", "0.2", "click", "1")
