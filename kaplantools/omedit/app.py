@@ -27,6 +27,12 @@ DEFAULT_LAUNCHER = Path.home() / ".cache" / "kaplanhydro" / "omedit" / "omedit-r
 SETUP_SCRIPT = REPO_ROOT.parent / "shared" / "tools" / "omedit" / "setup.sh"
 HELPERS = ("Xvfb", "xdotool", "import", "convert")
 SCREEN = (1600, 1000)
+#: How often a wait looks at the log (a stat and its last 8 kB; the calls since a mark are read from there).
+POLL = 0.05
+#: How long the log must stay still, with no call under way, for OMEdit's compiler to count as idle: a step's
+#: calls come less than 0.2 s apart on an idle machine. Check Model's messages are fetched in calls after it,
+#: so its wait is longer (CHECK_QUIET).
+QUIET, CHECK_QUIET = 0.3, 0.6
 
 #: The Libraries browser's filter box, its "expand all" button, its first row (24 px per row), and the
 #: number of the lowest row it shows whole without scrolling (the Elements browser starts below it).
@@ -183,7 +189,7 @@ class OMEdit:
         self.xdo(*_pointer(start), "sleep", "0.1", "mousedown", "1", *_path(start, end, steps, 0.04),
                  "sleep", "0.2", "mouseup", "1")
 
-    def drag_item(self, start: tuple[int, int], end: tuple[int, int], steps: int = 12) -> None:
+    def drag_item(self, start: tuple[int, int], end: tuple[int, int], steps: int = 8) -> None:
         """Drag a row of an item view (the Libraries browser) to ``end``, with the timing a Qt drag needs.
 
         Qt's item view starts a drag only on a second mouse move after the press, once the pointer is
@@ -195,10 +201,10 @@ class OMEdit:
         release. One xdotool call, so that the machine's load does not stretch the pauses between steps.
         """
         beyond = (start[0] + 30, start[1])
-        self.xdo(*_pointer(start), "sleep", "0.15", "mousedown", "1", "sleep", "0.25",
-                 *_path(start, beyond, 8, 0.04), "sleep", "0.3", *_path(beyond, end, steps, 0.03),
-                 "sleep", "0.3", *_pointer((end[0] + 1, end[1])), "sleep", "0.05", *_pointer(end),
-                 "sleep", "0.3", "mouseup", "1")
+        self.xdo(*_pointer(start), "sleep", "0.1", "mousedown", "1", "sleep", "0.2",
+                 *_path(start, beyond, 6, 0.03), "sleep", "0.25", *_path(beyond, end, steps, 0.03),
+                 "sleep", "0.25", *_pointer((end[0] + 1, end[1])), "sleep", "0.05", *_pointer(end),
+                 "sleep", "0.25", "mouseup", "1")
 
     def _diagnosis(self, name: str) -> None:
         """A screenshot kept in OMEdit's folder for the diagnosis of a step that is then repeated."""
@@ -233,7 +239,7 @@ class OMEdit:
             time.sleep(0.2)
 
     # -- waiting on the compiler -------------------------------------------------------------------
-    def wait_idle(self, timeout: float = 60.0, quiet: float = 0.5) -> None:
+    def wait_idle(self, timeout: float = 60.0, quiet: float = QUIET) -> None:
         """Until the log has not grown for ``quiet`` seconds with no compiler call under way."""
         end = time.monotonic() + timeout
         size, since = -1, time.monotonic()
@@ -245,20 +251,21 @@ class OMEdit:
                 return
             if self._proc is not None and self._proc.poll() is not None:
                 raise OMEditError(f"OMEdit exited with {self._proc.returncode} (see {self.workdir}/omedit.out)")
-            time.sleep(0.2)
+            time.sleep(POLL)
         raise OMEditError(f"OMEdit's compiler still busy after {timeout:.0f} s")
 
-    def wait_call(self, mark: int, done: Callable[[Call], bool], timeout: float, what: str) -> list[Call]:
+    def wait_call(self, mark: int, done: Callable[[Call], bool], timeout: float, what: str,
+                  quiet: float = QUIET) -> list[Call]:
         """The calls since ``mark`` once one of them satisfies ``done``, then the log falls quiet."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             calls = self.log.since(mark)
             if any(done(c) for c in calls):
-                self.wait_idle(max(1.0, end - time.monotonic()))
+                self.wait_idle(max(1.0, end - time.monotonic()), quiet)
                 return self.log.since(mark)
             if self._proc is not None and self._proc.poll() is not None:
                 raise OMEditError(f"OMEdit exited while waiting for {what}")
-            time.sleep(0.25)
+            time.sleep(POLL)
         raise OMEditError(f"OMEdit did not {what} within {timeout:.0f} s")
 
     # -- user actions --------------------------------------------------------------------------
@@ -340,7 +347,7 @@ class OMEdit:
                 return None
             if self._proc is not None and self._proc.poll() is not None:
                 raise OMEditError(f"OMEdit exited (see {self.workdir}/omedit.out)")
-            time.sleep(0.2)
+            time.sleep(POLL)
         return None
 
     def place(self, model: str, class_name: str, at: tuple[int, int], row: tuple[int, int] | None = None,
@@ -361,7 +368,7 @@ class OMEdit:
         for attempt in range(1, attempts + 1):
             # While the compiler works the GUI thread takes no events; moves queued meanwhile would come as
             # one burst, which starts no drag.
-            self.wait_idle(max(1.0, end - time.monotonic()), quiet=0.2)
+            self.wait_idle(max(1.0, end - time.monotonic()), quiet=0.1)
             mark = self.log.mark()
             self.drag_item(row, at)
             call = self._evidence(mark, added, end, settle)
@@ -416,7 +423,8 @@ class OMEdit:
     def check_model(self, name: str, timeout: float = 120.0) -> Call:
         mark = self.log.mark()
         self.click(CHECK_MODEL)
-        calls = self.wait_call(mark, lambda c: c.command == f'checkModel("{name}")', timeout, f"check {name}")
+        calls = self.wait_call(mark, lambda c: c.command == f'checkModel("{name}")', timeout, f"check {name}",
+                               CHECK_QUIET)
         return next(c for c in calls if c.command == f'checkModel("{name}")')
 
     # -- building a model by hand --------------------------------------------------------------
@@ -435,7 +443,7 @@ class OMEdit:
             return c.command.startswith("addConnection(") and f",{model}," in c.command
 
         for attempt in range(1, attempts + 1):
-            self.wait_idle(max(1.0, deadline - time.monotonic()), quiet=0.2)
+            self.wait_idle(max(1.0, deadline - time.monotonic()), quiet=0.1)
             mark = self.log.mark()
             self.drag(start, end, steps=12)
             self.xdo("sleep", "0.2", "click", "1")
@@ -479,7 +487,7 @@ class OMEdit:
                 self.xdo("search", "--onlyvisible", "--name", f"Element Parameters - {name} in {model}$")
             except OMEditError:
                 return call
-            time.sleep(0.3)
+            time.sleep(0.1)
         raise OMEditError(f"the parameter dialog of {name} did not close within {timeout:.0f} s")
 
     def save_as(self, path: Path, model: str, timeout: float = 90.0) -> Path:
@@ -496,5 +504,5 @@ class OMEdit:
             if path.is_file() and f"end {model};" in path.read_text(encoding="utf-8", errors="replace"):
                 self.wait_idle(max(1.0, end - time.monotonic()))
                 return path
-            time.sleep(0.5)
+            time.sleep(0.1)
         raise OMEditError(f"OMEdit did not save {model} to {path} within {timeout:.0f} s")
