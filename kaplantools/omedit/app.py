@@ -33,6 +33,9 @@ POLL = 0.05
 #: calls come less than 0.2 s apart on an idle machine. Check Model's messages are fetched in calls after it,
 #: so its wait is longer (CHECK_QUIET).
 QUIET, CHECK_QUIET = 0.3, 0.6
+#: The Libraries browser filters a while after the last key, without a compiler call to wait for; an
+#: "expand all" before that expands the whole library, and the rows then differ from the computed ones.
+FILTER_DELAY = 1.0
 
 #: The Libraries browser's filter box, its "expand all" button, its first row (24 px per row), and the
 #: number of the lowest row it shows whole without scrolling (the Elements browser starts below it).
@@ -275,6 +278,7 @@ class OMEdit:
         self.click(FILTER_BOX)
         self.key("ctrl+a")
         self.type_text(pattern)
+        time.sleep(FILTER_DELAY)
         self.wait_idle(timeout)
         for _ in range(name.count(".")):  # each click expands the level OMEdit has just loaded
             self.click(EXPAND_ALL)
@@ -293,6 +297,7 @@ class OMEdit:
         self.click(FILTER_BOX)
         self.key("ctrl+a")
         self.type_text(pattern)
+        time.sleep(FILTER_DELAY)
         self.wait_idle(timeout)
         for _ in range(max(n.count(".") for n in names)):  # each click expands the level OMEdit has just loaded
             self.click(EXPAND_ALL)
@@ -365,13 +370,19 @@ class OMEdit:
         def added(c: Call) -> bool:
             return c.command.startswith("addComponent(") and f",{class_name},{model}," in c.command
 
+        def other(c: Call) -> bool:
+            return c.command.startswith("addComponent(") and f",{model}," in c.command and not added(c)
+
         for attempt in range(1, attempts + 1):
             # While the compiler works the GUI thread takes no events; moves queued meanwhile would come as
             # one burst, which starts no drag.
             self.wait_idle(max(1.0, end - time.monotonic()), quiet=0.1)
             mark = self.log.mark()
             self.drag_item(row, at)
-            call = self._evidence(mark, added, end, settle)
+            call = self._evidence(mark, lambda c: added(c) or other(c), end, settle)
+            if call is not None and other(call):
+                self._diagnosis(f"wrong_drop_{class_name}.png")
+                raise OMEditError(f"the row at {row} dropped another class than {class_name}: {call.command}")
             if call is not None:
                 return call
             self._diagnosis(f"failed_drop_{class_name}_{attempt}.png")
