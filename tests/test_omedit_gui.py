@@ -1,7 +1,9 @@
-"""The library in the real OMEdit, driven headless: one OMEdit for the whole module (it takes 1-3 min
-to start, most of it listing the compiler's built-in OpenModelica package), every example opened in
+"""The library in the real OMEdit, driven headless: one OMEdit for the whole module (it takes 0.5-3 min
+to start, most of it listing the compiler's built-in OpenModelica package). In order: the start; a plant
+built by drag-and-drop (first, while the Messages browser is folded away); every example opened in
 diagram and icon view and checked from the GUI, its Messages-browser entries read from OMEdit's
-communication log (kaplantools.omedit.log).
+communication log (kaplantools.omedit.log); a simulation and a plot from the GUI; last, the dragged
+plant's omc check, FMU build and comparison, which ran in the background meanwhile.
 
 Skipped with the reason where OMEdit is missing; required in CI ($KAPLANHYDRO_REQUIRE_OMEDIT, .ci/run).
 Screenshots go to $KAPLANHYDRO_OMEDIT_SHOTS when set (docs/omedit/ holds the committed ones), else to
