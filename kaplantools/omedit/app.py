@@ -153,6 +153,7 @@ class OMEdit:
         return self
 
     def close(self) -> None:
+        # Xvfb is ended even when OMEdit is slow to die (at a load of 50 it outlived a 10 s wait after SIGKILL).
         for proc in (self._proc, self._xvfb):
             if proc is not None and proc.poll() is None:
                 proc.terminate()
@@ -160,7 +161,10 @@ class OMEdit:
                     proc.wait(timeout=10)
                 except subprocess.TimeoutExpired:
                     proc.kill()
-                    proc.wait(timeout=10)
+                    try:
+                        proc.wait(timeout=60)
+                    except subprocess.TimeoutExpired:
+                        pass
 
     # -- low-level driving ------------------------------------------------------------------------
     def xdo(self, *args: str, timeout: float = 30.0) -> str:
