@@ -14,8 +14,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Sequence
 
+import numpy as np
+
 from ..paths import REPO_ROOT
 from .log import Call, CommunicationLog
+from .sheet import Sheet, find_sheet
 from .tree import row_of, rows_of_all
 
 #: The launcher printed by ../shared/tools/omedit/setup.sh; overrides the default location.
@@ -24,6 +27,15 @@ DEFAULT_LAUNCHER = Path.home() / ".cache" / "kaplanhydro" / "omedit" / "omedit-r
 SETUP_SCRIPT = REPO_ROOT.parent / "shared" / "tools" / "omedit" / "setup.sh"
 HELPERS = ("Xvfb", "xdotool", "import", "convert")
 SCREEN = (1600, 1000)
+#: How often a wait looks at the log (a stat and its last 8 kB; the calls since a mark are read from there).
+POLL = 0.05
+#: How long the log must stay still, with no call under way, for OMEdit's compiler to count as idle: a step's
+#: calls come less than 0.2 s apart on an idle machine. Check Model's messages are fetched in calls after it,
+#: so its wait is longer (CHECK_QUIET).
+QUIET, CHECK_QUIET = 0.3, 0.6
+#: The Libraries browser filters a while after the last key, without a compiler call to wait for; an
+#: "expand all" before that expands the whole library, and the rows then differ from the computed ones.
+FILTER_DELAY = 1.0
 
 #: The Libraries browser's filter box, its "expand all" button, its first row (24 px per row), and the
 #: number of the lowest row it shows whole without scrolling (the Elements browser starts below it).
@@ -37,9 +49,6 @@ CHECK_MODEL = (821, 41)
 #: The drawing area of a model window.
 CANVAS = (264, 122, 1330, 585)  # x, y, width, height
 CANVAS_FULL = (264, 122, 1330, 750)  # with the Messages browser folded away
-WELCOME_TAB = (1211, 980)
-#: The welcome page's "Creates a new Modelica Class" button, and in its dialog the name field and OK.
-NEW_CLASS_BUTTON, NEW_CLASS_NAME, NEW_CLASS_OK = (384, 864), (873, 354), (861, 565)
 #: Simulation -> Simulate (the menu item has no short cut), and the Modeling perspective's tab.
 SIMULATION_MENU, SIMULATE_ITEM = (205, 11), (224, 135)
 MODELING_TAB = (1319, 980)
@@ -86,6 +95,20 @@ def find_omedit() -> Path:
     return launcher
 
 
+def _pointer(xy: tuple[int, int]) -> list[str]:
+    # Not "mousemove --sync": it waits for a motion event, which never comes when the pointer is there.
+    return ["mousemove", str(xy[0]), str(xy[1])]
+
+
+def _path(start: tuple[int, int], end: tuple[int, int], steps: int, pause: float) -> list[str]:
+    """xdotool commands moving the pointer from ``start`` to ``end`` in ``steps`` moves ``pause`` s apart."""
+    out: list[str] = []
+    for i in range(1, steps + 1):
+        out += _pointer((start[0] + (end[0] - start[0]) * i // steps, start[1] + (end[1] - start[1]) * i // steps))
+        out += ["sleep", f"{pause:g}"]
+    return out
+
+
 @dataclass
 class OMEdit:
     """A running OMEdit. ``start()`` returns once its main window is up and the compiler is idle."""
@@ -130,6 +153,7 @@ class OMEdit:
         return self
 
     def close(self) -> None:
+        # Xvfb is ended even when OMEdit is slow to die (at a load of 50 it outlived a 10 s wait after SIGKILL).
         for proc in (self._proc, self._xvfb):
             if proc is not None and proc.poll() is None:
                 proc.terminate()
@@ -137,7 +161,10 @@ class OMEdit:
                     proc.wait(timeout=10)
                 except subprocess.TimeoutExpired:
                     proc.kill()
-                    proc.wait(timeout=10)
+                    try:
+                        proc.wait(timeout=60)
+                    except subprocess.TimeoutExpired:
+                        pass
 
     # -- low-level driving ------------------------------------------------------------------------
     def xdo(self, *args: str, timeout: float = 30.0) -> str:
@@ -156,10 +183,7 @@ class OMEdit:
         return out.split()[0]
 
     def click(self, xy: tuple[int, int], button: int = 1, repeat: int = 1) -> None:
-        # Not "mousemove --sync": it waits for a motion event, which never comes when the pointer is there.
-        self.xdo("mousemove", str(xy[0]), str(xy[1]))
-        time.sleep(0.1)
-        self.xdo("click", "--repeat", str(repeat), "--delay", "80", str(button))
+        self.xdo(*_pointer(xy), "sleep", "0.1", "click", "--repeat", str(repeat), "--delay", "80", str(button))
 
     def key(self, *keys: str) -> None:
         self.xdo("key", "--delay", "40", *keys)
@@ -168,17 +192,33 @@ class OMEdit:
         self.xdo("type", "--delay", "15", text)
 
     def drag(self, start: tuple[int, int], end: tuple[int, int], steps: int = 12) -> None:
-        """Press at ``start``, move in steps (Qt needs motion to start a drag), release at ``end``."""
-        self.xdo("mousemove", str(start[0]), str(start[1]))
-        time.sleep(0.1)
-        self.xdo("mousedown", "1")
-        for i in range(1, steps + 1):
-            x = start[0] + (end[0] - start[0]) * i // steps
-            y = start[1] + (end[1] - start[1]) * i // steps
-            self.xdo("mousemove", str(x), str(y))
-            time.sleep(0.05)
-        time.sleep(0.2)
-        self.xdo("mouseup", "1")
+        """Press at ``start``, move in steps, release at ``end``: a drag inside a diagram (a connection)."""
+        self.xdo(*_pointer(start), "sleep", "0.1", "mousedown", "1", *_path(start, end, steps, 0.04),
+                 "sleep", "0.2", "mouseup", "1")
+
+    def drag_item(self, start: tuple[int, int], end: tuple[int, int], steps: int = 8) -> None:
+        """Drag a row of an item view (the Libraries browser) to ``end``, with the timing a Qt drag needs.
+
+        Qt's item view starts a drag only on a second mouse move after the press, once the pointer is
+        more than QApplication::startDragDistance (10 px) from the press; the drop is accepted only if
+        the target has answered a move over it before the release. Moves sent at once can be merged into
+        one event, and a release right after the last move can come before the target's answer; so:
+        small steps past the drag distance with short waits, a wait for the drag to start, the way to the
+        target in steps, a wait, a one-pixel move there and back (a move the target answers), a wait, the
+        release. One xdotool call, so that the machine's load does not stretch the pauses between steps.
+        """
+        beyond = (start[0] + 30, start[1])
+        self.xdo(*_pointer(start), "sleep", "0.1", "mousedown", "1", "sleep", "0.2",
+                 *_path(start, beyond, 6, 0.03), "sleep", "0.25", *_path(beyond, end, steps, 0.03),
+                 "sleep", "0.25", *_pointer((end[0] + 1, end[1])), "sleep", "0.05", *_pointer(end),
+                 "sleep", "0.25", "mouseup", "1")
+
+    def _diagnosis(self, name: str) -> None:
+        """A screenshot kept in OMEdit's folder for the diagnosis of a step that is then repeated."""
+        try:
+            self.screenshot(self.workdir / name)
+        except (subprocess.SubprocessError, OSError):
+            pass  # the repeat matters, not the picture
 
     def screenshot(self, path: Path, crop: tuple[int, int, int, int] | None = None) -> Path:
         path = Path(path)
@@ -186,37 +226,53 @@ class OMEdit:
         tmp = path.with_name(path.name + ".tmp.png")
         geometry = ["-crop", "{2}x{3}+{0}+{1}".format(*crop)] if crop else []
         subprocess.run(["import", "-window", "root", *geometry, "+repage", str(tmp)], env=self.env(),
-                       check=True, timeout=60, capture_output=True)
+                       check=True, timeout=120, capture_output=True)
         tmp.replace(path)
         return path
 
+    def screenshot_until(self, path: Path, crop: tuple[int, int, int, int], accept: Callable[[np.ndarray], bool],
+                         what: str, timeout: float = 20.0) -> Path:
+        """Screenshots of ``crop`` until ``accept`` holds for one (its RGB pixels, 0..1); that one is kept at
+        ``path``. For what the screen shows without a compiler call: a view switched, a curve drawn."""
+        from matplotlib.image import imread
+
+        end = time.monotonic() + timeout
+        while True:
+            shot = self.screenshot(path, crop)
+            if accept(np.atleast_3d(imread(shot))[..., :3]):  # an all-grey screen is saved as a grey PNG
+                return shot
+            if time.monotonic() >= end:
+                raise OMEditError(f"the screen did not show {what} within {timeout:.0f} s (see {shot})")
+            time.sleep(0.2)
+
     # -- waiting on the compiler -------------------------------------------------------------------
-    def wait_idle(self, timeout: float = 60.0, quiet: float = 0.8) -> None:
-        """Until the log has not grown for ``quiet`` seconds."""
+    def wait_idle(self, timeout: float = 60.0, quiet: float = QUIET) -> None:
+        """Until the log has not grown for ``quiet`` seconds with no compiler call under way."""
         end = time.monotonic() + timeout
         size, since = -1, time.monotonic()
         while time.monotonic() < end:
             now = self.log.path.stat().st_size if self.log.path.is_file() else 0
-            if now != size:
+            if now != size or self.log.in_call():
                 size, since = now, time.monotonic()
             elif time.monotonic() - since >= quiet:
                 return
             if self._proc is not None and self._proc.poll() is not None:
                 raise OMEditError(f"OMEdit exited with {self._proc.returncode} (see {self.workdir}/omedit.out)")
-            time.sleep(0.2)
+            time.sleep(POLL)
         raise OMEditError(f"OMEdit's compiler still busy after {timeout:.0f} s")
 
-    def wait_call(self, mark: int, done: Callable[[Call], bool], timeout: float, what: str) -> list[Call]:
+    def wait_call(self, mark: int, done: Callable[[Call], bool], timeout: float, what: str,
+                  quiet: float = QUIET) -> list[Call]:
         """The calls since ``mark`` once one of them satisfies ``done``, then the log falls quiet."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             calls = self.log.since(mark)
             if any(done(c) for c in calls):
-                self.wait_idle(max(1.0, end - time.monotonic()))
+                self.wait_idle(max(1.0, end - time.monotonic()), quiet)
                 return self.log.since(mark)
             if self._proc is not None and self._proc.poll() is not None:
                 raise OMEditError(f"OMEdit exited while waiting for {what}")
-            time.sleep(0.25)
+            time.sleep(POLL)
         raise OMEditError(f"OMEdit did not {what} within {timeout:.0f} s")
 
     # -- user actions --------------------------------------------------------------------------
@@ -226,6 +282,7 @@ class OMEdit:
         self.click(FILTER_BOX)
         self.key("ctrl+a")
         self.type_text(pattern)
+        time.sleep(FILTER_DELAY)
         self.wait_idle(timeout)
         for _ in range(name.count(".")):  # each click expands the level OMEdit has just loaded
             self.click(EXPAND_ALL)
@@ -244,6 +301,7 @@ class OMEdit:
         self.click(FILTER_BOX)
         self.key("ctrl+a")
         self.type_text(pattern)
+        time.sleep(FILTER_DELAY)
         self.wait_idle(timeout)
         for _ in range(max(n.count(".") for n in names)):  # each click expands the level OMEdit has just loaded
             self.click(EXPAND_ALL)
@@ -260,79 +318,96 @@ class OMEdit:
         return self.wait_call(mark, lambda c: c.command.startswith(f'getModelInstance("{name}"'), timeout,
                               f"open {name}")
 
-    def sheet(self) -> tuple[float, float, float]:
-        """Where the open diagram's white sheet (its coordinate extent, -100..100) is: centre x, y, px/unit."""
-        import numpy as np
-
+    def sheet(self) -> Sheet:
+        """Where the open diagram's white sheet (its coordinate extent, -100..100) is on the screen."""
         from matplotlib.image import imread
 
         shot = self.screenshot(self.workdir / "sheet.png", CANVAS_FULL)
         pixels = np.atleast_3d(imread(shot))[..., :3]  # ImageMagick writes an all-grey screen as grey PNG
-        white = np.all(pixels > 0.999, axis=2)
-        # Rows of the sheet are white over its width only; a docked Messages browser below the view
-        # (after a simulation) is white across the whole canvas: the sheet is the longest run of rows
-        # whose white span is narrower than that.
-        narrow = []
-        for r in range(white.shape[0]):
-            found = np.flatnonzero(white[r])
-            narrow.append(found.size > 0 and found[-1] - found[0] < 0.9 * white.shape[1])
-        runs, start = [], None
-        for r, ok in enumerate([*narrow, False]):
-            if ok and start is None:
-                start = r
-            elif not ok and start is not None:
-                runs.append((start, r - 1))
-                start = None
-        if not runs:
-            raise OMEditError("no white diagram sheet on the screen")
-        y0, y1 = max(runs, key=lambda run: run[1] - run[0])
-        cols = np.flatnonzero(white[y0:y1 + 1].any(axis=0))
-        x0, x1 = cols.min(), cols.max()
-        return (CANVAS_FULL[0] + (x0 + x1) / 2, CANVAS_FULL[1] + (y0 + y1) / 2, (x1 - x0) / 200.0)
+        try:
+            return find_sheet(np.all(pixels > 0.999, axis=2), offset=CANVAS_FULL[:2])
+        except ValueError as error:
+            raise OMEditError(f"no diagram sheet on the screen ({error}; see {shot})") from None
 
     def new_model(self, name: str, timeout: float = 60.0) -> None:
-        """The welcome page's "Creates a new Modelica Class", its name, OK (with the Messages browser
-        folded away: docked below the page, it moves the button)."""
-        self.click(WELCOME_TAB)
-        time.sleep(1.0)
-        self.click(NEW_CLASS_BUTTON)
-        time.sleep(1.5)
-        self.click(NEW_CLASS_NAME)
-        self.type_text(name)
-        self.click(NEW_CLASS_OK)
-        self.wait_idle(timeout)
-        time.sleep(1.0)
-
-    def place(self, model: str, class_name: str, at: tuple[int, int], timeout: float = 90.0) -> Call:
-        """Drag ``class_name`` from the Libraries browser onto the screen point ``at`` of ``model``'s diagram."""
-        row = self.show_in_tree(class_name, timeout)
+        """File -> New Modelica Class (Ctrl+N, from the Modeling perspective: the welcome page's button moves
+        with the Messages browser), its name, OK; returns once OMEdit has opened the new model."""
+        self.click(MODELING_TAB)
         mark = self.log.mark()
-        self.drag(row, at)
+        self.key("ctrl+n")
+        self.wait_window("^OMEdit - Creates a new Modelica Class$", timeout)
+        self.type_text(name)
+        self.key("Return")
+        self.wait_call(mark, lambda c: c.command.startswith(f'getModelInstance("{name}"'), timeout, f"create {name}")
+
+    def _evidence(self, mark: int, done: Callable[[Call], bool], end: float, settle: float) -> Call | None:
+        """The first call since ``mark`` that satisfies ``done`` (once the log is quiet again), or None when
+        the log has not grown for ``settle`` s: the gesture did nothing, and OMEdit waits for the next one."""
+        size, since = -1, time.monotonic()
+        while time.monotonic() < end:
+            found = [c for c in self.log.since(mark) if done(c)]
+            if found:
+                self.wait_idle(max(1.0, end - time.monotonic()))
+                return found[0]
+            now = self.log.path.stat().st_size if self.log.path.is_file() else 0
+            if now != size or self.log.in_call():
+                size, since = now, time.monotonic()
+            elif time.monotonic() - since >= settle:
+                return None
+            if self._proc is not None and self._proc.poll() is not None:
+                raise OMEditError(f"OMEdit exited (see {self.workdir}/omedit.out)")
+            time.sleep(POLL)
+        return None
+
+    def place(self, model: str, class_name: str, at: tuple[int, int], row: tuple[int, int] | None = None,
+              timeout: float = 90.0, attempts: int = 3, settle: float = 8.0) -> Call:
+        """Drag ``class_name`` from the Libraries browser (its ``row`` from :meth:`show_all_in_tree`, else
+        found by filtering) onto the screen point ``at`` of ``model``'s diagram; OMEdit's addComponent call.
+
+        A drop shows in the communication log at once (OMEdit asks the compiler about the class, then adds
+        it). When the log stays still for ``settle`` s after the release, the drag did not start or the drop
+        was refused: Escape ends whatever is left of it and the drag is repeated, up to ``attempts`` times.
+        """
+        row = row if row is not None else self.show_in_tree(class_name, timeout)
+        end = time.monotonic() + timeout
 
         def added(c: Call) -> bool:
             return c.command.startswith("addComponent(") and f",{class_name},{model}," in c.command
 
-        try:
-            calls = self.wait_call(mark, added, timeout, f"drop {class_name}")
-        except OMEditError:
-            self.screenshot(self.workdir / f"failed_drop_{class_name}.png")  # what the screen showed instead
-            raise
-        return next(c for c in calls if added(c))
+        def other(c: Call) -> bool:
+            return c.command.startswith("addComponent(") and f",{model}," in c.command and not added(c)
+
+        for attempt in range(1, attempts + 1):
+            # While the compiler works the GUI thread takes no events; moves queued meanwhile would come as
+            # one burst, which starts no drag.
+            self.wait_idle(max(1.0, end - time.monotonic()), quiet=0.1)
+            mark = self.log.mark()
+            self.drag_item(row, at)
+            call = self._evidence(mark, lambda c: added(c) or other(c), end, settle)
+            if call is not None and other(call):
+                self._diagnosis(f"wrong_drop_{class_name}.png")
+                raise OMEditError(f"the row at {row} dropped another class than {class_name}: {call.command}")
+            if call is not None:
+                return call
+            self._diagnosis(f"failed_drop_{class_name}_{attempt}.png")
+            self.key("Escape")
+        raise OMEditError(f"{attempts} drags of {class_name} onto {model} at {at} added no component "
+                          f"(screenshots in {self.workdir})")
 
     def switch_to(self, name: str, timeout: float = 90.0) -> None:
         """Bring the already open ``name`` to the front (a double-click in the tree, no compiler call)."""
         self.click(MODELING_TAB)
-        time.sleep(1.0)
+        time.sleep(0.5)
         self.click(self.show_in_tree(name, timeout), repeat=2)
         self.wait_idle(timeout)
-        time.sleep(1.0)
+        time.sleep(0.5)
 
     def simulate(self, name: str, timeout: float = 600.0) -> Path:
         """Simulation -> Simulate on the open model; its result file once OMEdit has read it."""
         self.click(MODELING_TAB)
-        time.sleep(1.0)
+        time.sleep(0.5)
         self.click(SIMULATION_MENU)
-        time.sleep(1.0)
+        time.sleep(0.7)  # the menu opens without a window name or compiler call to wait for
         self.click(SIMULATE_ITEM)
         end = time.monotonic() + timeout
         short = name.rsplit(".", 1)[-1]
@@ -340,49 +415,60 @@ class OMEdit:
             found = sorted(self.log.root.glob(f"OpenModelica_*/OMEdit/{name}/{short}_res.mat"))
             if found:
                 self.wait_idle(max(1.0, end - time.monotonic()))
-                time.sleep(2.0)  # OMEdit reads the file into the Variables browser after the run ends
+                time.sleep(1.0)  # OMEdit reads the file into the Variables browser after the run ends
                 return found[0]
             if self._proc is not None and self._proc.poll() is not None:
                 raise OMEditError(f"OMEdit exited while simulating {name}")
-            time.sleep(1.0)
+            time.sleep(0.25)
         raise OMEditError(f"OMEdit did not simulate {name} within {timeout:.0f} s")
 
     def plot(self, variable: str) -> None:
-        """Tick ``variable`` (a component's variable, "dam.level") in the Variables browser."""
+        """Tick ``variable`` (a component's variable, "dam.level") in the Variables browser (the curve is
+        drawn a moment later: :meth:`screenshot_until`)."""
         if variable.count(".") != 1:
             raise ValueError(f"plot: {variable!r} is not of the form component.variable")
         self.click(VARIABLES_FILTER)
         self.key("ctrl+a")
         self.type_text(variable)
-        time.sleep(1.5)
+        time.sleep(1.0)  # the browser filters after a pause in the typing
         self.click(VARIABLES_EXPAND_ALL)
-        time.sleep(1.5)
+        time.sleep(1.0)
         self.click(THIRD_VARIABLE_CHECKBOX)
-        time.sleep(2.0)
 
     def check_model(self, name: str, timeout: float = 120.0) -> Call:
         mark = self.log.mark()
         self.click(CHECK_MODEL)
-        calls = self.wait_call(mark, lambda c: c.command == f'checkModel("{name}")', timeout, f"check {name}")
+        calls = self.wait_call(mark, lambda c: c.command == f'checkModel("{name}")', timeout, f"check {name}",
+                               CHECK_QUIET)
         return next(c for c in calls if c.command == f'checkModel("{name}")')
 
     # -- building a model by hand --------------------------------------------------------------
-    def connect(self, start: tuple[int, int], end: tuple[int, int], model: str, timeout: float = 60.0) -> Call:
+    def connect(self, start: tuple[int, int], end: tuple[int, int], model: str, timeout: float = 60.0,
+                attempts: int = 3, settle: float = 8.0) -> Call:
         """Draw a connection from the connector at ``start`` to the one at ``end``, as a user does.
 
         OMEdit starts a connection when the mouse moves with the button held on a connector, and ends
         it on the next press over a connector (GraphicsView's mouse press, not the release): a drag to
-        the end connector followed by a click there.
+        the end connector followed by a click there. Without an addConnection (the log still for
+        ``settle`` s), Escape drops the half-drawn line and the gesture is repeated.
         """
-        mark = self.log.mark()
-        self.drag(start, end, steps=20)
-        time.sleep(0.3)
-        self.xdo("click", "1")
+        deadline = time.monotonic() + timeout
 
         def added(c: Call) -> bool:
             return c.command.startswith("addConnection(") and f",{model}," in c.command
 
-        return next(c for c in self.wait_call(mark, added, timeout, f"connect {start} to {end}") if added(c))
+        for attempt in range(1, attempts + 1):
+            self.wait_idle(max(1.0, deadline - time.monotonic()), quiet=0.1)
+            mark = self.log.mark()
+            self.drag(start, end, steps=12)
+            self.xdo("sleep", "0.2", "click", "1")
+            call = self._evidence(mark, added, deadline, settle)
+            if call is not None:
+                return call
+            self._diagnosis(f"failed_connection_{start[0]}_{start[1]}_{attempt}.png")
+            self.key("Escape")
+        raise OMEditError(f"{attempts} drags from {start} to {end} in {model} added no connection "
+                          f"(screenshots in {self.workdir})")
 
     def set_parameter(self, component: tuple[int, int], name: str, model: str, field: tuple[int, int],
                       value: str, timeout: float = 90.0) -> Call:
@@ -416,7 +502,7 @@ class OMEdit:
                 self.xdo("search", "--onlyvisible", "--name", f"Element Parameters - {name} in {model}$")
             except OMEditError:
                 return call
-            time.sleep(0.3)
+            time.sleep(0.1)
         raise OMEditError(f"the parameter dialog of {name} did not close within {timeout:.0f} s")
 
     def save_as(self, path: Path, model: str, timeout: float = 90.0) -> Path:
@@ -433,5 +519,5 @@ class OMEdit:
             if path.is_file() and f"end {model};" in path.read_text(encoding="utf-8", errors="replace"):
                 self.wait_idle(max(1.0, end - time.monotonic()))
                 return path
-            time.sleep(0.5)
+            time.sleep(0.1)
         raise OMEditError(f"OMEdit did not save {model} to {path} within {timeout:.0f} s")

@@ -97,7 +97,25 @@ class CommunicationLog:
         return self.path.read_text(encoding="utf-8", errors="replace") if self.path.is_file() else ""
 
     def mark(self) -> int:
-        return len(self.text())
+        """The log's length in bytes now (it grows by whole lines, so a mark never splits a character)."""
+        return self.path.stat().st_size if self.path.is_file() else 0
 
     def since(self, mark: int) -> list[Call]:
-        return read_calls(self.text()[mark:])
+        """The calls completed after ``mark``; read from there only (the log reaches several MB)."""
+        if not self.path.is_file():
+            return []
+        with self.path.open("rb") as f:
+            f.seek(mark)
+            return read_calls(f.read().decode("utf-8", errors="replace"))
+
+    def in_call(self) -> bool:
+        """Whether the last command written has no reply yet: OMEdit's GUI thread is waiting for the compiler
+        (the log does not grow during a long call, which is not the quiet of an idle compiler)."""
+        path = self.path
+        if not path.is_file():
+            return False
+        with path.open("rb") as f:
+            f.seek(0, 2)
+            f.seek(max(0, f.tell() - 8192))
+            lines = [line for line in f.read().decode("utf-8", errors="replace").splitlines() if line.strip()]
+        return bool(lines) and not lines[-1].startswith("#s#;")
