@@ -247,6 +247,27 @@ def test_water_hammer_80_is_banded_and_agrees_with_dense(water_hammer_80, tmp_pa
     _assert_close(band, ref, outputs, RTOL, "WaterHammer N = 80")
 
 
+def test_water_hammer_320_band_and_dense_agree_within_10_rtol(tmp_path_factory, tmp_path):
+    """The issue's largest case, 642 states: band and dense LU in the compiled loop within 10 rtol at rtol
+    1e-9, over 1.5 s: the valve's closure (0.1 to 0.4 s), the surge and the relief wave's return at
+    0.1 + 2L/a = 1.3 s (L = 600 m, a = 1000 m/s)."""
+    from kaplantools.fmu.user_model import build_user_fmu
+    from kaplantools.scale_benchmark import model_name, model_source
+
+    folder = tmp_path_factory.mktemp("water_hammer_320")
+    source = folder / f"{model_name(320)}.mo"
+    source.write_text(model_source(320))
+    with time_limit(900):
+        fmu = build_user_fmu(source, model_name(320), folder / "fmus")
+    unzipped = unzipped_fmu(fmu)
+    solver = choose_linear_solver(unzipped, read_model_description(str(unzipped)))
+    assert solver.kind == "band" and solver.lower + solver.upper <= 4, solver.describe()
+    outputs = ["valve.Q", "penstock.p_elastic[320]", "penstock.p_elastic[1]", "penstock.Q_segment[160]"]
+    with time_limit(600):
+        band, ref = _runs(fmu, tmp_path, 1.5, outputs, solver)
+    _assert_close(band, ref, outputs, RTOL, "WaterHammer N = 320")
+
+
 def test_water_hammer_80_compiled_and_lean_loops_are_the_same_to_the_bit_with_the_band(water_hammer_80, tmp_path):
     outputs = ["valve.Q", "penstock.p_elastic[80]", "dam.m"]
     lean = FmuRunner(water_hammer_80, tmp_path / "lean", 2.0, 0.01, outputs, 1e-6, "lean")
