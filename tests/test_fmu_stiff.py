@@ -255,9 +255,12 @@ def test_directional_derivatives_match_central_differences(fmus: BuiltFmus, tmp_
             # A smooth saturation narrower than the step (PondLevelController's set-point and outflow
             # ramps: e/sqrt(e^2 + (r T)^2) with r T of about a millimetre) leaves central differences
             # a truncation error of order (step / width)^2: a correct product is approached as the
-            # step shrinks, a wrong one is not. Two tenfold smaller steps, each judged at its own
-            # resolution; a kink keeps its disagreement at every step (the average of both sides).
-            for fraction in (0.1, 0.01):
+            # step shrinks, a wrong one is not. Up to four tenfold smaller steps, each judged at its own
+            # resolution; a kink keeps its disagreement at every step (the average of both sides). The
+            # width that counts is the one the perturbation reaches through the model's gains:
+            # RunOfRiverPlant's set-point z_set drives the outflow command with A_pond/T_ramp = 3.3e4 m2/s
+            # into an outflow ramp 6 m3/s wide, so 1e-6 of d der(Q_out) / d z_set needs steps of 1e-7 m.
+            for fraction in (0.1, 0.01, 1e-3, 1e-4):
                 if not off:
                     break
                 small = step * fraction

@@ -53,9 +53,9 @@ model RunOfRiverPlant
     Q_min=0.3*unit.Q_r, T_sample=60, T_min=T_min, d_eta=0.005, k_start=2) "Units in service and their split"
     annotation (Placement(transformation(extent={{-20,60},{0,80}})));
   KaplanHydro.Control.RunOfRiver.GateFlowController gateControl1(a_max=10, k_q=80, T_q=120) "Flow loop of gate 1"
-    annotation (Placement(transformation(extent={{20,-50},{40,-30}})));
+    annotation (Placement(transformation(extent={{70,-50},{90,-30}})));
   KaplanHydro.Control.RunOfRiver.GateFlowController gateControl2(a_max=10, k_q=80, T_q=120) "Flow loop of gate 2"
-    annotation (Placement(transformation(extent={{20,-80},{40,-60}})));
+    annotation (Placement(transformation(extent={{70,-100},{90,-80}})));
 
   KaplanHydro.Units.VolumeFlowRate Q_inflow "River inflow (flood hydrograph)";
   KaplanHydro.Units.VolumeFlowRate Q_turbines "Flow through the units";
@@ -87,7 +87,7 @@ equation
   connect(level.Q_out, allocator.Q_out) annotation (Line(points={{-59,70},{-52,70}}, color={0,0,127}));
   capacity = sum(if powerhouse.units[i].state == 2 then powerhouse.units[i].Q_max else 0 for i in 1:3);
   allocator.capacity = capacity;
-  connect(allocator.Q_units, dispatcher.Q_units) annotation (Line(points={{-29,74},{-22,76}}, color={0,0,127}));
+  connect(allocator.Q_units, dispatcher.Q_units) annotation (Line(points={{-29,74},{-25,74},{-25,76},{-22,76}}, color={0,0,127}));
   dispatcher.H_net = powerhouse.units[1].H_net;
   dispatcher.Q_max = powerhouse.units[1].Q_max;
   // Availability from the protection's trip signal, not from the units' states (see Dispatcher).
@@ -99,8 +99,8 @@ equation
   gateControl2.Q_target = allocator.Q_gate[2];
   gateControl1.Q_gate = gate1.Q;
   gateControl2.Q_gate = gate2.Q;
-  connect(gateControl1.a_ref, gate1.a_ref) annotation (Line(points={{41,-40},{50,-40},{50,-20},{-10,-20},{-10,-30}}, color={0,0,127}));
-  connect(gateControl2.a_ref, gate2.a_ref) annotation (Line(points={{41,-70},{50,-70},{50,-50},{-10,-50},{-10,-60}}, color={0,0,127}));
+  connect(gateControl1.a_ref, gate1.a_ref) annotation (Line(points={{91,-40},{96,-40},{96,-22},{-10,-22},{-10,-30}}, color={0,0,127}));
+  connect(gateControl2.a_ref, gate2.a_ref) annotation (Line(points={{91,-90},{98,-90},{98,-57},{-10,-57},{-10,-60}}, color={0,0,127}));
   Q_turbines = powerhouse.Q_total;
   Q_spill = gate1.Q + gate2.Q;
   Q_outflow = Q_turbines + Q_spill + residual.Q;

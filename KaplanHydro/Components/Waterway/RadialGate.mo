@@ -140,7 +140,7 @@ equation
         Line(points={{0,-70},{10,-20},{10,30},{0,80}}, color={0,0,0}, thickness=1, smooth=Smooth.Bezier),
         Line(points={{0,-70},{60,10}}, color={0,0,0}),
         Line(points={{0,80},{60,10}}, color={0,0,0}),
-        Text(extent={{-150,140},{150,100}}, textString="%name", textColor={0,0,255})}),
+        Text(extent={{-150,-115},{150,-145}}, textString="%name", textColor={0,0,255})}),
     Documentation(info="<html>
 <p>Radial (tainter) gate on a spillway sill at <code>z_sill</code>, width B. The opening is the lip height
 a above the sill, driven towards the command <code>a_ref</code> (limited to [0, a_max]) by a hoist:
